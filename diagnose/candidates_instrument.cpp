@@ -1,0 +1,315 @@
+// Instrument candidates (physics catalogue §C): what the rig adds to, or hides from, the bed.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "diagnose/described_candidate.hpp"
+
+namespace rheo::diagnose {
+namespace {
+
+CandidatePtr motor_slip() {
+  return make_candidate({
+      .id = "motor_slip",
+      .entry = "C11",
+      .signature = "the rate axis compressed where the torque is high and the speed low: the rotor lags the field",
+      .separating = "an encoder or a strobe on the cell, or the inverter current as a torque proxy",
+      .plan = "none",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"slip ∝ torque", {{"slip_rpm_per_N", "rpm/N", 1e-3, 3.0, true}}}};
+          },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            // n = n_set − s(T): slip roughly fixed in rpm at a given torque, T ∝ F_t (catalogue C11).
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double n = std::max(v.n_rpm[i], 1e-3);
+              p.rate_factor[i] *= std::max(0.05, 1.0 - th[0] * std::max(v.Ft_N[i], 0.0) / n);
+            }
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "the cell turning slower than recorded by " + with_error(th[0], hw[0], "rpm per N of F_t");
+          },
+  });
+}
+
+CandidatePtr seal_friction() {
+  return make_candidate({
+      .id = "seal_friction",
+      .entry = "C12",
+      .signature = "a speed-dependent seal friction left over where the tare was interpolated between speeds; its "
+                   "load part is a constant of τ/σ that no σ series tells from internal friction",
+      .separating = "a lifted-plate tare at every speed, and a reference powder",
+      .plan = "tare_every_speed",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{
+                {"Stribeck seal", {{"seal_excess_N", "N", -3, 3, false}, {"seal_speed_rpm", "rpm", 2, 300, true}}}};
+          },
+      .cannot_constrain =
+          [](const VisitColumns& v) -> std::optional<std::string> {
+        for (std::size_t i = 0; i < v.size(); ++i)
+          if (v.tare_upper_rpm[i] - v.tare_lower_rpm[i] > 1e-6) return std::nullopt;
+        return "the tare was taken at every speed, so the seal's speed part is tared out, and its load part is a level "
+               "that the calibration absorbs";
+      },
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            // T_seal ∝ 1 + (k_S − 1) exp(−(v/v_S)) (catalogue C12): the part of g(n) = A exp(−n/n_s) that a
+            // linear interpolation between the tares used misses, as a shear stress (Eq. 3) over σ.
+            auto g = [&](double n) { return th[0] * std::exp(-n / th[1]); };
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double lo = v.tare_lower_rpm[i], hi = v.tare_upper_rpm[i];
+              if (hi - lo <= 1e-6) continue;
+              const double n = v.setpoint_rpm[i];
+              const double interp = g(lo) + (g(hi) - g(lo)) * (n - lo) / (hi - lo);
+              p.delta[i] += v.torque_factor_Pa_per_N * (g(n) - interp) / v.sigma_Pa[i];
+            }
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "seal friction " + with_error(th[0], hw[0], "N") + " at rest, fading over " +
+                   with_error(th[1], hw[1], "rpm");
+          },
+  });
+}
+
+CandidatePtr wall_slip() {
+  return make_candidate({
+      .id = "wall_slip",
+      .entry = "C13",
+      .signature = "τ/σ stopping at a plateau where the bed slides on the sandpaper instead of shearing",
+      .separating = "two bed heights (the Mooney slope against 1/δ), or a coarser grit",
+      .plan = "bed_heights",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"cap", {{"cap_fraction", "", 0.0, 1.0, false}}}};
+          },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
+            // τ capped at μ_w σ (catalogue C13): here the cap sits a fraction of the way up the simulated
+            // range of the visits, so that its scale follows the calibration.
+            double lo = 1e300, hi = -1e300;
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double s = b.ratio_at(i, v.gamma_dot_per_s[i]);
+              lo = std::min(lo, s);
+              hi = std::max(hi, s);
+            }
+            const double cap = lo + th[0] * (hi - lo);
+            for (std::size_t i = 0; i < v.size(); ++i) p.cap[i] = std::min(p.cap[i], cap);
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "τ/σ capped at " + with_error(th[0] * 100, hw[0] * 100, "%") +
+                   " of the way up the simulated curve (slip at the wall)";
+          },
+  });
+}
+
+CandidatePtr radial_rate_variation() {
+  return make_candidate({
+      .id = "radial_rate_variation",
+      .entry = "C14",
+      .signature = "sharp features of the curve smeared over ±7 % in rate: γ̇ = ωr/δ across the annulus, torque "
+                   "weighted by r²",
+      .separating = "a narrower annulus",
+      .plan = "none",
+      .variants = [](const VisitColumns&) { return std::vector<Variant>{{"annulus", {}}}; },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double>, Prediction& p) {
+            // T = 2π ∫ τ(ωr/δ) r² dr over R_i..R_o (catalogue C14), by 8-point Gauss–Legendre quadrature.
+            static constexpr double x[] = {-0.9602898565, -0.7966664774, -0.5255324099, -0.1834346425,
+                                           0.1834346425,  0.5255324099,  0.7966664774,  0.9602898565};
+            static constexpr double w[] = {0.1012285363, 0.2223810345, 0.3137066459, 0.3626837834,
+                                           0.3626837834, 0.3137066459, 0.2223810345, 0.1012285363};
+            const double ri = v.inner_radius_mm, ro = v.outer_radius_mm, rm = v.mean_radius_mm;
+            p.sim.assign(v.size(), 0.0);
+            p.sim_given = true;
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              double num = 0, den = 0;
+              for (int k = 0; k < 8; ++k) {
+                const double r = 0.5 * (ro + ri) + 0.5 * (ro - ri) * x[k];
+                num += w[k] * r * r * b.ratio_at(i, v.gamma_dot_per_s[i] * p.rate_factor[i] * r / rm);
+                den += w[k] * r * r;
+              }
+              p.sim[i] = num / den;
+            }
+          },
+      .describe =
+          [](std::size_t, std::span<const double>, std::span<const double>) {
+            return std::string("the radial spread of the rate over the annulus (no free parameter)");
+          },
+  });
+}
+
+CandidatePtr load_cell_drift() {
+  return make_candidate({
+      .id = "load_cell_drift",
+      .entry = "C15",
+      .signature = "a trend with the time between a visit and its tare, the same at every speed",
+      .separating = "a zero reading before and after, a repeated reference speed, and a randomised speed order",
+      .plan = "repeat_reference",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"linear zero drift", {{"drift_N_per_h", "N/h", -3, 3, false}}}};
+          },
+      .cannot_constrain =
+          [](const VisitColumns& v) -> std::optional<std::string> {
+        const auto [lo, hi] = std::minmax_element(v.tare_gap_s.begin(), v.tare_gap_s.end());
+        if (*hi - *lo < 30)
+          return "every visit was recorded equally long before or after its tare, so a zero drift is a constant "
+                 "that the calibration absorbs";
+        return std::nullopt;
+      },
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            // F_meas = F + Z_0 + z_1 t (catalogue C15): the tare cancels Z_0 and the drift up to its own time.
+            for (std::size_t i = 0; i < v.size(); ++i)
+              p.delta[i] += v.torque_factor_Pa_per_N * th[0] * v.tare_gap_s[i] / 3600.0 / v.sigma_Pa[i];
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "the tangential load cell's zero drifting by " + with_error(th[0], hw[0], "N/h");
+          },
+  });
+}
+
+CandidatePtr centrifugal_vibration() {
+  return make_candidate({
+      .id = "centrifugal_vibration",
+      .entry = "C16",
+      .signature = "a change of τ/σ with n², not with γ̇ or σ",
+      .separating = "two bed heights (n and γ̇ then part), an accelerometer or the force spectrum",
+      .plan = "bed_heights",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"∝ n²", {{"change_at_300_rpm", "", -0.3, 0.3, false}}}};
+          },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            // Centrifugal pressure ρ_b ω² (R_o² − R_i²)/2 and vibration intensity both grow as n² (catalogue C16).
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double x = v.n_rpm[i] / 300.0;
+              p.delta[i] += th[0] * x * x;
+            }
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "τ/σ changing by " + with_error(th[0], hw[0], "") + " at 300 rpm, as n²";
+          },
+  });
+}
+
+CandidatePtr moisture_loss() {
+  return make_candidate({
+      .id = "moisture_loss",
+      .entry = "C17",
+      .signature = "a trend with the run's elapsed time whatever the speed, and moisture lower after the run",
+      .separating = "weighing or oven-drying before and after, a repeated reference speed, a randomised order",
+      .plan = "repeat_reference",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"Lewis drying",
+                                         {{"ratio_change", "", -0.3, 0.3, false},
+                                          {"drying_time_s", "s", 300, 1e5, true}}}};
+          },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            // Lewis: dX/dt = −k_d (X − X_e), so X − X_0 ∝ −(1 − e^(−t/τ_d)) (catalogue C17).
+            for (std::size_t i = 0; i < v.size(); ++i)
+              p.delta[i] -= th[0] * (1.0 - std::exp(-v.elapsed_s[i] / th[1]));
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return "τ/σ " + std::string(th[0] >= 0 ? "falling" : "rising") + " by " +
+                   with_error(std::abs(th[0]), hw[0], "") + " as the bed dries over " + with_error(th[1], hw[1], "s");
+          },
+  });
+}
+
+bool has_temperature(const VisitColumns& v) { return v.channels.contains("temp_c"); }
+
+CandidatePtr frictional_heating() {
+  return make_candidate({
+      .id = "frictional_heating",
+      .entry = "C18",
+      .signature = "τ/σ changing with the band's temperature, which follows the shear power τγ̇ with a lag",
+      .separating = "a thermocouple in the bed, a varied dwell, interleaved slow and fast speeds",
+      .plan = "temperature",
+      .variants =
+          [](const VisitColumns& v) {
+            if (has_temperature(v))
+              return std::vector<Variant>{{"recorded temperature", {{"ratio_per_K", "1/K", -0.05, 0.05, false}}}};
+            return std::vector<Variant>{
+                {"power with a lag",
+                 {{"ratio_change", "", -0.3, 0.3, false}, {"thermal_time_s", "s", 30, 3000, true}}}};
+          },
+      .cannot_constrain = {},
+      .apply =
+          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
+            if (has_temperature(v)) {
+              const auto& T = v.channels.at("temp_c");
+              std::map<int, double> coolest;
+              for (std::size_t i = 0; i < v.size(); ++i) {
+                auto [it, fresh] = coolest.try_emplace(v.log[i], T[i]);
+                if (!fresh) it->second = std::min(it->second, T[i]);
+              }
+              for (std::size_t i = 0; i < v.size(); ++i) p.delta[i] += th[0] * (T[i] - coolest[v.log[i]]);
+              return;
+            }
+            // First-order heating of the band, dT/dt = (P − T)/τ_th with P ∝ τγ̇ (catalogue C18), in
+            // units of the largest power recorded; visits taken in time order within each log.
+            double pmax = 0;
+            for (std::size_t i = 0; i < v.size(); ++i) pmax = std::max(pmax, v.tau_Pa[i] * v.gamma_dot_per_s[i]);
+            std::vector<std::size_t> order(v.size());
+            for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+            std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) {
+              return v.log[a] != v.log[c] ? v.log[a] < v.log[c] : v.elapsed_s[a] < v.elapsed_s[c];
+            });
+            double T = 0, t_prev = 0;
+            int log = -1;
+            for (std::size_t i : order) {
+              if (v.log[i] != log) {
+                log = v.log[i];
+                T = 0;
+                t_prev = 0;
+              }
+              const double P = v.tau_Pa[i] * v.gamma_dot_per_s[i] / std::max(pmax, 1e-12);
+              const double k = std::exp(-(v.elapsed_s[i] - t_prev) / th[1]);
+              T = T * k + P * (1 - k);
+              t_prev = v.elapsed_s[i];
+              p.delta[i] -= th[0] * T;
+            }
+          },
+      .describe =
+          [](std::size_t variant, std::span<const double> th, std::span<const double> hw) {
+            if (variant == 0 && hw.size() == 1) return "τ/σ changing by " + with_error(th[0], hw[0], "per K");
+            return "τ/σ " + std::string(th[0] >= 0 ? "falling" : "rising") + " by up to " +
+                   with_error(std::abs(th[0]), hw[0], "") + " as the band heats, time constant " +
+                   with_error(th[1], hw.size() > 1 ? hw[1] : 0.0, "s");
+          },
+  });
+}
+
+}  // namespace
+
+void add_instrument_candidates(std::vector<CandidatePtr>& to) {
+  to.push_back(motor_slip());
+  to.push_back(seal_friction());
+  to.push_back(wall_slip());
+  to.push_back(radial_rate_variation());
+  to.push_back(load_cell_drift());
+  to.push_back(centrifugal_vibration());
+  to.push_back(moisture_loss());
+  to.push_back(frictional_heating());
+}
+
+}  // namespace rheo::diagnose

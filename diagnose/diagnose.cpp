@@ -1,0 +1,399 @@
+// The diagnosis pipeline: visits → baseline → locate → candidates → selection → verdict → text.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "diagnose/baseline.hpp"
+#include "diagnose/candidate.hpp"
+#include "diagnose/diagnosis.hpp"
+#include "diagnose/fit.hpp"
+#include "diagnose/locate.hpp"
+#include "diagnose/model.hpp"
+#include "reduction/equations.hpp"
+
+namespace rheo::diagnose {
+namespace {
+
+// Evidence thresholds (Kass & Raftery 1995, on the BIC scale): a term must lower the BIC by 10
+// ("very strong") to be named, and candidates within 6 of the best ("positive" evidence at most)
+// cannot be told apart. A term must also predict held-out fills better than the baseline.
+constexpr double name_threshold_bic = -10;
+constexpr double tie_threshold_bic = 6;
+constexpr double heldout_improvement = 0.98;
+// A visit that disagrees with its repetitions by this many robust SDs is an outlier (reported).
+constexpr double outlier_robust_sd = 6;
+
+VisitColumns columns(const DiagnosisInput& in) {
+  const auto& visits = in.visits.visits;
+  if (visits.empty()) {
+    throw std::runtime_error(fmt::format("{}: no work visits with a steady window to diagnose",
+                                         in.log_sources.empty() ? "diagnosis" : in.log_sources.front()));
+  }
+  if (in.rigs.empty()) throw std::runtime_error("diagnosis: no rig profile");
+  for (std::size_t k = 1; k < in.rigs.size(); ++k) {
+    if (in.rigs[k].id != in.rigs[0].id) {
+      throw std::runtime_error(fmt::format("{}: recorded on rig '{}', but {} was recorded on '{}'; diagnose logs of one "
+                                           "rig together",
+                                           k < in.log_sources.size() ? in.log_sources[k] : "log", in.rigs[k].id,
+                                           in.log_sources.empty() ? "the first log" : in.log_sources[0], in.rigs[0].id));
+    }
+  }
+  VisitColumns c;
+  const auto& g = in.rigs.front().geometry;
+  c.inner_radius_mm = g.inner_radius_mm;
+  c.outer_radius_mm = g.outer_radius_mm;
+  c.mean_radius_mm = 0.5 * g.mean_diameter_mm;
+  c.area_m2 = reduction::annulus_area_m2(g);
+  c.torque_factor_Pa_per_N = reduction::shear_stress_Pa(g, 1.0, 0.0);  // Eq. 3 per newton of F_t
+  c.log_sources = in.log_sources;
+  std::map<std::pair<std::size_t, int>, int> fill_id;
+  std::size_t logs = 0;
+  std::map<std::string, std::size_t> channel_count;
+  for (const auto& v : visits) {
+    for (const auto& [name, ch] : v.extra) channel_count[name]++;
+  }
+  std::vector<std::string> channel_names;
+  for (const auto& [name, count] : channel_count)
+    if (count == visits.size() && name != "drive_freq_hz") channel_names.push_back(name);
+  for (const auto& v : visits) {
+    c.ratio.push_back(v.ratio);
+    c.ratio_se.push_back(std::max(v.ratio_se, 1e-5));
+    c.gamma_dot_per_s.push_back(v.stresses.gamma_dot_per_s);
+    c.sigma_Pa.push_back(v.stresses.sigma_Pa);
+    c.tau_Pa.push_back(v.stresses.tau_Pa);
+    c.n_rpm.push_back(v.n_rpm.mean);
+    c.setpoint_rpm.push_back(v.setpoint_rpm);
+    c.delta_mm.push_back(v.delta_mm.mean);
+    c.Ft_N.push_back(v.Ft_N.mean);
+    c.Fn_N.push_back(v.Fn_N.mean);
+    c.moisture_pct.push_back(v.moisture_pct.value_or(std::numeric_limits<double>::quiet_NaN()));
+    c.elapsed_s.push_back(v.elapsed_s);
+    c.strain.push_back(v.strain);
+    c.tare_gap_s.push_back(v.t_mid_s - v.tare_t_mid_s);
+    c.tare_lower_rpm.push_back(v.tare.interpolated ? v.tare.lower_rpm : v.setpoint_rpm);
+    c.tare_upper_rpm.push_back(v.tare.interpolated ? v.tare.upper_rpm : v.setpoint_rpm);
+    c.Ft_variance_N2.push_back(v.Ft_variance_N2);
+    c.log.push_back(static_cast<int>(v.log_index));
+    logs = std::max(logs, v.log_index + 1);
+    c.rep.push_back(v.rep);
+    c.leg.push_back(v.leg == reduction::Leg::up ? 0 : v.leg == reduction::Leg::down ? 1 : 2);
+    auto [it, fresh] = fill_id.try_emplace({v.log_index, v.rep}, static_cast<int>(fill_id.size()));
+    c.fill.push_back(it->second);
+    for (const auto& name : channel_names) c.channels[name].push_back(v.extra.at(name).mean);
+  }
+  c.fills = fill_id.size();
+  c.logs = logs;
+  while (c.log_sources.size() < logs) c.log_sources.push_back(fmt::format("log {}", c.log_sources.size() + 1));
+  c.moisture_after_pct.resize(logs);
+  for (std::size_t k = 0; k < logs; ++k) {
+    const auto it = in.log_metadata_moisture_after.find(c.log_sources[k]);
+    if (it != in.log_metadata_moisture_after.end()) c.moisture_after_pct[k] = std::stod(it->second);
+  }
+  for (const auto& curve : in.curves) {
+    if (curve.particle_d_mm > 0) c.particle_d_mm = curve.particle_d_mm;
+    if (curve.particle_density_kg_m3 > 0) c.particle_density_kg_m3 = curve.particle_density_kg_m3;
+  }
+  return c;
+}
+
+// Which curve predicts which log: one curve for all, one per log in order, or matched by moisture.
+std::vector<std::size_t> curve_of_log(const DiagnosisInput& in, std::size_t logs) {
+  std::vector<std::size_t> out(logs, 0);
+  if (in.curves.size() <= 1) return out;
+  if (in.curves.size() == logs) {
+    for (std::size_t k = 0; k < logs; ++k) out[k] = k;
+    return out;
+  }
+  std::vector<std::optional<double>> moisture(logs);
+  for (const auto& v : in.visits.visits) moisture[v.log_index] = v.moisture_pct;
+  for (std::size_t k = 0; k < logs; ++k) {
+    double best = 1e300;
+    bool found = false;
+    for (std::size_t c = 0; c < in.curves.size(); ++c) {
+      if (!moisture[k] || !in.curves[c].moisture_pct) continue;
+      const double d = std::abs(*moisture[k] - *in.curves[c].moisture_pct);
+      if (d < best) {
+        best = d;
+        out[k] = c;
+        found = true;
+      }
+    }
+    if (!found)
+      throw std::runtime_error(fmt::format("{}: {} simulated curves for {} logs, and no moisture to match them by",
+                                           k < in.log_sources.size() ? in.log_sources[k] : "log", in.curves.size(),
+                                           logs));
+  }
+  return out;
+}
+
+// Outliers: a visit far from the median of its repetitions (same log, leg and setpoint), in
+// units of the pooled median absolute deviation of all such groups. Only where a setpoint has
+// three or more repetitions, so that a systematic effect (in every repetition) is never removed.
+std::vector<char> screen_outliers(const VisitColumns& v, std::vector<std::string>& notes) {
+  std::vector<char> use(v.size(), 1);
+  std::map<std::tuple<int, int, long>, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    groups[{v.log[i], v.leg[i], std::lround(v.setpoint_rpm[i] * 100)}].push_back(i);
+  std::vector<double> dev(v.size(), 0.0), all;
+  for (const auto& [key, members] : groups) {
+    if (members.size() < 3) continue;
+    std::vector<double> x;
+    for (auto i : members) x.push_back(v.ratio[i]);
+    std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+    const double med = x[x.size() / 2];
+    for (auto i : members) {
+      dev[i] = v.ratio[i] - med;
+      all.push_back(std::abs(dev[i]));
+    }
+  }
+  if (all.size() < 6) return use;
+  std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+  const double scale = 1.4826 * all[all.size() / 2];
+  if (!(scale > 0)) return use;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (std::abs(dev[i]) > outlier_robust_sd * scale) {
+      use[i] = 0;
+      notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                                  "robust SDs from its repetitions)",
+                                  v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
+                                  v.ratio[i], std::abs(dev[i]) / scale));
+    }
+  }
+  return use;
+}
+
+FitSummary summary(const VisitColumns& v, const ModelFit& f, const std::vector<char>& use) {
+  FitSummary s;
+  double ss = 0, mean = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (use[i]) {
+      mean += v.ratio[i];
+      ++n;
+    }
+  mean /= static_cast<double>(n);
+  double tot = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!use[i]) continue;
+    // Without the fills' own offsets: a mismatch that a fill offset absorbed is still a mismatch.
+    const double r = v.ratio[i] - f.gls.fitted[i];
+    ss += r * r;
+    tot += (v.ratio[i] - mean) * (v.ratio[i] - mean);
+  }
+  s.rmse = std::sqrt(ss / static_cast<double>(n));
+  s.r_squared = tot > 0 ? 1 - ss / tot : 0;
+  s.chi2_red = f.gls.chi2 / std::max(1.0, static_cast<double>(n) - f.parameters);
+  s.bic = f.bic;
+  s.heldout_rmse = f.heldout_rmse;
+  return s;
+}
+
+struct Tried {
+  const Candidate* candidate;
+  ModelFit fit;
+  bool constrained = true;
+  std::string why_not;
+  double delta_bic = 0;
+  bool supported = false;
+};
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::vector<double> half_widths(const ModelFit& f) {
+  std::vector<double> hw(f.theta.size());
+  for (std::size_t j = 0; j < hw.size(); ++j) hw[j] = 0.5 * (f.ci_high[j] - f.ci_low[j]);
+  return hw;
+}
+
+}  // namespace
+
+Diagnosis diagnose(const DiagnosisInput& input) {
+  const VisitColumns v = columns(input);
+  const Baseline baseline(input.curves, curve_of_log(input, v.logs), v);
+  baseline.check_coverage(v);
+  const Model model(v, baseline);
+  std::vector<std::string> notes = input.visits.warnings;
+  const std::vector<char> use = screen_outliers(v, notes);
+  FitOptions options;
+  options.seed = input.seed;
+
+  Diagnosis d;
+  const auto folds = heldout_folds(v, use);
+  ModelFit base = fit_model(model, {}, use, options);
+  base.heldout_rmse = heldout_rmse(model, base, folds, use, options);
+  d.fit_before = summary(v, base, use);
+
+  const Location where = locate(v, base, use);
+  d.mismatch = where.mismatch;
+
+  std::vector<Tried> tried;
+  for (const auto& c : candidates()) {
+    Tried t{c.get(), {}, true, "", 0, false};
+    if (auto why = c->cannot_constrain(v)) {
+      t.constrained = false;
+      t.why_not = *why;
+      tried.push_back(std::move(t));
+      continue;
+    }
+    const auto variants = c->variants(v);
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      ModelFit f = fit_model(model, {{c.get(), k}}, use, options);
+      if (f.bic < t.fit.bic) t.fit = std::move(f);
+    }
+    t.fit.heldout_rmse = heldout_rmse(model, t.fit, folds, use, options);
+    t.delta_bic = t.fit.bic - base.bic;
+    t.supported = t.delta_bic <= name_threshold_bic && t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse;
+    tried.push_back(std::move(t));
+  }
+  std::vector<Tried*> supported;
+  for (auto& t : tried)
+    if (t.supported) supported.push_back(&t);
+  std::sort(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) { return a->fit.bic < b->fit.bic; });
+
+  ModelFit after = base;
+  if (supported.empty()) {
+    d.verdict = "none";
+  } else {
+    const Tried* best = supported.front();
+    std::vector<const Tried*> ties;
+    for (const Tried* t : supported) {
+      if (t == best || t->fit.bic - best->fit.bic >= tie_threshold_bic) continue;
+      // A look-alike with more parameters that fits no better is the best one's law said at greater
+      // length, not a rival explanation.
+      if (t->fit.parameters > best->fit.parameters && t->fit.loglik < best->fit.loglik + 2) continue;
+      ties.push_back(t);
+    }
+    after = best->fit;
+    if (!ties.empty()) {
+      d.verdict = "unidentifiable";
+      d.effects.push_back(best->candidate->id());
+      std::vector<std::string> measures = {best->candidate->id() + ": " + best->candidate->separating_measurement()};
+      for (const Tried* t : ties) {
+        d.effects.push_back(t->candidate->id());
+        measures.push_back(t->candidate->id() + ": " + t->candidate->separating_measurement());
+      }
+      d.separating_measurement = join(measures, "; ");
+    } else {
+      d.verdict = "effect";
+      d.effects.push_back(best->candidate->id());
+      // Forward selection: a second term must earn its place against the first.
+      const Tried* second = nullptr;
+      ModelFit combined;
+      for (const Tried* t : supported) {
+        if (t == best) continue;
+        ModelFit f = fit_model(model, {best->fit.terms.front(), t->fit.terms.front()}, use, options);
+        if (f.bic - best->fit.bic > name_threshold_bic) continue;
+        f.heldout_rmse = heldout_rmse(model, f, folds, use, options);
+        if (f.heldout_rmse >= heldout_improvement * best->fit.heldout_rmse) continue;
+        if (!second || f.bic < combined.bic) {
+          second = t;
+          combined = std::move(f);
+        }
+      }
+      if (second) {
+        d.effects.push_back(second->candidate->id());
+        after = std::move(combined);
+      }
+    }
+    laplace_intervals(model, after, use);
+    std::size_t offset = 0;
+    for (const auto& term : after.terms) {
+      const auto variant = term.candidate->variants(v).at(term.variant);
+      for (const auto& spec : variant.parameters) {
+        d.parameters[spec.name] = {after.theta[offset], after.ci_low[offset], after.ci_high[offset], spec.unit};
+        ++offset;
+      }
+    }
+  }
+  d.fit_after = summary(v, after, use);
+
+  for (const auto& t : tried) {
+    CandidateResult r;
+    r.id = t.candidate->id();
+    r.constrained = t.constrained;
+    r.why_not = t.why_not;
+    if (t.constrained) {
+      r.delta_bic = t.delta_bic;
+      r.heldout_rmse = t.fit.heldout_rmse;
+      for (std::size_t j = 0; j < t.fit.theta.size(); ++j) r.parameters[t.fit.specs[j].name] = t.fit.theta[j];
+    }
+    d.candidates.push_back(std::move(r));
+  }
+  std::sort(d.candidates.begin(), d.candidates.end(), [](const CandidateResult& a, const CandidateResult& b) {
+    if (a.constrained != b.constrained) return a.constrained;
+    return a.delta_bic < b.delta_bic;
+  });
+
+  d.baseline = baseline.describe();
+  d.baseline["calibration"] = {
+      {"form", "τ/σ = a + b (τ/σ)_sim, one level a per simulated curve and one scale b (prior N(1, 0.3²))"},
+      {"rationale", "a 2D strip calibrated by hand never meets the 3D bed's level exactly, and the paper's free "
+                    "parameters (μ, μ_rol, damping) move mostly the level; a calibration offset is not missing physics"},
+      {"levels", base.gls.level},
+      {"scale", base.gls.slope},
+      {"visit_scatter_sd", base.noise.sigma_r},
+      {"fill_scatter_sd", base.noise.tau_fill}};
+  d.baseline["visits"] = v.size();
+  d.baseline["visits_used"] = std::count(use.begin(), use.end(), 1);
+  d.baseline["fills"] = v.fills;
+  d.baseline["notes"] = notes;
+  d.measured = v.ratio;
+  d.predicted_before.resize(v.size());
+  d.predicted_after.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    d.predicted_before[i] = base.gls.fitted[i];
+    d.predicted_after[i] = after.gls.fitted[i];
+  }
+
+  // The paragraph.
+  std::string text = fmt::format("{} visits in {} log{} ({} fill{} of the cell) against {} simulated curve{}. ",
+                                 v.size(), v.logs, v.logs == 1 ? "" : "s", v.fills, v.fills == 1 ? "" : "s",
+                                 baseline.curves(), baseline.curves() == 1 ? "" : "s");
+  text += fmt::format("Calibrated, the simulation gives RMSE {:.4f} in τ/σ (R² {:.3f}). ", d.fit_before.rmse,
+                      d.fit_before.r_squared);
+  text += d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
+  if (d.verdict == "none") {
+    text += "No candidate effect earns its parameters (ΔBIC ≤ −10 and a better held-out error): the calibrated "
+            "simulation explains these recordings.";
+  } else {
+    std::vector<std::string> described;
+    std::size_t offset = 0;
+    for (const auto& term : after.terms) {
+      const std::size_t k = term.candidate->variants(v).at(term.variant).parameters.size();
+      const auto theta = std::span<const double>(after.theta).subspan(offset, k);
+      const auto hw = half_widths(after);
+      described.push_back(term.candidate->id() + " (" +
+                          term.candidate->describe(term.variant, theta, std::span<const double>(hw).subspan(offset, k)) +
+                          ")");
+      offset += k;
+    }
+    if (d.verdict == "effect") {
+      text += fmt::format("Named: {}. ", join(described, " and "));
+    } else {
+      text += fmt::format("The best candidates fit about equally well and these data cannot tell them apart: {}. To "
+                          "separate them: {}. ",
+                          join(d.effects, ", "), d.separating_measurement);
+    }
+    text += fmt::format("With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
+                        "against {:.4f}.",
+                        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic,
+                        d.fit_after.heldout_rmse, d.fit_before.heldout_rmse);
+  }
+  std::vector<std::string> unconstrained;
+  for (const auto& t : tried)
+    if (!t.constrained) unconstrained.push_back(t.candidate->id());
+  if (!unconstrained.empty())
+    text += fmt::format(" Not testable on these data: {} (see candidates).", join(unconstrained, ", "));
+  d.text = text;
+  return d;
+}
+
+}  // namespace rheo::diagnose

@@ -1,0 +1,113 @@
+#include "diagnose/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+
+namespace rheo::diagnose {
+
+void Prediction::reset(std::size_t n) {
+  rate_factor.assign(n, 1.0);
+  cap.assign(n, std::numeric_limits<double>::infinity());
+  delta.assign(n, 0.0);
+  sim.clear();
+  sim_given = false;
+}
+
+Model::Model(const VisitColumns& visits, const Baseline& baseline) : v_(visits), base_(baseline) {
+  nominal_.resize(v_.size());
+  curve_.resize(v_.size());
+  for (std::size_t i = 0; i < v_.size(); ++i) {
+    nominal_[i] = base_.ratio_at(i, v_.gamma_dot_per_s[i]);
+    curve_[i] = static_cast<int>(base_.curve_index(i));
+  }
+}
+
+void Model::simulated(const Prediction& p, std::vector<double>& s) const {
+  const std::size_t n = v_.size();
+  s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double x;
+    if (p.sim_given) {
+      x = p.sim[i];
+    } else if (p.rate_factor[i] == 1.0) {
+      x = nominal_[i];
+    } else {
+      x = base_.ratio_at(i, v_.gamma_dot_per_s[i] * p.rate_factor[i]);
+    }
+    s[i] = std::min(x, p.cap[i]);
+  }
+}
+
+GlsFit Model::fit(const Prediction& p, const Noise& noise, const std::vector<char>& use) const {
+  const std::size_t n = v_.size();
+  const std::size_t C = base_.curves();
+  const std::size_t K = C + 1;  // levels + slope
+  GlsFit out;
+  simulated(p, out.sim);
+
+  // Per fill: sums over its used visits of w, w·m, and w·m mᵀ, with m = (X row, z).
+  const std::size_t M = K + 1;
+  std::vector<double> S(v_.fills, 0.0);
+  std::vector<Eigen::VectorXd> wm(v_.fills, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(M)));
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(M), static_cast<Eigen::Index>(M));
+  double logdet = 0;
+  const double tau2 = noise.tau_fill * noise.tau_fill;
+  const double sr2 = noise.sigma_r * noise.sigma_r;
+  Eigen::VectorXd m(static_cast<Eigen::Index>(M));
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    ++used;
+    const double d = v_.ratio_se[i] * v_.ratio_se[i] + sr2;
+    const double w = 1.0 / d;
+    logdet += std::log(d);
+    m.setZero();
+    m(curve_[i]) = 1.0;
+    m(static_cast<Eigen::Index>(C)) = out.sim[i];
+    m(static_cast<Eigen::Index>(K)) = v_.ratio[i] - p.delta[i];
+    G.noalias() += w * m * m.transpose();
+    const auto f = static_cast<std::size_t>(v_.fill[i]);
+    S[f] += w;
+    wm[f] += w * m;
+  }
+  std::vector<double> c(v_.fills, 0.0);
+  for (std::size_t f = 0; f < v_.fills; ++f) {
+    if (S[f] == 0) continue;
+    c[f] = tau2 / (1 + tau2 * S[f]);
+    logdet += std::log1p(tau2 * S[f]);
+    G.noalias() -= c[f] * wm[f] * wm[f].transpose();
+  }
+  const auto Ki = static_cast<Eigen::Index>(K);
+  Eigen::MatrixXd A = G.topLeftCorner(Ki, Ki);
+  Eigen::VectorXd rhs = G.col(Ki).head(Ki);
+  const double prior_w = 1.0 / (calibration_slope_prior_sd * calibration_slope_prior_sd);
+  A(Ki - 1, Ki - 1) += prior_w;
+  rhs(Ki - 1) += prior_w * 1.0;
+  for (Eigen::Index k = 0; k < Ki - 1; ++k) A(k, k) += 1e-12;  // a curve no used visit refers to
+  const Eigen::VectorXd beta = A.ldlt().solve(rhs);
+  const double quad = G(Ki, Ki) - 2 * beta.dot(G.col(Ki).head(Ki)) + beta.dot(G.topLeftCorner(Ki, Ki) * beta);
+  const double prior = prior_w * (beta(Ki - 1) - 1.0) * (beta(Ki - 1) - 1.0);
+  out.loglik = -0.5 * (quad + logdet + static_cast<double>(used) * std::log(2 * std::numbers::pi)) - 0.5 * prior;
+  out.chi2 = quad;
+  out.level.assign(C, 0.0);
+  for (std::size_t k = 0; k < C; ++k) out.level[k] = beta(static_cast<Eigen::Index>(k));
+  out.slope = beta(Ki - 1);
+  out.fitted.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.fitted[i] = out.level[curve_[i]] + out.slope * out.sim[i] + p.delta[i];
+  // Fill offsets: u_f = τ² wᵀr / (1 + τ² S) over the used visits of the fill.
+  out.fill_offset.assign(v_.fills, 0.0);
+  std::vector<double> wr(v_.fills, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    const double d = v_.ratio_se[i] * v_.ratio_se[i] + sr2;
+    wr[static_cast<std::size_t>(v_.fill[i])] += (v_.ratio[i] - out.fitted[i]) / d;
+  }
+  for (std::size_t f = 0; f < v_.fills; ++f) out.fill_offset[f] = c[f] * wr[f];
+  out.used = used;
+  return out;
+}
+
+}  // namespace rheo::diagnose

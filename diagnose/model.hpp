@@ -1,0 +1,68 @@
+#pragma once
+// The statistical model every candidate is judged in. A visit's τ/σ is
+//   y_i = a_c + b · s_i + Δ_i + u_f + e_i,
+// s_i the simulated τ/σ at the visit (baseline.hpp; a candidate may move its rate or cap it),
+// a_c + b s the calibration of what the simulation leaves free (one level per curve, one scale),
+// Δ_i the candidate's additive term, u_f ~ N(0, τ_f²) the offset of the cell's fill f (a bed is
+// prepared anew for each repetition and differs from fill to fill), e_i ~ N(0, se_i² + σ_r²) the
+// visit's own scatter. Generalised least squares profiles a_c and b out exactly; the fill blocks
+// are inverted by Sherman–Morrison, so a likelihood costs O(visits).
+#include <cstddef>
+#include <vector>
+
+#include "diagnose/baseline.hpp"
+#include "diagnose/data.hpp"
+
+namespace rheo::diagnose {
+
+// What a candidate changes about the baseline prediction.
+struct Prediction {
+  std::vector<double> rate_factor;  // s_i is the curve at γ̇_i · rate_factor_i
+  std::vector<double> cap;          // ... and at most cap_i (raw curve units)
+  std::vector<double> delta;        // Δ_i, added to the calibrated prediction
+  std::vector<double> sim;          // set by candidates that compute s_i themselves (sim_given)
+  bool sim_given = false;
+  void reset(std::size_t n);
+};
+
+struct Noise {
+  double sigma_r = 0.01;    // visit scatter beyond the window SE, in τ/σ
+  double tau_fill = 0.005;  // SD of the fill offsets, in τ/σ
+};
+
+struct GlsFit {
+  double loglik = 0;                 // including the calibration slope's prior
+  double chi2 = 0;                   // rᵀ Σ⁻¹ r of the used visits
+  std::vector<double> level;         // a_c per curve
+  double slope = 1;                  // b
+  std::vector<double> fitted;        // a_c + b s_i + Δ_i for every visit (no fill offset)
+  std::vector<double> fill_offset;   // best linear unbiased prediction of u_f from the used visits
+  std::vector<double> sim;           // s_i as evaluated
+  std::size_t used = 0;
+};
+
+// The calibration scale b has a weak prior N(1, 0.3²): a simulation that gets the rate
+// dependence roughly right should keep it, and a flat curve leaves b otherwise undetermined.
+inline constexpr double calibration_slope_prior_sd = 0.3;
+
+class Model {
+ public:
+  Model(const VisitColumns& visits, const Baseline& baseline);
+
+  // s_i for a prediction (rates moved, capped, or given).
+  void simulated(const Prediction& p, std::vector<double>& s) const;
+  // GLS over the visits with use[i] != 0.
+  GlsFit fit(const Prediction& p, const Noise& noise, const std::vector<char>& use) const;
+
+  const VisitColumns& visits() const { return v_; }
+  const Baseline& baseline() const { return base_; }
+  const std::vector<double>& nominal_sim() const { return nominal_; }
+
+ private:
+  const VisitColumns& v_;
+  const Baseline& base_;
+  std::vector<double> nominal_;
+  std::vector<int> curve_;
+};
+
+}  // namespace rheo::diagnose
