@@ -39,6 +39,10 @@ class Candidate {
   virtual std::string separating_plan() const = 0;
   // Parameterisations; ranges may depend on the data (the recorded rate range).
   virtual std::vector<Variant> variants(const VisitColumns& v) const = 0;
+  // The candidates these data cannot tell from this one, by the design (physics catalogue §0b):
+  // e.g. cohesion's 1/σ scaling is invisible at one normal stress. When one of them is also
+  // supported, the verdict is `unidentifiable`, whichever fits a little better.
+  virtual std::vector<std::string> look_alikes(const VisitColumns& v) const = 0;
   // Why these data cannot constrain it (a channel missing, a design that hides it), or nothing.
   virtual std::optional<std::string> cannot_constrain(const VisitColumns& v) const = 0;
   // Adds the effect of `theta` (physical units, in the order of the variant's parameters) to `p`.

@@ -21,6 +21,7 @@ CandidatePtr inertial_rheology() {
             return std::vector<Variant>{{"μ(I)", {{"mu_rise", "", -0.3, 0.8, false}, {"I_0", "", 1e-4, 1.0, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"bridge_lubrication"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // μ(I) = μ_s + (μ_2 − μ_s)/(1 + I_0/I) (Jop, Forterre & Pouliquen 2006), the part the DEM misses.
@@ -56,6 +57,7 @@ CandidatePtr cohesive_rheology() {
                 {"fading with I", {{"cohesion_Pa", "Pa", 1, 5000, true}, {"I_c", "", I_lo * 0.7, I_hi, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"capillary_cohesion","rate_dependent_friction"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // μ_eff = μ(I) + Δμ_c g(I), Δμ_c = c/σ (Mohr–Coulomb limit, catalogue B8), g = 1/(1 + (I/I_c)²).
@@ -87,6 +89,7 @@ CandidatePtr shear_localisation() {
             return std::vector<Variant>{{"band", {{"band_width_mm", "mm", *lo * 0.2, *hi * 1.2, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"motor_slip"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // γ̇_true = π D n / w_eff, w_eff = min(δ, w_b) (catalogue B9).

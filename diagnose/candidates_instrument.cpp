@@ -10,6 +10,9 @@
 namespace rheo::diagnose {
 namespace {
 
+bool has_temperature(const VisitColumns& v) { return v.channels.contains("temp_c"); }
+bool has_down_leg(const VisitColumns& v) { return std::find(v.leg.begin(), v.leg.end(), 1) != v.leg.end(); }
+
 CandidatePtr motor_slip() {
   return make_candidate({
       .id = "motor_slip",
@@ -22,6 +25,7 @@ CandidatePtr motor_slip() {
             return std::vector<Variant>{{"slip ∝ torque", {{"slip_rpm_per_N", "rpm/N", 1e-3, 3.0, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"shear_localisation"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // n = n_set − s(T): slip roughly fixed in rpm at a given torque, T ∝ F_t (catalogue C11).
@@ -90,6 +94,7 @@ CandidatePtr wall_slip() {
             return std::vector<Variant>{{"cap", {{"cap_fraction", "", 0.0, 1.0, false}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // τ capped at μ_w σ (catalogue C13): here the cap sits a fraction of the way up the simulated
@@ -192,6 +197,7 @@ CandidatePtr centrifugal_vibration() {
             return std::vector<Variant>{{"∝ n²", {{"change_at_300_rpm", "", -0.3, 0.3, false}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction","inertial_rheology","bridge_lubrication"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Centrifugal pressure ρ_b ω² (R_o² − R_i²)/2 and vibration intensity both grow as n² (catalogue C16).
@@ -221,6 +227,11 @@ CandidatePtr moisture_loss() {
                                           {"drying_time_s", "s", 300, 1e5, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return has_temperature(v) || has_down_leg(v) ? std::vector<std::string>{}
+                                                         : std::vector<std::string>{"frictional_heating"};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Lewis: dX/dt = −k_d (X − X_e), so X − X_0 ∝ −(1 − e^(−t/τ_d)) (catalogue C17).
@@ -234,8 +245,6 @@ CandidatePtr moisture_loss() {
           },
   });
 }
-
-bool has_temperature(const VisitColumns& v) { return v.channels.contains("temp_c"); }
 
 CandidatePtr frictional_heating() {
   return make_candidate({
@@ -253,6 +262,13 @@ CandidatePtr frictional_heating() {
                  {{"ratio_change", "", -0.3, 0.3, false}, {"thermal_time_s", "s", 30, 3000, true}}}};
           },
       .cannot_constrain = {},
+      // Without a thermometer, heating that follows the power and drying that follows the clock part
+      // only where the speeds go down again (an up-down sweep).
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return has_temperature(v) || has_down_leg(v) ? std::vector<std::string>{}
+                                                         : std::vector<std::string>{"moisture_loss"};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             if (has_temperature(v)) {

@@ -45,6 +45,7 @@ CandidatePtr capillary_cohesion() {
                   {"gamma_star_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"rate_dependent_friction","cohesive_rheology"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
             for (std::size_t i = 0; i < v.size(); ++i) {
@@ -77,6 +78,7 @@ CandidatePtr bridge_lubrication() {
             return std::vector<Variant>{{"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"inertial_rheology"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // μ(J) ≈ μ_1 + k J at small J (Boyer, Guazzelli & Pouliquen 2011), J = ηγ̇/σ: Δ = β γ̇/σ, β = k η.
@@ -108,6 +110,7 @@ CandidatePtr rate_dependent_friction() {
                   {"gamma_c_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
           },
       .cannot_constrain = {},
+      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"capillary_cohesion","cohesive_rheology"} : std::vector<std::string>{}; },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Stribeck: μ(v) = μ_k + (μ_s − μ_k) exp(−(v/v_S)²) with the slip speed v ∝ γ̇ d (catalogue A3).

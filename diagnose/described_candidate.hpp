@@ -11,6 +11,7 @@ struct CandidateDescription {
   std::string id, entry, signature, separating, plan;
   std::function<std::vector<Variant>(const VisitColumns&)> variants;
   std::function<std::optional<std::string>(const VisitColumns&)> cannot_constrain;
+  std::function<std::vector<std::string>(const VisitColumns&)> look_alikes;
   std::function<void(const VisitColumns&, const Baseline&, std::size_t, std::span<const double>, Prediction&)> apply;
   std::function<std::string(std::size_t, std::span<const double>, std::span<const double>)> describe;
 };
@@ -22,6 +23,10 @@ struct RateRange {
   double low_per_s, high_per_s;
 };
 RateRange rate_range(const VisitColumns& v);
+
+// Whether the design varies the normal stress, the bed height (by more than 20 %).
+bool one_normal_stress(const VisitColumns& v);
+bool one_bed_height(const VisitColumns& v);
 
 // "430 ± 60 Pa" with a sensible number of digits.
 std::string with_error(double value, double half_width, const std::string& unit);

@@ -264,8 +264,19 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   } else {
     const Tried* best = supported.front();
     std::vector<const Tried*> ties;
+    const auto best_alikes = best->candidate->look_alikes(v);
+    auto alike = [&](const Tried* t) {
+      const auto theirs = t->candidate->look_alikes(v);
+      return std::find(best_alikes.begin(), best_alikes.end(), t->candidate->id()) != best_alikes.end() ||
+             std::find(theirs.begin(), theirs.end(), best->candidate->id()) != theirs.end();
+    };
     for (const Tried* t : supported) {
-      if (t == best || t->fit.bic - best->fit.bic >= tie_threshold_bic) continue;
+      if (t == best) continue;
+      if (alike(t)) {
+        ties.push_back(t);
+        continue;
+      }
+      if (t->fit.bic - best->fit.bic >= tie_threshold_bic) continue;
       // A look-alike with more parameters that fits no better is the best one's law said at greater
       // length, not a rival explanation.
       if (t->fit.parameters > best->fit.parameters && t->fit.loglik < best->fit.loglik + 2) continue;

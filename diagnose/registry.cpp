@@ -22,6 +22,9 @@ class DescribedCandidate final : public Candidate {
   std::optional<std::string> cannot_constrain(const VisitColumns& v) const override {
     return d_.cannot_constrain ? d_.cannot_constrain(v) : std::nullopt;
   }
+  std::vector<std::string> look_alikes(const VisitColumns& v) const override {
+    return d_.look_alikes ? d_.look_alikes(v) : std::vector<std::string>{};
+  }
   void apply(const VisitColumns& v, const Baseline& b, std::size_t variant, std::span<const double> theta,
              Prediction& p) const override {
     d_.apply(v, b, variant, theta, p);
@@ -74,6 +77,9 @@ void register_candidate(CandidatePtr candidate) {
   std::lock_guard lock(registry_mutex());
   registry().push_back(std::move(candidate));
 }
+
+bool one_normal_stress(const VisitColumns& v) { return relative_span(v.sigma_Pa) < 0.2; }
+bool one_bed_height(const VisitColumns& v) { return relative_span(v.delta_mm) < 0.2; }
 
 RateRange rate_range(const VisitColumns& v) {
   const auto [lo, hi] = std::minmax_element(v.gamma_dot_per_s.begin(), v.gamma_dot_per_s.end());

@@ -26,10 +26,14 @@ struct Design {
   double window_se = 0.0015;
   double level = 0.05, scale = 1.1;  // calibration offset: measured = level + scale · sim
   double dwell_s = 60;
+  std::vector<double> moisture_pct;  // one per log (cycled); empty: unknown
+  bool tare_first_last = false;      // tares only at the lowest and highest speed, interpolated between
+  bool temperature = false;          // a temp_c channel: the band warms with the shear power, with a lag
+  double curve_I0 = 0.08;            // the test curve's μ(I) scale: smaller is steeper at low rates
 };
 
 // The simulated curve of the tests: a mild μ(I)-like rise, at σ 8 kPa.
-inline SimulatedCurve test_curve() {
+inline SimulatedCurve test_curve(double I0 = 0.08) {
   SimulatedCurve c;
   c.source = "test curve";
   c.sigma_Pa = 8000;
@@ -37,7 +41,7 @@ inline SimulatedCurve test_curve() {
   c.particle_density_kg_m3 = 1450;
   for (double g : {1.0, 3.0, 10.0, 30.0, 60.0, 100.0, 200.0, 400.0, 800.0}) {
     const double I = g * 0.3e-3 * std::sqrt(1450 / 8000.0);
-    c.points.push_back({g, 0.27 + 0.25 * I / (I + 0.08), 0, 0.8});
+    c.points.push_back({g, 0.27 + 0.25 * I / (I + I0), 0, 0.8});
   }
   return c;
 }
@@ -59,6 +63,10 @@ inline double test_curve_at(const SimulatedCurve& c, double g) {
 struct VisitConditions {
   double gamma_dot_per_s, sigma_Pa, n_rpm, delta_mm, elapsed_s, tare_gap_s;
   int log, rep;
+  double moisture_pct, temp_c, Ft_N;
+  double lowest_rpm, highest_rpm;
+  double scale;                                // the calibration scale, for effects on the simulated curve
+  std::function<double(double)> sim_at_rate;  // the simulated τ/σ at a rate, at this visit's σ
 };
 using Effect = std::function<double(const VisitConditions&, std::mt19937_64&)>;
 
@@ -77,7 +85,7 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> z(0, 1);
   DiagnosisInput in;
-  in.curves = {test_curve()};
+  in.curves = {test_curve(d.curve_I0)};
   in.seed = seed;
   const auto& curve = in.curves.front();
   const double pi = 3.14159265358979;
@@ -85,7 +93,7 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
     in.rigs.push_back(test_rig());
     in.log_sources.push_back("log" + std::to_string(log + 1) + ".csv");
     const double delta = d.delta_mm[log % d.delta_mm.size()];
-    double t = 0;
+    double t = 0, temp_c = 20;
     for (int rep = 1; rep <= d.repetitions; ++rep) {
       const double fill = d.fill_sd * z(rng);
       std::vector<std::pair<double, reduction::Leg>> order;
@@ -99,7 +107,16 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
         const double sigma = d.sigma_Pa[log] * (1 + 0.003 * z(rng));
         const double gamma = pi * 95e-3 * n / 60.0 / (delta * 1e-3);  // Eq. 4
         const double sim = test_curve_at(curve, gamma * std::sqrt(curve.sigma_Pa / sigma));
-        VisitConditions c{gamma, sigma, n, delta, t, -(work_total - k * d.dwell_s) - 60, static_cast<int>(log), rep};
+        const double moisture = d.moisture_pct.empty() ? std::nan("") : d.moisture_pct[log % d.moisture_pct.size()];
+        // The band's temperature: first-order approach to 20 °C + 0.4 K per kW/m³ of shear power.
+        const double power_kW_m3 = (d.level + d.scale * sim) * sigma * gamma / 1000.0;
+        temp_c = temp_c + (20 + 0.4 * power_kW_m3 - temp_c) * (1 - std::exp(-d.dwell_s / 240.0));
+        VisitConditions c{gamma, sigma, n, delta, t, -(work_total - k * d.dwell_s) - 60, static_cast<int>(log), rep,
+                          moisture, temp_c, (d.level + d.scale * sim) * sigma / 1800.0,
+                          d.speeds_rpm.front(), d.speeds_rpm.back(), d.scale,
+                          [&curve, &curve_sigma = curve.sigma_Pa, sigma](double g) {
+                            return test_curve_at(curve, g * std::sqrt(curve_sigma / sigma));
+                          }};
         double ratio = d.level + d.scale * sim + fill + d.visit_sd * z(rng) + d.window_se * z(rng);
         if (effect) ratio += effect(c, rng);
         reduction::Visit v;
@@ -120,6 +137,13 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
         v.delta_mm.mean = delta;
         v.Ft_N.mean = ratio * sigma / 1800.0;
         v.tare.lower_rpm = v.tare.upper_rpm = n;
+        if (d.tare_first_last && n != d.speeds_rpm.front() && n != d.speeds_rpm.back()) {
+          v.tare.interpolated = true;
+          v.tare.lower_rpm = d.speeds_rpm.front();
+          v.tare.upper_rpm = d.speeds_rpm.back();
+        }
+        if (std::isfinite(moisture)) v.moisture_pct = moisture;
+        if (d.temperature) v.extra["temp_c"] = {temp_c + 0.05 * z(rng), 0.05, 0.01, 300};
         in.visits.visits.push_back(v);
         ++k;
       }
