@@ -11,6 +11,8 @@
 
 namespace rheo::sim {
 
+struct Material;
+
 // Everything a part may read about one contact between particles i and j, evaluated at the
 // current positions and (half-step) velocities. Sign conventions: n points from j to i, t is n
 // turned +90 degrees; forces are those acting on i (j gets the opposite); the moments are about
@@ -56,7 +58,18 @@ struct ContactScale {
   double force_max_N = 0;  // the largest contact force expected (a multiple of sigma d t)
 };
 
-enum class ContactStage { normal_elastic = 0, normal_damping = 1, tangential = 2, rolling = 3 };
+// `material`: the part changes the constants the other parts are built from (softening of wet
+// grains) and is not called per contact. `cohesion`: forces that act through a liquid bridge, not
+// at the solid contact; they run last, so the friction and rolling limits (which read |F_n| of the
+// solid contact) do not see them.
+enum class ContactStage {
+  material = -1,
+  normal_elastic = 0,
+  normal_damping = 1,
+  tangential = 2,
+  rolling = 3,
+  cohesion = 4
+};
 
 class ContactPart {
  public:
@@ -74,6 +87,11 @@ class ContactPart {
   // Number of ContactHistory::extra slots the part needs; ContactLaw assigns the first index.
   virtual int history_slots() const { return 0; }
   virtual void assign_history_slot(int /*first*/) {}
+  // A part of stage `material` changes the material here, before the other parts are made.
+  virtual void adjust_material(Material& /*material*/) const {}
+  // The name of a built-in part this one takes the place of ("coulomb" for a friction law that
+  // sets its own limit), or empty.
+  virtual std::string replaces() const { return {}; }
 };
 
 using ContactPartPtr = std::unique_ptr<ContactPart>;

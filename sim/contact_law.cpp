@@ -18,6 +18,10 @@ void ContactLaw::add(ContactPartPtr part) {
   }
   range_m_ = std::max(range_m_, part->range_m(1.0));
   const auto stage = part->stage();
+  if (stage == ContactStage::material) {
+    material_parts_.push_back(std::move(part));
+    return;
+  }
   const auto after = std::find_if(parts_.begin(), parts_.end(),
                                   [stage](const ContactPartPtr& p) { return p->stage() > stage; });
   parts_.insert(after, std::move(part));
@@ -36,11 +40,13 @@ void ContactLaw::find_direct_parts() {
 
 double ContactLaw::critical_time_step_s(const ContactScale& scale, std::string* limiting_part) const {
   double step = std::numeric_limits<double>::infinity();
-  for (const auto& part : parts_) {
-    const double s = part->critical_time_step_s(scale);
-    if (s < step) {
-      step = s;
-      if (limiting_part != nullptr) *limiting_part = part->name();
+  for (const auto* list : {&material_parts_, &parts_}) {
+    for (const auto& part : *list) {
+      const double s = part->critical_time_step_s(scale);
+      if (s < step) {
+        step = s;
+        if (limiting_part != nullptr) *limiting_part = part->name();
+      }
     }
   }
   return step;
@@ -48,19 +54,22 @@ double ContactLaw::critical_time_step_s(const ContactScale& scale, std::string* 
 
 double ContactLaw::range_m(double radius_eff_m) const {
   double range = 0;
+  for (const auto& part : material_parts_) range = std::max(range, part->range_m(radius_eff_m));
   for (const auto& part : parts_) range = std::max(range, part->range_m(radius_eff_m));
   return range;
 }
 
 std::vector<std::string> ContactLaw::part_names() const {
   std::vector<std::string> names;
+  for (const auto& part : material_parts_) names.push_back(part->name());
   for (const auto& part : parts_) names.push_back(part->name());
   return names;
 }
 
 const ContactPart* ContactLaw::find(const std::string& name) const {
-  for (const auto& part : parts_)
-    if (part->name() == name) return part.get();
+  for (const auto* list : {&material_parts_, &parts_})
+    for (const auto& part : *list)
+      if (part->name() == name) return part.get();
   return nullptr;
 }
 

@@ -49,6 +49,8 @@ class ContactLaw {
   void find_direct_parts();
 
   std::vector<ContactPartPtr> parts_;
+  // Parts of stage `material`: kept for their names and time steps, never called per contact.
+  std::vector<ContactPartPtr> material_parts_;
   // Set when the law starts with hertz, tsuji, mindlin, coulomb in this order (the paper's law,
   // whatever follows): the step calls those four without the vtable, the rest through it.
   bool direct_ = false;
