@@ -2,6 +2,7 @@ rheo_library(sim STATIC
   contact_law.cpp
   contact_parts.cpp
   contact_registry.cpp
+  moist_parts.cpp
   compare.cpp
   curve.cpp
   dem_system.cpp

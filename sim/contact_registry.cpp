@@ -1,10 +1,12 @@
 #include "sim/contact_registry.hpp"
 
+#include <algorithm>
 #include <map>
 #include <mutex>
 
 #include "core/error.hpp"
 #include "sim/contact_parts.hpp"
+#include "sim/moist_parts.hpp"
 
 namespace rheo::sim {
 namespace {
@@ -28,6 +30,20 @@ std::map<std::string, ContactPartFactory>& registry() {
        [](const Material& m) {
          return std::make_unique<RollingSlipEq16>(pair_of(m), m.rolling_friction);
        }},
+      // Moist grains (sim/moist_parts.hpp), only built when extra-parts names them.
+      {"capillary_willett",
+       [](const Material& m) {
+         return std::make_unique<CapillaryWillett>(bridge_liquid(m), m.surface_tension_N_m, m.formation_time_s);
+       }},
+      {"bridge_viscous",
+       [](const Material& m) {
+         return std::make_unique<BridgeViscous>(bridge_liquid(m), m.viscosity_Pa_s, m.lubrication_min_gap_m);
+       }},
+      {"friction_rate",
+       [](const Material& m) {
+         return std::make_unique<RateFriction>(m.friction, m.friction_mu_static, m.friction_v_c_m_s);
+       }},
+      {"softening", [](const Material& m) { return std::make_unique<MoistureSoftening>(m); }},
   };
   return parts;
 }
@@ -67,12 +83,32 @@ ContactPartPtr make_contact_part(const std::string& name, const Material& scaled
   return factory(scaled_material);
 }
 
-ContactLaw build_contact_law(const Material& m) {
+Material adjusted_material(const Material& original) {
+  Material m = original;
+  for (const auto& name : original.extra_parts) {
+    const auto part = make_contact_part(name, original);
+    if (part->stage() == ContactStage::material) part->adjust_material(m);
+  }
+  return m;
+}
+
+ContactLaw build_contact_law(const Material& original) {
   ContactLaw law;
+  // Parts of stage `material` (softening) change the constants the others are made from.
+  const Material m = adjusted_material(original);
+  std::vector<ContactPartPtr> extras;
+  std::vector<std::string> replaced;
+  for (const auto& name : m.extra_parts) {
+    extras.push_back(make_contact_part(name, m));
+    if (!extras.back()->replaces().empty()) replaced.push_back(extras.back()->replaces());
+  }
+  auto wanted = [&](const std::string& name) {
+    return std::find(replaced.begin(), replaced.end(), name) == replaced.end();
+  };
   law.add(make_contact_part("hertz", m));
   if (m.restitution < 1) law.add(make_contact_part("tsuji", m));
   law.add(make_contact_part("mindlin", m));
-  law.add(make_contact_part("coulomb", m));
+  if (wanted("coulomb")) law.add(make_contact_part("coulomb", m));
   if (m.rolling_friction > 0) {
     if (m.rolling_model == "eq16") law.add(make_contact_part("rolling_eq16", m));
     if (m.rolling_model == "ai_a") law.add(make_contact_part("rolling_a", m));
@@ -83,7 +119,7 @@ ContactLaw build_contact_law(const Material& m) {
       law.add(std::move(part));
     }
   }
-  for (const auto& name : m.extra_parts) law.add(make_contact_part(name, m));
+  for (auto& part : extras) law.add(std::move(part));
   return law;
 }
 

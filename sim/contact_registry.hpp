@@ -19,8 +19,13 @@ std::vector<std::string> registered_contact_parts();
 // Throws InputError naming the unknown part and the known ones.
 ContactPartPtr make_contact_part(const std::string& name, const Material& scaled_material);
 
+// The material as the parts see it: after the parts of stage `material` (softening) named in its
+// extra_parts have changed it, in their order.
+Material adjusted_material(const Material& scaled_material);
+
 // The law of a material: hertz, tsuji (if e < 1), mindlin, coulomb, the rolling model, and the
-// extra parts. `scaled_material` carries G already multiplied by the stiffness scale.
+// extra parts (a part that replaces() a built-in one, as friction_rate does coulomb, stands in for
+// it). `scaled_material` carries G already multiplied by the stiffness scale.
 ContactLaw build_contact_law(const Material& scaled_material);
 
 }  // namespace rheo::sim

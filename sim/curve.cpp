@@ -42,6 +42,29 @@ nlohmann::json parameters_json(const SimulationConfig& c) {
                    {"damping", c.material.local_damping},
                    {"restitution", c.material.restitution},
                    {"extra-parts", c.material.extra_parts}};
+  // The moist-grain parameters (keys of [material]) only with extra parts, which are what reads
+  // them: the JSON of a dry run stays as it was.
+  if (!c.material.extra_parts.empty())
+    j["material"].update(nlohmann::json{
+                   {"moisture-pct", c.material.moisture_pct},
+                   {"bound-water-pct", c.material.bound_water_pct},
+                   {"wet-contacts", c.material.wet_contacts},
+                   {"liquid-density", c.material.liquid_density_kg_m3},
+                   {"bridge-volume-fraction", c.material.bridge_volume_fraction},
+                   {"surface-tension", c.material.surface_tension_N_m},
+                   {"contact-angle-deg", c.material.contact_angle_deg},
+                   {"formation-time-s", c.material.formation_time_s},
+                   {"viscosity-Pa-s", c.material.viscosity_Pa_s},
+                   {"lubrication-min-gap-m", c.material.lubrication_min_gap_m},
+                   {"friction-mu-static", c.material.friction_mu_static},
+                   {"friction-v-c", c.material.friction_v_c_m_s},
+                   {"softening-temperature-K", c.material.softening_temperature_K},
+                   {"tg-solid-K", c.material.tg_solid_K},
+                   {"tg-water-K", c.material.tg_water_K},
+                   {"gordon-taylor-k", c.material.gordon_taylor_k},
+                   {"softening-width-K", c.material.softening_width_K},
+                   {"stiffness-ratio-rubbery", c.material.stiffness_ratio_rubbery},
+                   {"friction-ratio-rubbery", c.material.friction_ratio_rubbery}});
   j["cell"] = {{"particles", c.cell.particles},
                {"diameter-min-mm", c.cell.diameter_min_mm},
                {"diameter-max-mm", c.cell.diameter_max_mm},

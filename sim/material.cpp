@@ -63,6 +63,42 @@ void validate(const SimulationConfig& config, const std::string& source) {
           "damping", "expected a local damping coefficient C in [0, 1), got " + num(m.local_damping));
   require(std::isfinite(m.restitution) && m.restitution > 0 && m.restitution <= 1, source,
           "restitution", "expected a restitution coefficient in (0, 1], got " + num(m.restitution));
+  // Moist grains (sim/moist_parts.hpp): the ranges where the laws were fitted or make sense.
+  auto in_range = [&](double v, double lo, double hi, bool lo_open, bool hi_open, const char* field,
+                      const std::string& why) {
+    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    require(ok, source, field,
+            std::string("expected ") + why + " in " + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+                (hi_open ? ")" : "]") + ", got " + num(v));
+  };
+  in_range(m.moisture_pct, 0, 60, false, true, "moisture-pct", "a wet-basis moisture content in % w/w");
+  in_range(m.bound_water_pct, 0, 100, false, true, "bound-water-pct",
+           "a bound (monolayer) water content in g per 100 g dry solid");
+  in_range(m.wet_contacts, 1, 12, false, false, "wet-contacts", "a number of wet contacts per grain");
+  in_range(m.liquid_density_kg_m3, 500, 2000, false, false, "liquid-density", "a liquid density in kg/m3");
+  // Willett et al. (2000) fitted V/R^3 up to about 0.1 (f_V 4/3 pi = 0.42 at 0.1): beyond it the
+  // bridges merge (funicular state) and the pendular law does not hold.
+  in_range(m.bridge_volume_fraction, 0, 0.1, false, false, "bridge-volume-fraction",
+           "a bridge volume over the grain's volume (0 = from the moisture, pendular state up to 0.1)");
+  in_range(m.surface_tension_N_m, 0, 0.5, false, false, "surface-tension", "a surface tension in N/m");
+  in_range(m.contact_angle_deg, 0, 90, false, true, "contact-angle-deg",
+           "a contact angle in degrees (a wetting liquid, cos(theta) > 0)");
+  in_range(m.formation_time_s, 0, 100, false, false, "formation-time-s",
+           "a bridge formation time in s (0 = instant)");
+  in_range(m.viscosity_Pa_s, 0, 1e4, false, false, "viscosity-Pa-s", "a liquid viscosity in Pa s");
+  in_range(m.lubrication_min_gap_m, 0, 1e-4, true, false, "lubrication-min-gap-m",
+           "a roughness cut-off h_min in m (0.1-1 um is typical)");
+  in_range(m.friction_mu_static, 0, 10, false, false, "friction-mu-static", "a static friction coefficient");
+  in_range(m.friction_v_c_m_s, 0, 100, true, false, "friction-v-c", "a friction transition speed in m/s");
+  in_range(m.softening_temperature_K, 0, 1000, true, false, "softening-temperature-K", "a grain temperature in K");
+  in_range(m.tg_solid_K, 0, 1000, true, false, "tg-solid-K", "a glass transition of the dry solid in K");
+  in_range(m.tg_water_K, 0, 1000, true, false, "tg-water-K", "a glass transition of water in K");
+  in_range(m.gordon_taylor_k, 0, 100, true, false, "gordon-taylor-k", "a Gordon-Taylor constant k");
+  in_range(m.softening_width_K, 0, 200, true, false, "softening-width-K", "a Fermi width a_T in K");
+  in_range(m.stiffness_ratio_rubbery, 0, 1, true, false, "stiffness-ratio-rubbery",
+           "a rubbery-to-glassy stiffness ratio");
+  in_range(m.friction_ratio_rubbery, 0, 1, true, false, "friction-ratio-rubbery",
+           "a rubbery-to-glassy friction ratio");
 
   require(c.particles > 0, source, "particles",
           "expected a positive particle count, got " + std::to_string(c.particles));

@@ -22,6 +22,29 @@ struct Material {
   double restitution = 0.5;          // e, viscous normal damping as LAMMPS `damping tsuji`; 1 = off
   // Extra contact parts by registered name, appended to the ones above (new physics).
   std::vector<std::string> extra_parts;
+
+  // Moist grains (sim/moist_parts.hpp; reference/physics-catalogue.md A1-A5). Read only by the
+  // parts that are asked for in extra_parts; the defaults are water on starchy grains.
+  double moisture_pct = 0;             // wet basis, % w/w (kg water per 100 kg moist grain)
+  double bound_water_pct = 0;          // X_b, dry basis (g per 100 g dry solid): not in bridges
+  double wet_contacts = 4;             // Z_w, bridges sharing a grain's free water (2D: 3-4)
+  double liquid_density_kg_m3 = 1000;  // rho_w
+  // V_b / V_ref of one bridge; 0 = from the moisture (catalogue A1). V_ref = 4/3 pi R_h^3.
+  double bridge_volume_fraction = 0;
+  double surface_tension_N_m = 0.072;  // Gamma, water at 20-25 C
+  double contact_angle_deg = 40;       // theta, 20-60 deg on starch or gluten (catalogue A1)
+  double formation_time_s = 0;         // tau_f of rate-limited bridge formation; 0 = instant
+  double viscosity_Pa_s = 1e-3;        // eta of the bridge liquid (water)
+  double lubrication_min_gap_m = 1e-7; // h_min, roughness cut-off of squeeze lubrication
+  double friction_mu_static = 0.5;     // mu_s of friction_rate (mu is its dynamic mu_d)
+  double friction_v_c_m_s = 0.01;      // v_c of friction_rate
+  double softening_temperature_K = 293.15;  // T of the grains
+  double tg_solid_K = 410.6;           // Gordon-Taylor T_g,s (gluten 397-418 K)
+  double tg_water_K = 136;             // T_g,w
+  double gordon_taylor_k = 4.3;        // k (Tg = 30 C at 13 % moisture, Fujio & Lim 1989)
+  double softening_width_K = 10;       // a_T of the Fermi drop (5-15 K)
+  double stiffness_ratio_rubbery = 0.1;  // E_r / E_g: the stiffness far above Tg
+  double friction_ratio_rubbery = 0.5;   // mu_r / mu_g far above Tg [unverified: no source, fit it]
 };
 
 // Geometry of the periodic strip and the grains (Table 2). 2D convention: every disk is a slice
