@@ -1,8 +1,10 @@
 #include "sim/material.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "sim/contact_registry.hpp"
 
 namespace rheo::sim {
 namespace {
@@ -19,7 +21,9 @@ std::string num(double v) {
 
 }  // namespace
 
-double stiffness_number(const Material& m, const Numerics& n, double normal_stress_Pa) {
+double stiffness_number(const Material& material, const Numerics& n, double normal_stress_Pa) {
+  // Of the grains as the contact parts see them: after softening (a stage-material part), if any.
+  const Material m = material.extra_parts.empty() ? material : adjusted_material(material);
   const double youngs = 2.0 * m.shear_modulus_Pa * n.stiffness_scale * (1.0 + m.poisson);
   return std::pow(youngs / ((1.0 - m.poisson * m.poisson) * normal_stress_Pa), 2.0 / 3.0);
 }
@@ -63,6 +67,13 @@ void validate(const SimulationConfig& config, const std::string& source) {
           "damping", "expected a local damping coefficient C in [0, 1), got " + num(m.local_damping));
   require(std::isfinite(m.restitution) && m.restitution > 0 && m.restitution <= 1, source,
           "restitution", "expected a restitution coefficient in (0, 1], got " + num(m.restitution));
+  const auto known = registered_contact_parts();
+  for (const auto& name : m.extra_parts) {
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    require(std::find(known.begin(), known.end(), name) != known.end(), source, "extra-parts",
+            "unknown contact part '" + name + "'; known parts: " + list);
+  }
   // Moist grains (sim/moist_parts.hpp): the ranges where the laws were fitted or make sense.
   auto in_range = [&](double v, double lo, double hi, bool lo_open, bool hi_open, const char* field,
                       const std::string& why) {

@@ -100,7 +100,7 @@ struct SimulationConfig {
 
 // kappa = (E / ((1 - nu^2) sigma))^{2/3}, the stiffness number of Hertzian grains under sigma
 // (Agnolin & Roux 2007, PRE 76:061302; da Cruz et al. 2005 for the linear analogue k_n/(P d)):
-// overlaps are ~ d / kappa.
+// overlaps are ~ d / kappa. Of the softened grains when the material has a `softening` part.
 double stiffness_number(const Material& m, const Numerics& n, double normal_stress_Pa);
 // The stiffness scale giving a wanted kappa.
 double stiffness_scale_for_kappa(const Material& m, double kappa, double normal_stress_Pa);

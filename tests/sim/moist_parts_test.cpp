@@ -188,6 +188,12 @@ TEST_CASE("moist contact parts: softening: Gordon-Taylor Tg and the Fermi factor
   const double soft_dt = law.find("hertz")->critical_time_step_s(s);
   const double dry_dt = build_contact_law(dry).find("hertz")->critical_time_step_s(s);
   CHECK(soft_dt / dry_dt == Approx(std::pow(0.7585052, -1.0 / 3.0)).epsilon(1e-6));
+  // kappa ~ E^(2/3) is that of the softened grains (what the overlap bound and --kappa see).
+  const Numerics unscaled;
+  CHECK(stiffness_number(m, unscaled, 8000) ==
+        Approx(stiffness_number(dry, unscaled, 8000) * std::pow(0.7585052, 2.0 / 3.0)).epsilon(1e-6));
+  CHECK(stiffness_number(m, unscaled, 8000) * std::pow(stiffness_scale_for_kappa(m, 1000, 8000), 2.0 / 3.0) ==
+        Approx(1000).epsilon(1e-9));
 }
 
 TEST_CASE("moist contact parts: bad moist-grain values are refused naming the option and the range", "[sim][input][moist]") {
