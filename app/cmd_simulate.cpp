@@ -35,6 +35,7 @@ struct SimulateArgs {
   std::optional<int> particles, threads, steady_count;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> rolling_model;
+  std::optional<std::vector<std::string>> extra_parts;
   bool force = false;
 };
 
@@ -74,6 +75,26 @@ const std::vector<NumberOption>& number_options() {
       {"--max-strain", "give up on steadiness after this strain", [](C& c) { return &c.protocol.max_strain; }},
       {"--settle-time-s", "gravity settling time", [](C& c) { return &c.protocol.settle_time_s; }},
       {"--compaction-time-s", "compaction time under the lid", [](C& c) { return &c.protocol.compaction_time_s; }},
+      // Moist grains: read by the parts named in --extra-parts (docs/dem.md, sim/moist_parts.hpp).
+      {"--moisture-pct", "grain moisture, wet basis % w/w (bridge volume, softening)", [](C& c) { return &c.material.moisture_pct; }},
+      {"--bound-water-pct", "bound water not in bridges, g per 100 g dry solid", [](C& c) { return &c.material.bound_water_pct; }},
+      {"--wet-contacts", "bridges sharing a grain's free water Z_w", [](C& c) { return &c.material.wet_contacts; }},
+      {"--liquid-density", "bridge liquid density, kg/m3", [](C& c) { return &c.material.liquid_density_kg_m3; }},
+      {"--bridge-volume-fraction", "bridge volume / volume of the sphere of radius 2R* (0 = from the moisture)", [](C& c) { return &c.material.bridge_volume_fraction; }},
+      {"--surface-tension", "surface tension of the bridge liquid, N/m", [](C& c) { return &c.material.surface_tension_N_m; }},
+      {"--contact-angle-deg", "contact angle of the bridge liquid, degrees", [](C& c) { return &c.material.contact_angle_deg; }},
+      {"--formation-time-s", "bridge formation time tau_f (0 = instant)", [](C& c) { return &c.material.formation_time_s; }},
+      {"--viscosity-Pa-s", "viscosity of the bridge liquid (bridge_viscous)", [](C& c) { return &c.material.viscosity_Pa_s; }},
+      {"--lubrication-min-gap-m", "roughness cut-off h_min of the lubrication force, m", [](C& c) { return &c.material.lubrication_min_gap_m; }},
+      {"--friction-mu-static", "mu_s of friction_rate (--mu is mu_d)", [](C& c) { return &c.material.friction_mu_static; }},
+      {"--friction-v-c", "slip speed v_c of friction_rate, m/s", [](C& c) { return &c.material.friction_v_c_m_s; }},
+      {"--softening-temperature-K", "grain temperature T (softening)", [](C& c) { return &c.material.softening_temperature_K; }},
+      {"--tg-solid-K", "Gordon-Taylor Tg of the dry solid, K", [](C& c) { return &c.material.tg_solid_K; }},
+      {"--tg-water-K", "Gordon-Taylor Tg of water, K", [](C& c) { return &c.material.tg_water_K; }},
+      {"--gordon-taylor-k", "Gordon-Taylor constant k", [](C& c) { return &c.material.gordon_taylor_k; }},
+      {"--softening-width-K", "width a_T of the Fermi drop, K", [](C& c) { return &c.material.softening_width_K; }},
+      {"--stiffness-ratio-rubbery", "stiffness far above Tg / the material's (glassy) stiffness", [](C& c) { return &c.material.stiffness_ratio_rubbery; }},
+      {"--friction-ratio-rubbery", "friction far above Tg / the material's friction", [](C& c) { return &c.material.friction_ratio_rubbery; }},
   };
   return options;
 }
@@ -96,6 +117,7 @@ sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source
   if (args.seed) config.numerics.seed = *args.seed;
   if (args.steady_count) config.protocol.steady_count = *args.steady_count;
   if (args.rolling_model) config.material.rolling_model = *args.rolling_model;
+  if (args.extra_parts) config.material.extra_parts = *args.extra_parts;
   if (args.force) config.numerics.force = true;
   // One tenth of the annulus (the paper's strip): pi d_mean / 10 of the rig's mean diameter.
   if (config.cell.strip_length_mm <= 0) config.cell.strip_length_mm = M_PI * rig.geometry.mean_diameter_mm / 10;
@@ -248,6 +270,12 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--threads", args->threads, "OpenMP threads");
   simulate->add_option("--steady-count", args->steady_count, "successive values that must agree (paper: 10)");
   simulate->add_option("--rolling-model", args->rolling_model, "eq16 | ai_a | ai_c | none");
+  simulate
+      ->add_option_function<std::vector<std::string>>(
+          "--extra-parts", [args](const std::vector<std::string>& names) { args->extra_parts = names; },
+          "contact parts added to the law (replaces the file's list), e.g. capillary_willett,bridge_viscous,"
+          "friction_rate,softening")
+      ->delimiter(',');
   simulate->add_flag("--force", args->force, "accept a stiffness scale below the rigid limit");
   simulate->add_flag("--quiet", args->quiet, "no progress lines");
   for (const auto& option : number_options()) {
