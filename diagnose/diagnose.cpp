@@ -357,6 +357,25 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   d.baseline["fills"] = v.fills;
   d.baseline["notes"] = notes;
   d.measured = v.ratio;
+  d.visit_gamma_dot_per_s = v.gamma_dot_per_s;
+  d.visit_log = v.log;
+  d.visit_used = use;
+  d.visit_axis = v.gamma_dot_per_s;
+  if (d.mismatch) {
+    for (const auto& a : where.axes) {
+      if (a.axis != d.mismatch->axis) continue;
+      d.axis_label = a.unit.empty() ? a.label : a.label + " (" + a.unit + ")";
+    }
+    const auto& ax = d.mismatch->axis;
+    const std::map<std::string, const std::vector<double>*> columns_by_name = {
+        {"gamma_dot_per_s", &v.gamma_dot_per_s}, {"n_rpm", &v.n_rpm}, {"sigma_Pa", &v.sigma_Pa},
+        {"delta_mm", &v.delta_mm}, {"moisture_pct", &v.moisture_pct}, {"elapsed_s", &v.elapsed_s},
+        {"strain", &v.strain}};
+    if (const auto it = columns_by_name.find(ax); it != columns_by_name.end()) d.visit_axis = *it->second;
+    else if (v.channels.contains(ax)) d.visit_axis = v.channels.at(ax);
+    else if (ax == "leg") d.visit_axis.assign(v.leg.begin(), v.leg.end());
+    else if (ax == "rep") d.visit_axis.assign(v.rep.begin(), v.rep.end());
+  }
   d.predicted_before.resize(v.size());
   d.predicted_after.resize(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -76,8 +76,13 @@ struct Diagnosis {
   std::string separating_measurement;  // when unidentifiable
   nlohmann::json baseline;      // how the simulation was mapped and calibrated
   std::string text;             // a paragraph a lab scientist can read
-  // For figures: per visit, measured, baseline and extended predictions.
+  // For figures: per visit, measured, baseline and extended predictions, the rate, the log, and
+  // the value on the mismatch's axis (the rate when there is no mismatch).
   std::vector<double> measured, predicted_before, predicted_after;
+  std::vector<double> visit_gamma_dot_per_s, visit_axis;
+  std::vector<int> visit_log;
+  std::vector<char> visit_used;  // false: left out as an outlier
+  std::string axis_label = "γ̇ (1/s)";
 };
 
 // Throws std::runtime_error naming the file for bad input (logs of different rigs, a curve that
