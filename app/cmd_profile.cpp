@@ -37,8 +37,9 @@ void show(const profile::RigProfile& p) {
              d.accel_time_s, d.decel_time_s, d.slip_compensation ? "on" : "off", d.watchdog_s);
   fmt::print("speed      {}-{} rpm, resolution {} rpm\n", p.speed.min_rpm, p.speed.max_rpm, p.speed.resolution_rpm);
   const auto& s = p.steady_state;
-  fmt::print("steady     window {} s, drift <= max({} N, {}), sd <= max({} N, {}), dwell {}-{} s\n", s.window_s,
-             s.max_drift_N, s.max_drift_rel, s.max_sd_N, s.max_sd_rel, s.min_dwell_s, s.max_dwell_s);
+  fmt::print("steady     window {} s, drift <= max({} N, {}) unless beyond {} SE, sd <= max({} N, {}), dwell {}-{} s\n",
+             s.window_s, s.max_drift_N, s.max_drift_rel, s.drift_z, s.max_sd_N, s.max_sd_rel, s.min_dwell_s,
+             s.max_dwell_s);
 }
 
 }  // namespace

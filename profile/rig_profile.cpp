@@ -254,6 +254,7 @@ RigProfile parse_profile(std::string_view toml_text, const std::string& source_n
   p.steady_state.window_s = ss.positive("window_s");
   p.steady_state.max_drift_N = ss.positive("max_drift_N");
   p.steady_state.max_drift_rel = ss.non_negative("max_drift_rel");
+  if (ss.has("drift_z")) p.steady_state.drift_z = ss.non_negative("drift_z");  // optional: profiles before it keep working
   p.steady_state.max_sd_N = ss.positive("max_sd_N");
   p.steady_state.max_sd_rel = ss.non_negative("max_sd_rel");
   p.steady_state.min_dwell_s = ss.non_negative("min_dwell_s");

@@ -84,12 +84,15 @@ struct Speed {
 };
 
 // Objective steady-state criterion over a trailing window (reduction and live runs alike):
-// the window is steady when, for each of F_n and F_t, the least-squares drift across the window
-// and the standard deviation are below max(absolute, relative * |mean|).
+// the window is steady when, for each of F_n and F_t, the scatter about the least-squares line is
+// below max(max_sd_N, max_sd_rel * |mean|), and the line's drift across the window is not both
+// above the floor max(max_drift_N, max_drift_rel * |mean|) and significant against the noise,
+// |slope| > drift_z * SE(slope) with the SE corrected for the residuals' lag-1 autocorrelation.
 struct SteadyState {
   double window_s = 10;
   double max_drift_N = 0.05;
   double max_drift_rel = 0.01;
+  double drift_z = 4.0;       // 0: any drift above the floor is unsteady (the fixed threshold of old)
   double max_sd_N = 0.10;
   double max_sd_rel = 0.02;
   double min_dwell_s = 20;    // never call a segment steady before this

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
 namespace rheo::reduction {
 namespace {
 
-// Prefix sums of a centred signal, so that every window's least-squares line costs O(1).
+// Prefix sums of a centred signal, so that every window's least-squares line, and the lag-1
+// autocorrelation of the residuals about it, cost O(1): the reduction slides a window over every
+// sample of every segment.
 class LineFitSums {
  public:
   LineFitSums(std::span<const double> t_s, std::span<const double> y) : t0_(t_s.front()), y0_(y.front()) {
@@ -18,6 +21,9 @@ class LineFitSums {
     sy_.assign(n + 1, 0.0);
     syy_.assign(n + 1, 0.0);
     sty_.assign(n + 1, 0.0);
+    lag_yy_.assign(n, 0.0);
+    lag_ty_.assign(n, 0.0);
+    lag_tt_.assign(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       const double t = t_s[i] - t0_, v = y[i] - y0_;
       st_[i + 1] = st_[i] + t;
@@ -25,6 +31,13 @@ class LineFitSums {
       sy_[i + 1] = sy_[i] + v;
       syy_[i + 1] = syy_[i] + v * v;
       sty_[i + 1] = sty_[i] + t * v;
+      if (i + 1 < n) {
+        // Pairs (i, i+1): lag_*[k] sums the pairs that start before k.
+        const double t1 = t_s[i + 1] - t0_, v1 = y[i + 1] - y0_;
+        lag_yy_[i + 1] = lag_yy_[i] + v * v1;
+        lag_ty_[i + 1] = lag_ty_[i] + t * v1 + v * t1;
+        lag_tt_[i + 1] = lag_tt_[i] + t * t1;
+      }
     }
   }
 
@@ -37,20 +50,44 @@ class LineFitSums {
     const double cov = (sty_[end] - sty_[first]) / n - mt * my;
     WindowStats s;
     s.mean = my + y0_;
-    if (var_t > 0 && n > 2) {
-      const double slope = cov / var_t;
-      s.drift = slope * span_s;
-      const double residual = std::max(0.0, var_y - cov * cov / var_t);
-      s.scatter = std::sqrt(residual * n / (n - 2));  // unbiased: two parameters fitted
-    } else {
+    if (!(var_t > 0) || n <= 2) {
       s.scatter = std::sqrt(var_y);
+      return s;
     }
+    const double slope = cov / var_t;
+    const double intercept = my - slope * mt;
+    s.drift = slope * span_s;
+    const double sum_e2 = std::max(0.0, var_y - cov * cov / var_t) * n;
+    s.scatter = std::sqrt(sum_e2 / (n - 2));  // unbiased: two parameters fitted
+
+    // Σ e_i e_{i+1} over the window's pairs, e = y − a − b t expanded into the prefix sums.
+    const std::size_t last = end - 1;
+    const double pairs = n - 1;
+    const double sum_y_lo = sy_[last] - sy_[first], sum_y_hi = sy_[end] - sy_[first + 1];
+    const double sum_t_lo = st_[last] - st_[first], sum_t_hi = st_[end] - st_[first + 1];
+    const double a = intercept, b = slope;
+    const double sum_ee1 = (lag_yy_[last] - lag_yy_[first]) - a * (sum_y_lo + sum_y_hi) -
+                           b * (lag_ty_[last] - lag_ty_[first]) + pairs * a * a + a * b * (sum_t_lo + sum_t_hi) +
+                           b * b * (lag_tt_[last] - lag_tt_[first]);
+    s.lag1 = sum_e2 > 0 && n > 3 ? std::clamp(sum_ee1 / sum_e2, -1.0, 1.0) : 0.0;
+    // AR(1) residuals: Var(b) = s^2 / Sxx * (1 + r) / (1 - r), i.e. n_eff = n (1 - r) / (1 + r)
+    // (e.g. Zwiers & von Storch 1995). r is kept in [0, max_lag1]: anticorrelation would claim more
+    // than n independent samples, and r -> 1 would make every drift insignificant.
+    // The lag-1 estimate of a short window is biased low, by about (1 + 3 r) / n with the mean
+    // removed (Marriott & Pope 1954), and more with the trend removed too; uncorrected, the SE is
+    // too small exactly where a stationary window drifts by chance.
+    const double r = std::clamp(s.lag1 + (2 + 4 * std::max(0.0, s.lag1)) / n, 0.0, max_lag1);
+    const double var_slope = (sum_e2 / (n - 2)) / (var_t * n) * (1 + r) / (1 - r);
+    s.drift_se = std::sqrt(var_slope) * span_s;
     return s;
   }
+
+  static constexpr double max_lag1 = 0.95;
 
  private:
   double t0_, y0_;
   std::vector<double> st_, stt_, sy_, syy_, sty_;
+  std::vector<double> lag_yy_, lag_ty_, lag_tt_;
 };
 
 struct Limits {
@@ -62,15 +99,20 @@ Limits limits_for(const WindowStats& s, const profile::SteadyState& c) {
           std::max(c.max_sd_N, c.max_sd_rel * std::abs(s.mean))};
 }
 
-// Why a window is not steady, or nothing when it is.
+// Why a window is not steady, or nothing when it is. A drift counts only when it is both larger
+// than the floor (a drift too small to matter to the lab) and significant against the noise: with
+// coloured noise a fixed threshold either refuses stationary signals or accepts transients.
 std::optional<std::string> judge(const WindowStats& s, const std::string& name, const profile::SteadyState& c) {
   const Limits lim = limits_for(s, c);
   if (s.scatter > lim.scatter)
     return fmt::format("{} scatters {:.3f} N (SD about the trend) over the last {:.0f} s window (limit {:.3f} N)", name,
                        s.scatter, c.window_s, lim.scatter);
-  if (std::abs(s.drift) > lim.drift)
-    return fmt::format("{} drifts {:+.3f} N over the last {:.0f} s window (limit {:.3f} N)", name, s.drift, c.window_s,
-                       lim.drift);
+  const bool above_floor = std::abs(s.drift) > lim.drift;
+  const bool significant = c.drift_z <= 0 || std::abs(s.drift) > c.drift_z * s.drift_se;
+  if (above_floor && significant)
+    return fmt::format("{} drifts {:+.3f} N over the last {:.0f} s window (limit {:.3f} N; {:.1f} standard errors of the noise, limit {:g})",
+                       name, s.drift, c.window_s, lim.drift, s.drift_se > 0 ? std::abs(s.drift) / s.drift_se : std::numeric_limits<double>::infinity(),
+                       c.drift_z);
   return std::nullopt;
 }
 

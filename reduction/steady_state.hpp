@@ -1,8 +1,11 @@
 #pragma once
 // The objective steady-state detector: a trailing window is steady when, for each watched channel,
-// the least-squares drift across the window and the scatter about that line are both below
-// max(absolute, relative * |mean|) (profile [steady_state]). The paper waited "about a minute"
-// per speed until F_n and F_t were steady; this makes that judgement reproducible.
+// the scatter about the least-squares line is below max(absolute, relative * |mean|), and the
+// line's drift across the window is not both above max(absolute, relative * |mean|) and
+// significant against the noise (|drift| > drift_z standard errors, the SE corrected for the
+// residuals' lag-1 autocorrelation, because recorded forces carry coloured noise) (profile
+// [steady_state]). The paper waited "about a minute" per speed until F_n and F_t were steady; this
+// makes that judgement reproducible.
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -17,6 +20,8 @@ struct WindowStats {
   double mean = 0;
   double drift = 0;     // slope * window length: change across the window by the LSQ line
   double scatter = 0;   // SD of the residuals about the LSQ line
+  double lag1 = 0;      // lag-1 autocorrelation of those residuals
+  double drift_se = 0;  // standard error of `drift`, corrected for lag1 (AR(1): n_eff = n (1 - r) / (1 + r))
 };
 
 struct SteadyWindow {

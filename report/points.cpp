@@ -112,6 +112,7 @@ nlohmann::ordered_json reduction_parameters_json(const reduction::Reduction& red
                          {{"window_s", s.window_s},
                           {"max_drift_N", s.max_drift_N},
                           {"max_drift_rel", s.max_drift_rel},
+                          {"drift_z", s.drift_z},
                           {"max_sd_N", s.max_sd_N},
                           {"max_sd_rel", s.max_sd_rel}}},
                         {"speed_resolution_rpm", r.speed.resolution_rpm}});

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -88,7 +90,8 @@ TEST_CASE("a segment that never settles is refused, saying which channel and why
     const auto Fn = transient(5.0, 0.0, 1.0, 0.01, 60, 10, 6);
     auto v = detect(Fn, Ft);
     CHECK_FALSE(v.window);
-    CHECK_THAT(v.reason, Catch::Matches("never settles: Ft_N drifts \\+0\\.(19|20)\\d N over the last 10 s window \\(limit 0\\.050 N\\)"));
+    CHECK_THAT(v.reason, Catch::Matches("never settles: Ft_N drifts \\+0\\.(19|20)\\d N over the last 10 s window \\(limit 0\\.050 N; "
+                                        "\\d+\\.\\d standard errors of the noise, limit 4\\)"));
   }
   SECTION("scatter") {
     const auto Fn = transient(5.0, 0.0, 1.0, 0.5, 60, 10, 7);
@@ -121,4 +124,83 @@ TEST_CASE("a disturbance late in the segment moves the steady window after it") 
   // Windows that hold the knock are unsteady until one ends 10 s after it.
   CHECK(Fn.t[v.window->first] >= 50.9);
   CHECK(Fn.t[v.window->first] < 53.0);
+}
+
+namespace {
+// y = final + (start − final) e^{−t/τ} + AR(1) noise e_i = φ e_{i−1} + √(1 − φ²) σ ξ_i, stationary
+// from the first sample (e_0 ~ N(0, σ²)), so that σ is the marginal SD of the noise.
+Signal ar1_signal(double final_value, double start_value, double tau_s, double phi, double sd, double duration_s,
+                  double rate_hz, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Signal s;
+  double e = sd * gauss(rng);
+  const auto n = static_cast<int>(std::lround(duration_s * rate_hz));
+  for (int i = 0; i < n; ++i) {
+    const double t = i / rate_hz;
+    if (i > 0) e = phi * e + std::sqrt(1 - phi * phi) * sd * gauss(rng);
+    s.t.push_back(t);
+    const double deterministic = tau_s > 0 ? final_value + (start_value - final_value) * std::exp(-t / tau_s) : final_value;
+    s.y.push_back(deterministic + e);
+  }
+  return s;
+}
+
+// Thresholds for coloured force noise: a 40 s window (at φ = 0.8 a 10 s window holds about 11
+// independent samples, too few to tell a τ = 20 s tail from the noise; 40 s holds about 44), a
+// drift floor of 1 % of the level, drift significant beyond 4 autocorrelation-corrected standard
+// errors (the profile default: every sample ends a window that is tested, so the detector makes
+// hundreds of correlated tests per dwell), and a scatter limit above the noise (the scatter test
+// is not what is being tried here).
+profile::SteadyState coloured_noise_criteria() {
+  profile::SteadyState c;
+  c.window_s = 40;
+  c.max_drift_N = 0.01;
+  c.max_drift_rel = 0.01;
+  c.drift_z = 4.0;
+  c.max_sd_N = 0.01;
+  c.max_sd_rel = 0.04;
+  return c;
+}
+
+constexpr double level_N = 10.0;
+constexpr double noise_sd_N = 0.015 * level_N;  // 1.5 % of the signal
+constexpr double phi = 0.8;
+constexpr double rate_hz = 10.0;
+constexpr int seeds = 400;
+}  // namespace
+
+TEST_CASE("a stationary signal with AR(1) noise is found steady in at least 95 % of 60 s dwells") {
+  int steady = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto Fn = ar1_signal(level_N, level_N, 0, phi, noise_sd_N, 60, rate_hz, 1000 + 2 * seed);
+    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 60, rate_hz, 1001 + 2 * seed);
+    const auto v = reduction::find_steady_window(Fn.t, {Fn.y, Ft.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria());
+    if (v.window) ++steady;
+  }
+  const double rate = static_cast<double>(steady) / seeds;
+  INFO("steady in " << steady << " of " << seeds << " dwells");
+  WARN("AR(1) stationary: steady in " << steady << " of " << seeds);
+  CHECK(rate >= 0.95);
+}
+
+TEST_CASE("a first-order transient (tau = 20 s) under AR(1) noise is refused until 3 tau in at least 95 % of seeds") {
+  // From a step: the signal starts at 70 % of its final value and approaches it with τ = 20 s
+  // over a 180 s dwell. Refused means: no steady window, or one that starts at or after 3τ = 60 s,
+  // when the transient's remaining 5 % of the step (1.5 % of the level) is the size of the noise.
+  constexpr double tau_s = 20.0;
+  int refused = 0;
+  std::vector<double> starts;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, phi, noise_sd_N, 180, rate_hz, 5000 + 2 * seed);
+    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 180, rate_hz, 5001 + 2 * seed);
+    const auto v = reduction::find_steady_window(Fn.t, {Fn.y, Ft.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria());
+    if (!v.window || Fn.t[v.window->first] >= 3 * tau_s) ++refused;
+    if (v.window) starts.push_back(Fn.t[v.window->first]);
+  }
+  std::sort(starts.begin(), starts.end());
+  INFO("refused until 3 tau in " << refused << " of " << seeds << " seeds");
+  WARN("transient: refused until 3 tau in " << refused << " of " << seeds << "; median start "
+       << (starts.empty() ? 0.0 : starts[starts.size() / 2]) << " s");
+  CHECK(static_cast<double>(refused) / seeds >= 0.95);
 }
