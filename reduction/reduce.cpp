@@ -76,7 +76,9 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
       unsteady.push_back(describe(log, s) + ": " + s.unsteady_reason);
       continue;
     }
-    if (s.segment.phase == forcelog::Phase::tare) tares.add(s.segment.setpoint_rpm, s.segment.rep, s.Fn_N.mean, s.Ft_N.mean);
+    if (s.segment.phase == forcelog::Phase::tare)
+      tares.add(s.segment.setpoint_rpm, s.segment.rep, s.Fn_N.mean, s.Ft_N.mean, s.segment.leg,
+                0.5 * (s.steady_begin_s + s.t_end_s));
   }
   if (!unsteady.empty()) {
     if (!options.skip_unsteady) {
@@ -116,7 +118,7 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
     std::vector<double> gd, tau, sigma, ratio, delta, steady;
     std::set<std::string> equations;
     for (const SegmentResult* s : segs) {
-      const TareMatch rep_tare = tares.match(setpoint, s->segment.rep);
+      const TareMatch rep_tare = tares.match(setpoint, s->segment.rep, s->segment.leg);
       CellReadings readings{s->Fn_N.mean, s->Ft_N.mean, rep_tare.Fn_N, rep_tare.Ft_N, s->delta_mm.mean, s->n_rpm.mean};
       RepetitionPoint rp;
       rp.setpoint_rpm = setpoint;

@@ -46,3 +46,23 @@ TEST_CASE("a setpoint outside the tares is refused, naming what exists") {
   TareTable empty(1.0);
   CHECK_THROWS_WITH(empty.match(50), "no tare brackets 50 rpm (tares recorded at: none)");
 }
+
+TEST_CASE("in an up-down sweep the way down is corrected by the way down's tare, and the match says when it was") {
+  TareTable t(1.0);
+  t.add(50, 1, 0.10, 0.40, Leg::up, 100.0);
+  t.add(50, 1, 0.12, 0.46, Leg::down, 900.0);
+  t.add(50, 2, 0.11, 0.44, Leg::up, 2100.0);
+  auto down = t.match(50, 1, Leg::down);
+  CHECK(down.same_repetition);
+  CHECK_THAT(down.Ft_N, WithinRel(0.46, 1e-12));
+  CHECK(down.t_mid_s == 900.0);
+  auto up = t.match(50, 1, Leg::up);
+  CHECK_THAT(up.Ft_N, WithinRel(0.40, 1e-12));
+  // Repetition 2 has no way down: its own repetition's tare still comes first.
+  auto rep2_down = t.match(50, 2, Leg::down);
+  CHECK(rep2_down.same_repetition);
+  CHECK_THAT(rep2_down.Ft_N, WithinRel(0.44, 1e-12));
+  auto pooled = t.match(50, 3);
+  CHECK_FALSE(pooled.same_repetition);
+  CHECK_THAT(pooled.t_mid_s, WithinRel((100.0 + 900.0 + 2100.0) / 3, 1e-12));
+}
