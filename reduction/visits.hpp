@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,16 @@ struct WindowChannel {
   double sd = 0;
   double se = 0;
   std::size_t samples = 0;
+  double lag1 = 0;  // r1: lag-1 autocorrelation about the mean, as measured (before the bias correction the SE uses)
 };
 
-enum class Leg { up, down, single };  // direction of the speed sequence at this visit
+// Leg is declared in reduction/segments.hpp (the segments carry it), with to_string(Leg).
 
 // A tare recorded at some time, as it was read (not matched).
 struct RecordedTare {
   double setpoint_rpm = 0;
   int rep = 0;
+  Leg leg = Leg::single;
   double t_mid_s = 0;  // centre of its steady window
   double Fn_N = 0;
   double Ft_N = 0;
@@ -49,12 +52,14 @@ struct Visit {
   double t_end_s = 0;
   double t_mid_s = 0;
   double elapsed_s = 0;         // t_mid_s - time of the log's first row
-  double strain = 0;            // nominal shear strain run since the log's first row, ∫ γ̇ dt (work rows)
+  double strain = 0;            // nominal shear strain run since the log's first row, ∫ γ̇ dt (work rows), at t_mid_s
+  double strain_window = 0;     // of which within the steady window
 
   WindowChannel Fn_N, Ft_N, delta_mm, n_rpm;
   std::map<std::string, WindowChannel> extra;  // temp_c, drive_current_a, drive_freq_hz, rh_pct, any numeric extra
   double Ft_variance_N2 = 0;    // variance of F_t about its window mean
   double Ft_dominant_hz = 0;    // frequency of the largest periodogram peak of F_t (0 = none above noise)
+  double Ft_peak_to_noise = 0;  // that peak's height over the local noise level of the periodogram
 
   TareMatch tare;                      // the tare matched (as reduce_log matched it)
   double tare_t_mid_s = 0;             // centre time of the matched tare(s) (mean when several)
@@ -62,7 +67,8 @@ struct Visit {
   std::optional<RecordedTare> tare_after;   // ... and after it
 
   // Eqs. 1-4 on the window means with the matched tare, and the ratio's standard error from the
-  // window SEs of F_n and F_t (propagated through Eqs. 1-3).
+  // window SEs of F_n and F_t (propagated through Eqs. 1-3, the two means taken as independent;
+  // the tare's own uncertainty is not included).
   CellStresses stresses;
   double ratio = 0;
   double ratio_se = 0;
@@ -74,14 +80,26 @@ struct VisitTable {
   std::vector<std::string> warnings;
 };
 
-// The visits of one log (log_index labels them), from its reduction.
+// The visits of one log (log_index labels them), from its reduction. Extra columns that are not
+// numeric throughout are left out, with a message in `warnings` when given. Throws
+// std::runtime_error naming the log, row and column when Eq. 4 cannot be evaluated on a work row.
 std::vector<Visit> visits_of(const forcelog::ForceLog& log, const LogReduction& reduced, const profile::RigProfile& rig,
-                             std::size_t log_index = 0);
+                             std::size_t log_index = 0, std::vector<std::string>* warnings = nullptr);
 
 // Reduces each log and returns all its visits.
 VisitTable reduce_visits(const std::vector<forcelog::ForceLog>& logs, const std::vector<profile::RigProfile>& rigs,
                          const ReduceOptions& options = {});
 
-const char* to_string(Leg leg);
+// The building blocks, for tests and the diagnosis.
+WindowChannel window_channel(std::span<const double> y);
+
+struct SpectralPeak {
+  double frequency_hz = 0;   // 0 when no peak stands out of the noise
+  double peak_to_noise = 0;  // periodogram ordinate over the fitted noise background's mean there
+};
+// The periodogram peak of y (uniformly sampled at sample_rate_hz, line removed, Hann window) that
+// stands highest above the AR(1) noise background fitted to y (Mann & Lees 1996); "stands out" means above the level that noise alone
+// reaches with probability 0.001 over the whole periodogram.
+SpectralPeak dominant_frequency(std::span<const double> y, double sample_rate_hz);
 
 }  // namespace rheo::reduction
