@@ -107,12 +107,30 @@ struct InputRef {
   std::string log_sha256{};  // of its bytes, when known
 };
 
+// One visit of a reduction (reduction/visits.hpp): the axes as fields, the whole row as JSON
+// (the object `rheo reduce --visits FILE.json` writes for it).
+struct VisitRecord {
+  std::int64_t log_index = 0;  // position of its log among the reduction's inputs
+  std::string log_source{};
+  double setpoint_rpm = 0;
+  std::int64_t rep = 0;
+  std::string leg = "single";  // "up", "down" or "single"
+  std::int64_t visit_in_leg = 0;
+  double t_begin_s = 0, t_end_s = 0, t_mid_s = 0, elapsed_s = 0;
+  double strain = 0;
+  double gamma_dot_per_s = 0, sigma_Pa = 0, tau_Pa = 0;
+  std::optional<double> ratio{}, ratio_se{};
+  std::string row_json = "{}";
+  bool operator==(const VisitRecord&) const = default;
+};
+
 // Reduced points (reduction/): the table of τ, σ_n, τ/σ_n and γ̇ of one `rheo reduce`.
 struct ReductionRecord {
   ReductionId id = 0;
   std::vector<InputRef> inputs{};
   std::string parameters_json = "{}";  // detector thresholds, tare policy, ...
   std::string points_json = "[]";      // the array `rheo reduce --json` writes
+  std::vector<VisitRecord> visits{};   // in the order given (log order, then time)
   std::string software_version{};      // filled when empty
   std::string created_at{};            // filled when empty
 };

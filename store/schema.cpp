@@ -167,9 +167,38 @@ CREATE TABLE diagnoses (
 CREATE INDEX reduction_inputs_by_run ON reduction_inputs (run_id);
 )sql";
 
-constexpr std::array<Migration, 2> all_migrations{{
+// Version 3: the visits of a reduction (reduction/visits.hpp), one row per steady window of a
+// work segment. The axes the diagnosis looks along are columns, so that they can be queried and
+// indexed; the whole row (every channel, the tares, the spectrum) is row_json.
+constexpr const char* schema_v3 = R"sql(
+CREATE TABLE visits (
+  reduction_id INTEGER NOT NULL REFERENCES reductions(id),
+  position INTEGER NOT NULL CHECK (position >= 0),
+  log_index INTEGER NOT NULL CHECK (log_index >= 0),
+  log_source TEXT NOT NULL,
+  setpoint_rpm REAL NOT NULL,
+  rep INTEGER NOT NULL,
+  leg TEXT NOT NULL CHECK (leg IN ('up', 'down', 'single')),
+  visit_in_leg INTEGER NOT NULL CHECK (visit_in_leg >= 0),
+  t_begin_s REAL NOT NULL,
+  t_end_s REAL NOT NULL CHECK (t_end_s >= t_begin_s),
+  t_mid_s REAL NOT NULL,
+  elapsed_s REAL NOT NULL,
+  strain REAL NOT NULL,
+  gamma_dot_per_s REAL NOT NULL,
+  sigma_Pa REAL NOT NULL,
+  tau_Pa REAL NOT NULL,
+  ratio REAL,
+  ratio_se REAL,
+  row_json TEXT NOT NULL CHECK (json_valid(row_json)),
+  PRIMARY KEY (reduction_id, position)
+);
+)sql";
+
+constexpr std::array<Migration, 3> all_migrations{{
     {1, "run model (start, streams, sample blocks, events, stop); reductions; simulations", schema_v1},
     {2, "fits and diagnoses", schema_v2},
+    {3, "visits of a reduction", schema_v3},
 }};
 
 }  // namespace

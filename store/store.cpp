@@ -760,6 +760,35 @@ ReductionId Store::add_reduction(const ReductionRecord& reduction) {
       in.bind(5, input.log_sha256);
       in.exec();
     }
+    SQLite::Statement visit(im.db,
+                            "INSERT INTO visits (reduction_id, position, log_index, log_source, setpoint_rpm, rep, leg, "
+                            "visit_in_leg, t_begin_s, t_end_s, t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, "
+                            "tau_Pa, ratio, ratio_se, row_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    position = 0;
+    for (const auto& v : reduction.visits) {
+      im.require_json(v.row_json, "visits.row_json");
+      visit.reset();
+      visit.bind(1, id);
+      visit.bind(2, position++);
+      visit.bind(3, v.log_index);
+      visit.bind(4, v.log_source);
+      visit.bind(5, v.setpoint_rpm);
+      visit.bind(6, v.rep);
+      visit.bind(7, v.leg);
+      visit.bind(8, v.visit_in_leg);
+      visit.bind(9, v.t_begin_s);
+      visit.bind(10, v.t_end_s);
+      visit.bind(11, v.t_mid_s);
+      visit.bind(12, v.elapsed_s);
+      visit.bind(13, v.strain);
+      visit.bind(14, v.gamma_dot_per_s);
+      visit.bind(15, v.sigma_Pa);
+      visit.bind(16, v.tau_Pa);
+      bind_optional(visit, 17, v.ratio);
+      bind_optional(visit, 18, v.ratio_se);
+      visit.bind(19, v.row_json);
+      visit.exec();
+    }
     sp.release();
     return id;
   } catch (const SQLite::Exception& e) {
@@ -789,6 +818,32 @@ ReductionRecord Store::reduction(ReductionId id) const {
     while (in.executeStep()) {
       r.inputs.push_back(
           InputRef{optional_int(in.getColumn(0)), in.getColumn(1).getString(), in.getColumn(2).getString()});
+    }
+    SQLite::Statement visit(im.db,
+                            "SELECT log_index, log_source, setpoint_rpm, rep, leg, visit_in_leg, t_begin_s, t_end_s, "
+                            "t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, tau_Pa, ratio, ratio_se, row_json "
+                            "FROM visits WHERE reduction_id = ? ORDER BY position");
+    visit.bind(1, id);
+    while (visit.executeStep()) {
+      VisitRecord v;
+      v.log_index = visit.getColumn(0).getInt64();
+      v.log_source = visit.getColumn(1).getString();
+      v.setpoint_rpm = visit.getColumn(2).getDouble();
+      v.rep = visit.getColumn(3).getInt64();
+      v.leg = visit.getColumn(4).getString();
+      v.visit_in_leg = visit.getColumn(5).getInt64();
+      v.t_begin_s = visit.getColumn(6).getDouble();
+      v.t_end_s = visit.getColumn(7).getDouble();
+      v.t_mid_s = visit.getColumn(8).getDouble();
+      v.elapsed_s = visit.getColumn(9).getDouble();
+      v.strain = visit.getColumn(10).getDouble();
+      v.gamma_dot_per_s = visit.getColumn(11).getDouble();
+      v.sigma_Pa = visit.getColumn(12).getDouble();
+      v.tau_Pa = visit.getColumn(13).getDouble();
+      if (!visit.getColumn(14).isNull()) v.ratio = visit.getColumn(14).getDouble();
+      if (!visit.getColumn(15).isNull()) v.ratio_se = visit.getColumn(15).getDouble();
+      v.row_json = visit.getColumn(16).getString();
+      r.visits.push_back(std::move(v));
     }
     return r;
   } catch (const SQLite::Exception& e) {

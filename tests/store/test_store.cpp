@@ -60,7 +60,7 @@ TEST_CASE("a run's start, streams, blocks, events and stop read back as written"
   StreamId fn = 0, rep = 0, phase = 0;
   {
     auto store = Store::open(file);
-    CHECK(store.schema_version() == 2);
+    CHECK(store.schema_version() == 3);
     run = store.begin_run(semolina_start());
     fn = store.add_stream(run, {"Fn_N", "N", SampleType::f64, 50, R"({"sensitivity_mV_per_V": 2.0})"});
     rep = store.add_stream(run, {"rep", "", SampleType::i32, 50, "{}"});
@@ -305,6 +305,7 @@ TEST_CASE("derived records keep their provenance", "[store]") {
   CHECK(store.diagnosis(store.add_diagnosis(d)).baseline_fit == fid);
 
   CHECK_THAT(message_of([&] { store.add_reduction(ReductionRecord{}); }), Catch::Contains("at least one input"));
+  CHECK(back.visits.empty());
   CHECK_THAT(message_of([&] { store.add_simulation({.kind = "dem", .result_json = "[1,"}); }),
              Catch::Contains("result_json: expected a JSON document"));
   SimulationRecord orphan{.kind = "dem", .run = 999};
@@ -323,7 +324,7 @@ TEST_CASE("a version-1 store is migrated to the current schema with its data int
     db.exec(sql.str());
   }
   auto store = Store::open(file);
-  CHECK(store.schema_version() == 2);
+  CHECK(store.schema_version() == 3);
   const auto runs = store.list_runs();
   REQUIRE(runs.size() == 1);
   CHECK(runs[0].material == "semolina");
@@ -332,9 +333,10 @@ TEST_CASE("a version-1 store is migrated to the current schema with its data int
   CHECK(store.read_f64(1) == std::vector<double>{1.5, -2.25});
   CHECK(store.events(1).at(0).payload_json == R"({"text":"plate down"})");
   CHECK(store.reduction(1).inputs.at(0).run == 1);
-  // Tables of version 2 now exist and work.
+  // Tables of versions 2 and 3 now exist and work; the old reduction has no visits.
   const FitId fid = store.add_fit({.model = "linear", .reduction = 1});
   CHECK(store.fit(fid).model == "linear");
+  CHECK(store.reduction(1).visits.empty());
   {
     SQLite::Database db(file.string(), SQLite::OPEN_READONLY);
     SQLite::Statement q(db, "SELECT version, software_version FROM schema_history ORDER BY version");
@@ -344,6 +346,8 @@ TEST_CASE("a version-1 store is migrated to the current schema with its data int
     REQUIRE(q.executeStep());
     CHECK(q.getColumn(0).getInt() == 2);
     CHECK(q.getColumn(1).getString() == rheo::software_version());
+    REQUIRE(q.executeStep());
+    CHECK(q.getColumn(0).getInt() == 3);
     CHECK_FALSE(q.executeStep());
   }
   // The raw data of the old run is still protected.
@@ -386,4 +390,46 @@ TEST_CASE("the store file is in WAL mode with foreign keys enforced", "[store]")
                store.add_stream(12345, {"Fn_N", "N", SampleType::f64, 50, "{}"});
              }),
              Catch::Contains("FOREIGN KEY"));
+}
+
+TEST_CASE("the visits of a reduction are stored with it and read back as written", "[store]") {
+  TempDir dir;
+  const auto file = dir.path / "runs.sqlite";
+  ReductionRecord r;
+  r.inputs = {InputRef{std::nullopt, "logs/semolina-14pct.csv", std::string(64, 'b')}};
+  VisitRecord up{.log_index = 0, .log_source = "logs/semolina-14pct.csv", .setpoint_rpm = 20, .rep = 1, .leg = "up",
+                 .visit_in_leg = 1, .t_begin_s = 30.2, .t_end_s = 44.8, .t_mid_s = 37.5, .elapsed_s = 37.5,
+                 .strain = 1234.5678901234567, .gamma_dot_per_s = 32.9, .sigma_Pa = 8318.25, .tau_Pa = 5084.125,
+                 .ratio = 0.6112, .ratio_se = 1.5e-4, .row_json = R"({"leg":"up","temp_c_mean":21.5})"};
+  VisitRecord down = up;
+  down.leg = "down";
+  down.visit_in_leg = 0;
+  down.t_begin_s = 230.2;
+  down.t_end_s = 244.8;
+  down.t_mid_s = down.elapsed_s = 237.5;
+  down.ratio_se = std::nullopt;  // undefined: stored as NULL, read back as nothing
+  down.row_json = R"({"leg":"down"})";
+  r.visits = {up, down};
+  ReductionId rid = 0;
+  {
+    auto store = Store::open(file);
+    rid = store.add_reduction(r);
+  }
+  auto store = Store::open(file);  // from the file, not from a cache
+  const auto back = store.reduction(rid);
+  REQUIRE(back.visits.size() == 2);
+  CHECK(back.visits[0] == up);
+  CHECK(back.visits[1] == down);
+  CHECK_FALSE(back.visits[1].ratio_se.has_value());
+  // A visit whose row is not JSON, or whose leg is not one of the three, is refused whole: the
+  // reduction it came with is not stored either.
+  auto bad = r;
+  bad.visits[1].row_json = "{";
+  CHECK_THAT(message_of([&] { store.add_reduction(bad); }), Catch::Contains("visits.row_json: expected a JSON document"));
+  bad = r;
+  bad.visits[0].leg = "sideways";
+  CHECK_THAT(message_of([&] { store.add_reduction(bad); }), Catch::Contains("CHECK constraint failed"));
+  SQLite::Database db(file.string(), SQLite::OPEN_READONLY);
+  CHECK(db.execAndGet("SELECT count(*) FROM reductions").getInt() == 1);
+  CHECK(db.execAndGet("SELECT count(*) FROM visits").getInt() == 2);
 }
