@@ -1,6 +1,7 @@
 // `rheo reduce LOG...`: force logs in, the paper's table of τ, σ_n, τ/σ_n and γ̇ out.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,9 +12,11 @@
 #include "forcelog/read.hpp"
 #include "profile/rig_profile.hpp"
 #include "reduction/reduce.hpp"
+#include "reduction/visits.hpp"
 #include "report/gnuplot.hpp"
 #include "report/points.hpp"
 #include "report/reduction_figure.hpp"
+#include "report/visits.hpp"
 #include "store/store.hpp"
 
 namespace rheo::app {
@@ -21,7 +24,7 @@ namespace {
 
 struct ReduceArgs {
   std::vector<std::string> logs;
-  std::string json_path, csv_path, plot_stem, profile, db_path;
+  std::string json_path, csv_path, plot_stem, profile, db_path, visits_path;
   bool skip_unsteady = false;
   bool skip_bad_rows = false;
   bool quiet = false;
@@ -45,6 +48,38 @@ void write_output(const std::string& path, Writer&& write) {
   if (!out) throw std::runtime_error("cannot write " + path);
   write(out);
   if (!out) throw std::runtime_error("error writing " + path);
+}
+
+bool ends_with_json(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".json" || ext == ".JSON";
+}
+
+std::vector<store::VisitRecord> visit_records(const reduction::VisitTable& table) {
+  const auto extras = report::extra_channels(table);
+  std::vector<store::VisitRecord> out;
+  for (const auto& v : table.visits) {
+    store::VisitRecord r;
+    r.log_index = static_cast<std::int64_t>(v.log_index);
+    r.log_source = v.log;
+    r.setpoint_rpm = v.setpoint_rpm;
+    r.rep = v.rep;
+    r.leg = reduction::to_string(v.leg);
+    r.visit_in_leg = v.visit_in_leg;
+    r.t_begin_s = v.t_begin_s;
+    r.t_end_s = v.t_end_s;
+    r.t_mid_s = v.t_mid_s;
+    r.elapsed_s = v.elapsed_s;
+    r.strain = v.strain;
+    r.gamma_dot_per_s = v.stresses.gamma_dot_per_s;
+    r.sigma_Pa = v.stresses.sigma_Pa;
+    r.tau_Pa = v.stresses.tau_Pa;
+    if (std::isfinite(v.ratio)) r.ratio = v.ratio;
+    if (std::isfinite(v.ratio_se)) r.ratio_se = v.ratio_se;
+    r.row_json = report::visit_json(v, extras).dump();
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 std::string file_sha256(const std::string& path) {
@@ -75,12 +110,28 @@ void run_reduce(const ReduceArgs& args) {
   const reduction::Reduction result = reduction::reduce_logs(logs, rigs, options);
   for (const auto& lr : result.logs)
     for (const auto& w : lr.warnings) std::cerr << "rheo: warning: " << w << "\n";
+  // The visits stand on the same reduction (segments, steady windows, tare matches) as the points.
+  reduction::VisitTable visits;
+  const bool want_visits = !args.visits_path.empty() || !args.db_path.empty();
+  if (want_visits) {
+    for (std::size_t i = 0; i < logs.size(); ++i) {
+      auto v = reduction::visits_of(logs[i], result.logs[i], rigs[i], i, &visits.warnings);
+      visits.visits.insert(visits.visits.end(), v.begin(), v.end());
+    }
+    for (const auto& w : visits.warnings) std::cerr << "rheo: warning: " << w << "\n";
+  }
 
-  const bool stdout_taken = args.json_path == "-" || args.csv_path == "-";
+  const bool stdout_taken = args.json_path == "-" || args.csv_path == "-" || args.visits_path == "-";
   if (!args.quiet) report::write_points_table(result, stdout_taken ? std::cerr : std::cout);
   const nlohmann::ordered_json points = report::points_json(result);
   if (!args.json_path.empty()) write_output(args.json_path, [&](std::ostream& o) { o << points.dump(2) << "\n"; });
   if (!args.csv_path.empty()) write_output(args.csv_path, [&](std::ostream& o) { report::write_points_csv(result, o); });
+  if (!args.visits_path.empty()) {
+    if (ends_with_json(args.visits_path))
+      write_output(args.visits_path, [&](std::ostream& o) { o << report::visits_json(visits).dump(2) << "\n"; });
+    else
+      write_output(args.visits_path, [&](std::ostream& o) { report::write_visits_csv(visits, o); });
+  }
   if (!args.plot_stem.empty()) {
     const auto files = report::draw_figure(report::reduction_figure(result), args.plot_stem);
     std::cerr << "rheo: figure " << files.png.string() << " and " << files.svg.string() << "\n";
@@ -92,8 +143,9 @@ void run_reduce(const ReduceArgs& args) {
     for (const auto& path : args.logs) record.inputs.push_back({std::nullopt, path, file_sha256(path)});
     record.parameters_json = report::reduction_parameters_json(result, rigs, options).dump();
     record.points_json = points.dump();
+    record.visits = visit_records(visits);
     const auto id = db.add_reduction(record);
-    std::cerr << fmt::format("rheo: stored reduction {} in {}\n", id, args.db_path);
+    std::cerr << fmt::format("rheo: stored reduction {} ({} visits) in {}\n", id, record.visits.size(), args.db_path);
   }
 }
 
@@ -107,6 +159,9 @@ void add_reduce_command(CLI::App& rheo) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args.json_path, "write the points as a JSON array ('-' = standard output)");
   cmd->add_option("--csv", args.csv_path, "write the points as CSV ('-' = standard output)");
+  cmd->add_option("--visits", args.visits_path,
+                  "write one row per steady window of a work segment (visit): CSV, or JSON when FILE ends in .json ('-' = "
+                  "standard output, CSV)");
   cmd->add_option("--plot", args.plot_stem, "draw τ, σ_n, τ/σ_n against γ̇ into FILE.png and FILE.svg");
   cmd->add_option("--profile", args.profile, "rig profile (file or id) instead of the logs' `rig`");
   cmd->add_option("--db", args.db_path, "store the reduced points, with their provenance, in this SQLite store");

@@ -114,9 +114,10 @@ WindowChannel window_channel(std::span<const double> y) {
   c.samples = y.size();
   if (y.empty()) return c;
   const double n = static_cast<double>(y.size());
+  // Summed about the first sample, so that a constant channel (a setpoint) comes out exact.
   double sum = 0;
-  for (double v : y) sum += v;
-  c.mean = sum / n;
+  for (double v : y) sum += v - y.front();
+  c.mean = y.front() + sum / n;
   if (y.size() < 2) return c;
   double ss = 0, lag = 0;
   for (std::size_t i = 0; i < y.size(); ++i) {

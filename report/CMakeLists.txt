@@ -1,3 +1,3 @@
 # rheo::report — what people read: reduced points as JSON/CSV/tables, and gnuplot figures.
-rheo_library(report STATIC points.cpp gnuplot.cpp reduction_figure.cpp)
+rheo_library(report STATIC points.cpp visits.cpp gnuplot.cpp reduction_figure.cpp)
 target_link_libraries(rheo_report PUBLIC rheo::reduction nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

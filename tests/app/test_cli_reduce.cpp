@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -36,6 +37,37 @@ TEST_CASE("rheo reduce of several moisture levels writes CSV, a figure and an AN
   CHECK(std::filesystem::file_size(dir / "fig.svg") > 1000);
   const auto csv = slurp(dir / "points.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 25);
+}
+
+TEST_CASE("rheo reduce --visits writes one row per steady window as JSON or CSV, and --db stores them") {
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-reduce-visits";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto r = run_command(rheo_binary() + " reduce " + source_path("examples/semolina-14pct.csv") + " --visits " +
+                             (dir / "visits.json").string() + " --db " + (dir / "rheo.sqlite").string() + " -q");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.err, Contains("stored reduction 1 (36 visits)"));
+  const auto visits = nlohmann::json::parse(slurp(dir / "visits.json"));
+  REQUIRE(visits.size() == 36);  // 12 speeds, 3 repetitions, one way up each
+  double last_strain = -1, last_t = -1;
+  for (const auto& v : visits) {
+    CHECK(v["leg"] == "up");
+    CHECK(v["t_mid_s"].get<double>() > last_t);
+    CHECK(v["strain"].get<double>() > last_strain);  // strain only grows
+    CHECK(v["drive_freq_hz_mean"].is_number());
+    CHECK(v["ratio_se"].get<double>() > 0);
+    last_t = v["t_mid_s"].get<double>();
+    last_strain = v["strain"].get<double>();
+  }
+  CHECK(visits[0]["rep"] == 1);
+  CHECK(visits[12]["rep"] == 2);
+  CHECK(visits[12]["tare_before_rep"] == 1);
+
+  const auto csv = run_command(rheo_binary() + " reduce " + source_path("examples/semolina-14pct.csv") + " --visits -");
+  REQUIRE(csv.exit_status == 0);
+  CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 37);
+  CHECK(csv.out.rfind("log,log_index,moisture_pct,setpoint_rpm,rep,leg,", 0) == 0);
+  CHECK_THAT(csv.err, Contains("n_rpm"));  // the table went to standard error
 }
 
 TEST_CASE("rheo reduce names the file and line of a bad log and exits non-zero") {
