@@ -46,6 +46,7 @@ add_subdirectory(daq)
 add_subdirectory(rig)
 add_subdirectory(run)
 add_subdirectory(sim)
+add_subdirectory(prove)
 add_subdirectory(app)
 
 if(RHEO_BUILD_TESTS)

@@ -1,0 +1,439 @@
+#include "prove/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "forcelog/write.hpp"
+#include "prove/random.hpp"
+#include "prove/recording.hpp"
+#include "reduction/equations.hpp"
+
+namespace rheo::prove {
+namespace {
+
+const std::vector<double> sweep_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
+constexpr double reference_rpm = 40;
+
+std::vector<double> up_down(bool with_reference) {
+  std::vector<double> s;
+  if (with_reference) s.push_back(reference_rpm);
+  s.insert(s.end(), sweep_rpm.begin(), sweep_rpm.end());
+  if (with_reference) s.push_back(reference_rpm);
+  for (auto it = sweep_rpm.rbegin() + 1; it != sweep_rpm.rend(); ++it) s.push_back(*it);
+  if (with_reference) s.push_back(reference_rpm);
+  return s;
+}
+
+struct Design {
+  std::string name;
+  std::string text;
+  std::vector<LogDesign> logs;
+};
+
+LogDesign base_log() {
+  LogDesign d;
+  d.speeds_rpm = sweep_rpm;
+  d.tare_speeds_rpm = sweep_rpm;
+  return d;
+}
+
+Design design_of(const std::string& name) {
+  Design d{name, "", {}};
+  const std::vector<double> first_last = {sweep_rpm.front(), sweep_rpm.back()};
+  if (name == "standard" || name == "standard_tare_first_last") {
+    auto l = base_log();
+    if (name == "standard_tare_first_last") l.tare_speeds_rpm = first_last;
+    d.logs = {l};
+    d.text = "one log at 14 % moisture, plate only (σ ≈ 7.6 kPa), δ = 3 mm, 8 speeds up, 3 fills, tare " +
+             std::string(name == "standard" ? "at every speed" : "at the first and last speeds only");
+  } else if (name == "single_rep_up") {
+    auto l = base_log();
+    l.repetitions = 1;
+    l.moisture_after = false;
+    d.logs = {l};
+    d.text = "one log, one fill, 8 speeds up once, tare at every speed, moisture not measured after the run";
+  } else if (name == "sigma_series") {
+    for (double load : {0.0, 12.0, 30.0}) {
+      auto l = base_log();
+      l.added_load_N = load;
+      l.repetitions = 2;
+      d.logs.push_back(l);
+    }
+    d.text = "σ series: three logs with 0, 12 and 30 N added on the plate (σ ≈ 7.6, 13.3, 22 kPa), 14 % moisture, "
+             "δ = 3 mm, 8 speeds up, 2 fills each, tare at every speed";
+  } else if (name == "sigma_series_current") {
+    for (double load : {0.0, 30.0}) {
+      auto l = base_log();
+      l.added_load_N = load;
+      l.repetitions = 2;
+      l.current_channel = true;
+      d.logs.push_back(l);
+    }
+    d.text = "two logs with 0 and 30 N added (σ ≈ 7.6, 22 kPa), inverter current recorded, δ = 3 mm, 8 speeds up, "
+             "2 fills each";
+  } else if (name == "two_heights" || name == "two_heights_tare_first_last") {
+    for (double height : {3.0, 5.0}) {
+      auto l = base_log();
+      l.bed_height_mm = height;
+      l.repetitions = 2;
+      if (name == "two_heights_tare_first_last") l.tare_speeds_rpm = first_last;
+      d.logs.push_back(l);
+    }
+    d.text = "two bed heights, δ = 3 and 5 mm, plate only, 14 % moisture, 8 speeds up, 2 fills each, tare " +
+             std::string(name == "two_heights" ? "at every speed" : "at the first and last speeds only");
+  } else if (name == "moisture_series") {
+    for (double x : {11.0, 14.0, 17.0}) {
+      auto l = base_log();
+      l.moisture_pct = x;
+      l.repetitions = 2;
+      l.temp_channel = true;
+      d.logs.push_back(l);
+    }
+    d.text = "moisture series: 11, 14 and 17 % at the plate only, δ = 3 mm, bed thermocouple, 8 speeds up, 2 fills each";
+  } else if (name == "drift_check") {
+    auto l = base_log();
+    l.speeds_rpm = up_down(true);
+    d.logs = {l};
+    d.text = "one log, up-down sweep with the 40 rpm reference speed repeated at the start, the top and the end, 3 fills, "
+             "tare at every speed, moisture measured after the run";
+  } else if (name == "heating_check") {
+    auto l = base_log();
+    l.speeds_rpm = up_down(true);
+    l.repetitions = 2;
+    l.temp_channel = true;
+    d.logs = {l};
+    d.text = "one log with a bed thermocouple, up-down sweep with the 40 rpm reference repeated, 2 fills";
+  } else {
+    throw std::invalid_argument("unknown design '" + name + "'");
+  }
+  return d;
+}
+
+using Strings = std::vector<std::string>;
+
+}  // namespace
+
+const std::vector<std::string>& design_names() {
+  static const std::vector<std::string> names = {"standard",        "standard_tare_first_last", "single_rep_up",
+                                                 "sigma_series",    "sigma_series_current",     "two_heights",
+                                                 "two_heights_tare_first_last", "moisture_series", "drift_check",
+                                                 "heating_check"};
+  return names;
+}
+
+const std::vector<EffectInfo>& effect_catalogue() {
+  static const std::vector<EffectInfo> catalogue = {
+      {"capillary_cohesion", "cohesion_Pa", "Pa", 15, 900, "sigma_series", "standard",
+       Strings{"capillary_cohesion", "cohesive_rheology", "rate_dependent_friction", "seal_friction"},
+       "Willett bridge force at the free water (X above the GAB monolayer), Rumpf cohesion c, τ = c + μσ; "
+       "formation-limited above γ̇* = k_t/τ_f in half the cases"},
+      {"bridge_lubrication", "eta_Pa_s", "Pa s", 3e-4, 3e-2, "sigma_series", "standard",
+       Strings{"bridge_lubrication", "inertial_rheology", "rate_dependent_friction"},
+       "viscous excess of Boyer's μ(J), J = η γ̇/σ"},
+      {"rate_dependent_friction", "friction_drop", "1", 0.01, 0.3, "sigma_series", "standard",
+       Strings{"rate_dependent_friction", "capillary_cohesion", "wall_slip", "frictional_heating"},
+       "contact friction μ∞ + (μ0−μ∞)/(1+(v/v_c)^m) in v = c_v γ̇ d, half of it in the bulk; stick-slip noise below v_c"},
+      {"rolling_resistance", "mu_r", "1", 0.005, 0.15, "standard", "standard",
+       Strings{"rolling_resistance", "seal_friction"},
+       "rate-independent rise of τ/σ ≈ μ_r and a looser sheared bed: a level change the calibration absorbs"},
+      {"grain_softening", "soft_friction_drop", "1", 0.02, 0.3, "moisture_series", "standard",
+       Strings{"grain_softening", "frictional_heating", "moisture_loss"},
+       "Gordon–Taylor Tg(X) of gluten and a Fermi drop of contact friction as T passes Tg(X)"},
+      {"inertial_rheology", "mu2_minus_mus", "1", 0.05, 0.6, "sigma_series", "standard",
+       Strings{"inertial_rheology", "bridge_lubrication", "rate_dependent_friction"},
+       "Jop's μ(I) rise (μ2−μs)/(1+I0/I) missing from the DEM"},
+      {"cohesive_rheology", "cohesion_Pa", "Pa", 15, 900, "sigma_series", "standard",
+       Strings{"cohesive_rheology", "capillary_cohesion", "rate_dependent_friction"},
+       "cohesion c/σ fading with the inertial number, 1/(1+(I/I_c)²)"},
+      {"shear_localisation", "band_width_mm", "mm", 1.0, 2.8, "two_heights", "standard",
+       Strings{"shear_localisation", "wall_slip", "motor_slip", "radial_rate_variation"},
+       "a shear band of width w_b < δ: the true rate is γ̇ δ/w_b"},
+      {"dilatancy", "dphi_dI", "1", 0.05, 0.6, "sigma_series", "",
+       Strings{"dilatancy"},
+       "φ(I) = φ_DEM − Δφ I beyond the DEM's own, δ ∝ 1/φ; LVDT transients over a strain γ_c with Taylor's dilatancy stress"},
+      {"motor_slip", "slip_rpm_per_N", "rpm/N", 0.03, 1.0, "sigma_series_current", "standard",
+       Strings{"motor_slip", "shear_localisation", "wall_slip"},
+       "uncompensated slip: the cell turns slower by k F_t while n_rpm keeps the setpoint; current ∝ torque"},
+      {"seal_friction", "seal_load_N_per_kPa", "N/kPa", 0.002, 0.03, "two_heights_tare_first_last",
+       "standard_tare_first_last",
+       Strings{"seal_friction", "rate_dependent_friction", "centrifugal_vibration", "motor_slip"},
+       "seal friction with a powder-pressure part (missed by the lifted tare) and a Stribeck speed part"},
+      {"wall_slip", "mu_w_deficit", "1", 0.01, 0.25, "two_heights", "standard",
+       Strings{"wall_slip", "shear_localisation", "rate_dependent_friction"},
+       "τ capped at μ_w σ at the sandpaper, μ_w clogging down with time; slip noise"},
+      {"radial_rate_variation", "gap_taper_mm", "mm", 0.03, 0.8, "two_heights", "standard",
+       Strings{"radial_rate_variation", "shear_localisation", "motor_slip"},
+       "torque = 2π∫τ(ωr/δ(r)) r² dr over R_i..R_o with the gap tapering outward; never identifiable here"},
+      {"load_cell_drift", "drift_N_per_h", "N/h", 0.01, 0.5, "drift_check", "single_rep_up",
+       Strings{"load_cell_drift", "moisture_loss", "frictional_heating", "seal_friction"},
+       "zero drift of both load cells: trend plus random walk"},
+      {"centrifugal_vibration", "weakening_at_300rpm", "1", 0.003, 0.08, "two_heights", "standard",
+       Strings{"centrifugal_vibration", "rate_dependent_friction", "seal_friction"},
+       "friction weakened ∝ n² (vibration intensity), extra F_t variance ∝ n²"},
+      {"moisture_loss", "drying_rate_per_s", "1/s", 1e-5, 3e-4, "drift_check", "single_rep_up",
+       Strings{"moisture_loss", "load_cell_drift", "frictional_heating"},
+       "Lewis drying dX/dt = −k(X − X_e) (Arrhenius in T), τ/σ through its moisture dependence; moisture_after_pct"},
+      {"frictional_heating", "dratio_dT_per_K", "1/K", 5e-4, 1e-2, "heating_check", "single_rep_up",
+       Strings{"frictional_heating", "moisture_loss", "load_cell_drift", "grain_softening"},
+       "C dT/dt = τ A π d n − h(T − T_amb) (temp_c channel) and τ/σ falling with T"},
+  };
+  return catalogue;
+}
+
+const EffectInfo& effect_info(const std::string& id) {
+  for (const auto& e : effect_catalogue())
+    if (e.id == id) return e;
+  throw std::invalid_argument("unknown effect id '" + id + "'");
+}
+
+namespace {
+
+bool never_identifiable(const std::string& id) { return id == "rolling_resistance" || id == "radial_rate_variation"; }
+
+}  // namespace
+
+std::vector<CaseSpec> draw_cases(int n, std::uint64_t seed, const std::vector<std::string>& effects) {
+  if (n < 0) throw std::invalid_argument("draw_cases: a negative number of cases");
+  std::vector<std::string> ids;
+  for (const auto& e : effects) {
+    if (e == "none") continue;
+    effect_info(e);  // validates
+    ids.push_back(e);
+  }
+  const bool only_null = !effects.empty() && ids.empty();
+  if (ids.empty() && !only_null)
+    for (const auto& e : effect_catalogue()) ids.push_back(e.id);
+  Rng rng(seed);
+  const int nulls = only_null ? n : std::min(n, std::max(1, static_cast<int>(std::ceil(0.2 * n))));
+  std::vector<CaseSpec> specs;
+  // Effects in a shuffled round so that every one is drawn about equally often.
+  std::vector<std::string> order;
+  for (int k = 0; k < n - nulls; ++k) {
+    if (order.empty()) {
+      order = ids;
+      for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
+    }
+    CaseSpec s;
+    s.effect = order.back();
+    order.pop_back();
+    const auto& info = effect_info(s.effect);
+    s.size = rng.log_uniform(info.size_min, info.size_max);
+    s.design = (info.blind_design.empty() || rng.uniform() < 0.8) ? info.identifying_design : info.blind_design;
+    specs.push_back(s);
+  }
+  for (int k = 0; k < nulls; ++k) {
+    CaseSpec s;
+    s.effect = "none";
+    s.size = 0;
+    s.design = design_names()[static_cast<std::size_t>(rng.below(static_cast<int>(design_names().size())))];
+    specs.push_back(s);
+  }
+  for (std::size_t i = specs.size(); i > 1; --i) std::swap(specs[i - 1], specs[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
+  for (auto& s : specs) s.seed = splitmix64(rng.bits());
+  return specs;
+}
+
+Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigProfile& rig) {
+  const bool null_case = spec.effect == "none";
+  const EffectInfo* info = null_case ? nullptr : &effect_info(spec.effect);
+  if (!null_case && !(spec.size > 0 && std::isfinite(spec.size)))
+    throw std::invalid_argument("make_case: the size of '" + spec.effect + "' must be a positive number");
+  const Design design = design_of(spec.design);
+  Rng rng(spec.seed);
+  const MaterialConstants material;
+
+  Calibration cal;
+  if (rng.uniform() < 0.5) {
+    cal.offset = rng.uniform(-0.1, 0.1);
+    cal.gain = rng.uniform(0.8, 1.3);
+  }
+
+  Case c;
+  c.spec = spec;
+  c.curve_source = curve.source;
+  Truth& truth = c.truth;
+  truth.effect = spec.effect;
+  truth.size = null_case ? 0 : spec.size;
+  truth.design = design.name;
+  truth.design_text = design.text;
+  truth.calibration_offset = cal.offset;
+  truth.calibration_gain = cal.gain;
+  truth.seed = spec.seed;
+
+  Hidden h;
+  h.effect = spec.effect;
+  auto& p = truth.parameters;
+  const double x_ref = design.logs.front().moisture_pct;
+  const double sigma_ref = (rig.geometry.plate_weight_N + design.logs.front().added_load_N) / reduction::annulus_area_m2(rig.geometry);
+  const std::string& e = spec.effect;
+  const double s = spec.size;
+  if (e == "capillary_cohesion") {
+    h.wet_contact_share = s / capillary_cohesion_Pa(material, x_ref, 1);
+    const bool limited = rng.uniform() < 0.5;
+    h.formation_time_s = limited ? h.contact_time_k / rng.log_uniform(30, 300) : 1e-5;
+    p = {{"cohesion_Pa", s}, {"wet_contact_share", h.wet_contact_share}, {"formation_time_s", h.formation_time_s},
+         {"contact_time_k", h.contact_time_k}, {"moisture_pct", x_ref}};
+  } else if (e == "bridge_lubrication") {
+    h.eta_Pa_s = s;
+    p = {{"eta_Pa_s", s}};
+  } else if (e == "rate_dependent_friction") {
+    h.friction_drop = s;
+    const double gd_c = rng.log_uniform(15, 250);
+    h.slip_speed_c_m_s = h.slip_speed_factor * gd_c * material.d_mm * 1e-3;
+    h.stribeck_exponent = rng.uniform(2, 4);
+    p = {{"friction_drop", s}, {"slip_speed_c_m_s", h.slip_speed_c_m_s}, {"transition_rate_per_s", gd_c},
+         {"stribeck_exponent", h.stribeck_exponent}, {"slip_speed_factor", h.slip_speed_factor}};
+  } else if (e == "rolling_resistance") {
+    h.mu_r = s;
+    p = {{"mu_r", s}};
+  } else if (e == "grain_softening") {
+    h.soft_friction_drop = s;
+    h.soft_width_K = rng.uniform(5, 12);
+    p = {{"soft_friction_drop", s}, {"soft_width_K", h.soft_width_K}};
+  } else if (e == "inertial_rheology") {
+    h.mu2_minus_mus = s;
+    h.I0 = rng.uniform(0.1, 0.3);
+    p = {{"mu2_minus_mus", s}, {"I0", h.I0}};
+  } else if (e == "cohesive_rheology") {
+    h.cohesion_Pa = s;
+    h.fade_I = rng.log_uniform(0.005, 0.04);
+    p = {{"cohesion_Pa", s}, {"fade_I", h.fade_I}};
+  } else if (e == "shear_localisation") {
+    h.band_width_mm = s;
+    p = {{"band_width_mm", s}};
+  } else if (e == "dilatancy") {
+    h.dphi_dI = s;
+    h.transient_strain = rng.uniform(0.1, 1.0);
+    p = {{"dphi_dI", s}, {"transient_strain", h.transient_strain}};
+  } else if (e == "motor_slip") {
+    h.slip_rpm_per_N = s;
+    p = {{"slip_rpm_per_N", s}};
+  } else if (e == "seal_friction") {
+    h.seal_load_N_per_kPa = s;
+    h.seal_stribeck_N = 10 * s;
+    h.seal_stribeck_rpm = rng.log_uniform(15, 80);
+    p = {{"seal_load_N_per_kPa", s}, {"seal_stribeck_N", h.seal_stribeck_N}, {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
+  } else if (e == "wall_slip") {
+    // μ_w below the bulk's highest τ/σ on this design's first log by the drawn deficit.
+    double bulk_max = 0;
+    for (double rpm : sweep_rpm) {
+      const double gd = reduction::shear_rate_per_s(rig.geometry, rpm, design.logs.front().bed_height_mm);
+      bulk_max = std::max(bulk_max, bed_ratio(Hidden{}, cal, curve, material, gd, sigma_ref, x_ref, material.ambient_C, x_ref));
+    }
+    h.mu_w = (1 - s) * bulk_max;
+    h.mu_w_clog_rise = rng.uniform(0, 0.08);
+    p = {{"mu_w_deficit", s}, {"mu_w", h.mu_w}, {"mu_w_clog_rise", h.mu_w_clog_rise}, {"clog_time_s", h.clog_time_s}};
+  } else if (e == "radial_rate_variation") {
+    h.taper_mm = s;
+    p = {{"gap_taper_mm", s}};
+  } else if (e == "load_cell_drift") {
+    h.drift_N_per_h = s;
+    h.drift_walk_N_per_sqrt_h = s * rng.uniform(0.2, 0.6);
+    p = {{"drift_N_per_h", s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
+  } else if (e == "centrifugal_vibration") {
+    h.weakening_at_300rpm = s;
+    p = {{"weakening_at_300rpm", s}};
+  } else if (e == "moisture_loss") {
+    h.drying_rate_per_s = s;
+    h.moisture_eq_pct = rng.uniform(8, 10);
+    p = {{"drying_rate_per_s", s}, {"moisture_eq_pct", h.moisture_eq_pct}};
+  } else if (e == "frictional_heating") {
+    h.dratio_dT_per_K = s;
+    p = {{"dratio_dT_per_K", s}};
+  }
+
+  if (null_case) {
+    truth.identifiable = true;
+    truth.expected = {{"none", ""}};
+  } else {
+    truth.size_parameter = info->size_parameter;
+    truth.size_unit = info->unit;
+    truth.identifiable = !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
+    truth.expected = {{"effect", e}};
+    if (!truth.identifiable) {
+      truth.expected.push_back({"unidentifiable", e});
+      truth.confusable_with = info->look_alikes;
+      truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
+    } else {
+      truth.design_text += "; separates " + e + " (" + info->identifying_design + ")";
+    }
+  }
+
+  for (std::size_t k = 0; k < design.logs.size(); ++k) {
+    RecordedLog r = record_log(design.logs[k], h, cal, curve, rig, splitmix64(spec.seed + 1 + k));
+    r.log.source = "log" + std::to_string(k + 1) + ".csv";
+    for (const auto& v : r.outlier_visits) truth.outlier_visits.push_back("log" + std::to_string(k + 1) + " " + v);
+    c.logs.push_back(std::move(r.log));
+  }
+  return c;
+}
+
+nlohmann::json to_json(const CaseSpec& s) {
+  return {{"effect", s.effect}, {"size", s.size}, {"design", s.design}, {"seed", s.seed}};
+}
+
+nlohmann::json to_json(const Truth& t) {
+  nlohmann::json expected = nlohmann::json::array();
+  for (const auto& e : t.expected) expected.push_back({{"verdict", e.verdict}, {"effect", e.effect}});
+  return {{"format", "rheo-prove-truth/1"},
+          {"effect", t.effect},
+          {"size", t.size},
+          {"size_parameter", t.size_parameter},
+          {"size_unit", t.size_unit},
+          {"identifiable", t.identifiable},
+          {"design", t.design},
+          {"design_text", t.design_text},
+          {"expected", expected},
+          {"confusable_with", t.confusable_with},
+          {"parameters", t.parameters},
+          {"calibration", {{"offset", t.calibration_offset}, {"gain", t.calibration_gain}}},
+          {"outlier_visits", t.outlier_visits},
+          {"seed", t.seed}};
+}
+
+Truth truth_from_json(const nlohmann::json& j) {
+  Truth t;
+  t.effect = j.at("effect").get<std::string>();
+  t.size = j.value("size", 0.0);
+  t.size_parameter = j.value("size_parameter", std::string{});
+  t.size_unit = j.value("size_unit", std::string{});
+  t.identifiable = j.value("identifiable", true);
+  t.design = j.value("design", std::string{});
+  t.design_text = j.value("design_text", std::string{});
+  if (j.contains("expected"))
+    for (const auto& e : j["expected"]) t.expected.push_back({e.at("verdict").get<std::string>(), e.value("effect", std::string{})});
+  if (j.contains("confusable_with")) t.confusable_with = j["confusable_with"].get<std::vector<std::string>>();
+  if (j.contains("parameters")) t.parameters = j["parameters"].get<std::map<std::string, double>>();
+  if (j.contains("calibration")) {
+    t.calibration_offset = j["calibration"].value("offset", 0.0);
+    t.calibration_gain = j["calibration"].value("gain", 1.0);
+  }
+  if (j.contains("outlier_visits")) t.outlier_visits = j["outlier_visits"].get<std::vector<std::string>>();
+  t.seed = j.value("seed", std::uint64_t{0});
+  return t;
+}
+
+void write_case(const Case& c, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  nlohmann::json logs = nlohmann::json::array();
+  for (std::size_t k = 0; k < c.logs.size(); ++k) {
+    const std::string name = "log" + std::to_string(k + 1) + ".csv";
+    forcelog::write_forcelog(c.logs[k], dir / name);
+    logs.push_back(name);
+  }
+  // What a diagnosis may read; nothing here says which effect was hidden.
+  const nlohmann::json index = {{"format", "rheo-prove-case/1"},
+                                {"logs", logs},
+                                {"rig", c.logs.empty() ? std::string{} : c.logs.front().rig},
+                                {"curve", c.curve_source}};
+  std::ofstream(dir / "case.json") << index.dump(2) << "\n";
+  nlohmann::json truth = to_json(c.truth);
+  truth["spec"] = to_json(c.spec);
+  std::ofstream out(dir / "truth.json");
+  out << truth.dump(2) << "\n";
+  if (!out) throw std::runtime_error("write_case: cannot write " + (dir / "truth.json").string());
+}
+
+}  // namespace rheo::prove
