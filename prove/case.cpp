@@ -9,6 +9,7 @@
 #include "prove/random.hpp"
 #include "prove/recording.hpp"
 #include "reduction/equations.hpp"
+#include "reduction/reduce.hpp"
 
 namespace rheo::prove {
 namespace {
@@ -192,6 +193,54 @@ namespace {
 
 bool never_identifiable(const std::string& id) { return id == "rolling_resistance" || id == "radial_rate_variation"; }
 
+// Below these the effect hides in the fill scatter (0.4 % of τ/σ, means of 2-3 fills) and the
+// LVDT's noise: a diagnosis cannot be asked to see it [E].
+constexpr double detectable_ratio = 0.003;
+constexpr double detectable_delta_mm = 0.01;
+
+struct Signal {
+  double ratio = 0, ratio_raw = 0, delta_mm = 0;
+};
+
+// The effect's footprint on the reduced points: each log recorded noise-free with and without it
+// (same seed, same calibration), reduced, compared point by point; the τ/σ differences after the
+// least-squares calibration e ≈ a + b n with b held to 0.8-1.3.
+Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, const Calibration& cal,
+                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed) {
+  LogRecordingOptions clean;
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.outlier_probability = 0;
+  clean.quantise = false;
+  std::vector<double> with, without;
+  Signal s;
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const auto e = reduction::reduce_log(record_log(logs[k], hidden, cal, curve, rig, splitmix64(seed + 1 + k), clean).log, rig);
+    const auto n = reduction::reduce_log(record_log(logs[k], Hidden{}, cal, curve, rig, splitmix64(seed + 1 + k), clean).log, rig);
+    // Visit by visit (each work segment with its tare), so that up and down legs and repeated
+    // reference speeds stay apart as a diagnosis sees them.
+    for (std::size_t i = 0; i < std::min(e.repetitions.size(), n.repetitions.size()); ++i) {
+      with.push_back(e.repetitions[i].ratio);
+      without.push_back(n.repetitions[i].ratio);
+      s.ratio_raw = std::max(s.ratio_raw, std::abs(e.repetitions[i].ratio - n.repetitions[i].ratio));
+      s.delta_mm = std::max(s.delta_mm, std::abs(e.segments[e.repetitions[i].segment_index].delta_mm.mean -
+                                                 n.segments[n.repetitions[i].segment_index].delta_mm.mean));
+    }
+  }
+  if (with.empty()) return s;
+  const double m = static_cast<double>(with.size());
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) mx += without[i] / m, my += with[i] / m;
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) sxx += (without[i] - mx) * (without[i] - mx), sxy += (without[i] - mx) * (with[i] - my);
+  const double b = std::clamp(sxx > 1e-12 ? sxy / sxx : 1.0, 0.8, 1.3);
+  const double a = my - b * mx;
+  for (std::size_t i = 0; i < with.size(); ++i) s.ratio = std::max(s.ratio, std::abs(with[i] - a - b * without[i]));
+  return s;
+}
+
 }  // namespace
 
 std::vector<CaseSpec> draw_cases(int n, std::uint64_t seed, const std::vector<std::string>& effects) {
@@ -350,14 +399,23 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   } else {
     truth.size_parameter = info->size_parameter;
     truth.size_unit = info->unit;
-    truth.identifiable = !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
+    truth.design_separates = !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
+    const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed);
+    truth.signal_ratio = signal.ratio;
+    truth.signal_ratio_raw = signal.ratio_raw;
+    truth.signal_delta_mm = signal.delta_mm;
+    truth.detectable = signal.ratio >= detectable_ratio || signal.delta_mm >= detectable_delta_mm;
+    truth.identifiable = truth.design_separates && truth.detectable;
     truth.expected = {{"effect", e}};
     if (!truth.identifiable) {
       truth.expected.push_back({"unidentifiable", e});
       truth.confusable_with = info->look_alikes;
-      truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
-    } else {
-      truth.design_text += "; separates " + e + " (" + info->identifying_design + ")";
+    }
+    if (!truth.design_separates) truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
+    else truth.design_text += "; this design separates " + e;
+    if (!truth.detectable) {
+      truth.expected.push_back({"none", ""});
+      truth.design_text += "; too small to see on this curve (signal below the fill scatter)";
     }
   }
 
@@ -383,6 +441,11 @@ nlohmann::json to_json(const Truth& t) {
           {"size_parameter", t.size_parameter},
           {"size_unit", t.size_unit},
           {"identifiable", t.identifiable},
+          {"design_separates", t.design_separates},
+          {"detectable", t.detectable},
+          {"signal_ratio", t.signal_ratio},
+          {"signal_ratio_raw", t.signal_ratio_raw},
+          {"signal_delta_mm", t.signal_delta_mm},
           {"design", t.design},
           {"design_text", t.design_text},
           {"expected", expected},
@@ -400,6 +463,11 @@ Truth truth_from_json(const nlohmann::json& j) {
   t.size_parameter = j.value("size_parameter", std::string{});
   t.size_unit = j.value("size_unit", std::string{});
   t.identifiable = j.value("identifiable", true);
+  t.design_separates = j.value("design_separates", true);
+  t.detectable = j.value("detectable", true);
+  t.signal_ratio = j.value("signal_ratio", 0.0);
+  t.signal_ratio_raw = j.value("signal_ratio_raw", 0.0);
+  t.signal_delta_mm = j.value("signal_delta_mm", 0.0);
   t.design = j.value("design", std::string{});
   t.design_text = j.value("design_text", std::string{});
   if (j.contains("expected"))

@@ -41,7 +41,15 @@ struct Truth {
   double size = 0;
   std::string size_parameter;  // the physical main parameter, e.g. "cohesion_Pa"
   std::string size_unit;       // e.g. "Pa"
-  bool identifiable = true;    // whether the design can tell the effect from its look-alikes
+  bool identifiable = true;    // design_separates && detectable
+  bool design_separates = true;  // the design is the one that tells the effect from its look-alikes
+  bool detectable = true;      // the effect's signal (below) is above what noise and calibration hide
+  // Largest change the effect makes to a visit's reduced τ/σ (one work segment with its tare),
+  // noise-free, after the best calibration ratio·b + a (b in 0.8-1.3) over all the case's
+  // visits; and to a visit's bed height.
+  double signal_ratio = 0;
+  double signal_ratio_raw = 0;  // the same before calibration
+  double signal_delta_mm = 0;
   std::string design;          // design name
   std::string design_text;     // what was run, in a lab's words, and why it does or does not separate
   std::vector<ExpectedVerdict> expected;

@@ -288,7 +288,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   for (int rep = 1; rep <= design.repetitions; ++rep) {
     // A fresh fill: bed preparation scatters the level and the height (held to ±0.1 mm).
     fill_scale = 1 + opt.fill_scatter * rng.normal();
-    delta_rest = design.bed_height_mm + std::clamp(0.03 * rng.normal(), -0.09, 0.09);
+    delta_rest = design.bed_height_mm + std::clamp(opt.height_scatter_mm * rng.normal(), -0.09, 0.09);
     delta = delta_rest;
     X = design.moisture_pct;
     T = m.ambient_C;

@@ -117,6 +117,7 @@ struct LogRecordingOptions {
   double height_noise_mm = 0.004;
   double noise_correlation = 0.5;   // AR(1) coefficient per sample (kept below what trips the steady detector)
   double fill_scatter = 0.004;      // relative SD of τ/σ between fills
+  double height_scatter_mm = 0.03;  // SD of the bed height set at filling (held to ±0.09 mm)
   double outlier_probability = 0.03;
   bool quantise = true;             // 16-bit steps over the transducers' ranges
 };

@@ -44,6 +44,15 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   } else if (s.verdict == "unidentifiable") {
     s.right = !truth.identifiable && std::find(s.effects.begin(), s.effects.end(), truth.effect) != s.effects.end();
   }
+  s.signal_ratio = truth.signal_ratio;
+  for (const auto& e : truth.expected) {
+    if (e.verdict != s.verdict) continue;
+    if (e.verdict == "none") s.acceptable = true;
+    else if (e.verdict == "effect") s.acceptable = !s.effects.empty() && s.effects.front() == e.effect;
+    else s.acceptable = std::find(s.effects.begin(), s.effects.end(), e.effect) != s.effects.end();
+    if (s.acceptable) break;
+  }
+  if (truth.expected.empty()) s.acceptable = s.right;
   if (truth.effect != "none" && s.verdict == "effect" && s.right && diagnosis.contains("parameters")) {
     s.estimate = parameter_value(diagnosis["parameters"], truth.size_parameter);
     if (s.estimate && truth.size != 0) s.relative_error = std::abs(*s.estimate - truth.size) / std::abs(truth.size);
@@ -63,10 +72,11 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
     std::vector<double> rel_errors;
   };
   std::map<std::string, Tally> per_effect;
-  int right = 0, nulls = 0, null_none = 0;
+  int right = 0, acceptable = 0, nulls = 0, null_none = 0;
   for (std::size_t k = 0; k < truths.size(); ++k) {
     const CaseScore s = score_case(truths[k], diagnoses[k]);
     right += s.right;
+    acceptable += s.acceptable;
     confusion[s.effect][s.named] += 1;
     if (s.effect == "none") {
       ++nulls;
@@ -90,7 +100,8 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
     }
     nlohmann::json c = {{"effect", s.effect},       {"size", s.size},     {"identifiable", s.identifiable},
                         {"verdict", s.verdict},     {"effects", s.effects}, {"named", s.named},
-                        {"right", s.right},         {"design", truths[k].design}};
+                        {"right", s.right},         {"acceptable", s.acceptable},
+                        {"signal_ratio", s.signal_ratio}, {"design", truths[k].design}};
     c["estimate"] = s.estimate ? nlohmann::json(*s.estimate) : nlohmann::json(nullptr);
     c["relative_error"] = s.relative_error ? nlohmann::json(*s.relative_error) : nlohmann::json(nullptr);
     cases.push_back(c);
@@ -130,6 +141,7 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
   out["case_count"] = truths.size();
   out["right"] = right;
   out["accuracy"] = truths.empty() ? nlohmann::json(nullptr) : nlohmann::json(double(right) / static_cast<double>(truths.size()));
+  out["acceptable_rate"] = truths.empty() ? nlohmann::json(nullptr) : nlohmann::json(double(acceptable) / static_cast<double>(truths.size()));
   out["null_cases"] = nulls;
   out["null_none_rate"] = nulls ? nlohmann::json(double(null_none) / nulls) : nlohmann::json(nullptr);
   out["confusion"] = confusion;

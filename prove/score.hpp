@@ -21,6 +21,8 @@ struct CaseScore {
   std::vector<std::string> effects;
   std::string named;           // confusion-matrix column: "none", "unidentifiable" or the first effect
   bool right = false;
+  bool acceptable = false;     // the answer is one of the truth's expected verdicts (e.g. none on an undetectable effect)
+  double signal_ratio = 0;     // the truth's footprint of the effect on τ/σ
   std::optional<double> estimate;        // the diagnosis's value of the truth's size parameter
   std::optional<double> relative_error;  // |estimate − size| / size
 };

@@ -2,6 +2,7 @@
 // through the forcelog reader unchanged, and reducible whatever the effect and design.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -99,6 +100,19 @@ TEST_CASE("a case is reproducible from its seed and changes with it", "[prove]")
   CHECK(blind.truth.expected[1].verdict == "unidentifiable");
   CHECK(make_case({"rolling_resistance", 0.05, "standard", 9}, curve, rig).truth.identifiable == false);
   CHECK_THROWS_AS(make_case({"capillary_cohesion", -1, "standard", 9}, curve, rig), std::invalid_argument);
+
+  // Its footprint decides whether it can be seen at all: a tiny weakening hides in the scatter.
+  CHECK(a.truth.detectable);
+  CHECK(a.truth.signal_ratio > 0.003);
+  const auto tiny = make_case({"centrifugal_vibration", 0.003, "two_heights", 9}, curve, rig);
+  CHECK(tiny.truth.design_separates);
+  CHECK_FALSE(tiny.truth.detectable);
+  CHECK_FALSE(tiny.truth.identifiable);
+  CHECK(tiny.truth.signal_ratio < 0.003);
+  CHECK(std::any_of(tiny.truth.expected.begin(), tiny.truth.expected.end(), [](const auto& e) { return e.verdict == "none"; }));
+  const auto big = make_case({"centrifugal_vibration", 0.08, "two_heights", 9}, curve, rig);
+  CHECK(big.truth.identifiable);
+  CHECK(big.truth.signal_ratio > 0.01);
   CHECK_THROWS_AS(make_case({"capillary_cohesion", 1, "no_such_design", 9}, curve, rig), std::invalid_argument);
 }
 

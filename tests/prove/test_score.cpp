@@ -39,6 +39,14 @@ TEST_CASE("right and wrong, case by case", "[prove]") {
   CHECK(score_case(truth("capillary_cohesion", 100, false), diagnosis("effect", {"capillary_cohesion"})).right);
   const auto named = score_case(truth("wall_slip", 0.1), diagnosis("unidentifiable", {"wall_slip"}));
   CHECK(named.named == "unidentifiable");
+
+  // An effect too small to see: none is acceptable (listed in expected) though not right.
+  Truth tiny = truth("centrifugal_vibration", 0.003, false);
+  tiny.expected = {{"effect", "centrifugal_vibration"}, {"unidentifiable", "centrifugal_vibration"}, {"none", ""}};
+  const auto quiet = score_case(tiny, diagnosis("none"));
+  CHECK_FALSE(quiet.right);
+  CHECK(quiet.acceptable);
+  CHECK_FALSE(score_case(tiny, diagnosis("effect", {"wall_slip"})).acceptable);
 }
 
 TEST_CASE("the main parameter's relative error, by name or effect-qualified name", "[prove]") {
