@@ -9,10 +9,14 @@ add_executable(rheo
   cmd_sim_spider8.cpp
   cmd_sim_lenze.cpp
   cmd_simulate.cpp
-  cmd_live_demo.cpp)
+  cmd_live_demo.cpp
+  cmd_prove.cpp)
 target_include_directories(rheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheo PRIVATE rheo_warnings rheo::core rheo::profile rheo::store rheo::forcelog
   rheo::reduction rheo::report rheo::daq rheo::sim rheo::run rheo::rig CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-target_link_libraries(rheo PRIVATE rheo::live)
+target_link_libraries(rheo PRIVATE rheo::live rheo::prove)
 install(TARGETS rheo RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/hw-profiles/ DESTINATION share/rheo/hw-profiles)
+# `rheo prove make` defaults to the bundled simulated curve of the source tree.
+set_property(SOURCE cmd_prove.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  RHEO_BUNDLED_CURVE="${PROJECT_SOURCE_DIR}/examples/dem-opalinski-2016-14pct.json")

@@ -14,4 +14,5 @@ void add_sim_spider8_command(CLI::App& sim);
 void add_sim_lenze_command(CLI::App& sim);
 void add_simulate_commands(CLI::App& rheo);  // `rheo simulate`, `rheo compare`
 void add_live_demo_command(CLI::App& rheo);  // `rheo live-demo`
+void add_prove_commands(CLI::App& rheo);     // `rheo prove make`
 }  // namespace rheo::app

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   rheo::app::add_sim_lenze_command(*sim);
   rheo::app::add_simulate_commands(rheo);
   rheo::app::add_live_demo_command(rheo);
+  rheo::app::add_prove_commands(rheo);
 
   try {
     rheo.parse(argc, argv);
