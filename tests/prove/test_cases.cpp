@@ -176,3 +176,17 @@ TEST_CASE("every effect under each of its designs, and a null under every design
     }
   }
 }
+
+TEST_CASE("the bundled DEM curve reads and drives a case", "[prove]") {
+  const auto curve = read_bed_curve(std::string(RHEO_SOURCE_DIR) + "/examples/dem-opalinski-2016-14pct.json");
+  CHECK(curve.points.size() == 8);
+  CHECK(curve.sigma_Pa == Approx(8000).margin(100));
+  CHECK(curve.min_rate_per_s() == 3);
+  CHECK(curve.max_rate_per_s() == 600);
+  CHECK(curve.points.front().solid_fraction > 0.7);
+  const auto rig = test::test_rig();
+  const auto c = make_case({"none", 0, "sigma_series", 3}, curve, rig);
+  for (const auto& log : c.logs) CHECK(reduction::reduce_log(log, rig).points.size() == 8);
+  CHECK_THROWS(bed_curve_from_json(nlohmann::json::array(), "empty"));
+  CHECK_THROWS(bed_curve_from_json(nlohmann::json::parse(R"([{"gamma_dot_per_s": 5, "ratio": 0.3}])"), "no sigma"));
+}
