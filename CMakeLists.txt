@@ -47,6 +47,7 @@ add_subdirectory(daq)
 add_subdirectory(rig)
 add_subdirectory(run)
 add_subdirectory(sim)
+add_subdirectory(prove)
 add_subdirectory(app)
 
 if(RHEO_BUILD_TESTS)
