@@ -60,9 +60,8 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
   drive_endpoint_ = daq::open_device_endpoint("pty");
   profile_.amplifier.link.port = amplifier_endpoint_->address();
   profile_.drive.link.port = drive_endpoint_->address();
-  // A pty carries bytes, not a character format: Linux refuses CS7 on it. LECOM telegrams are
-  // 7-bit ASCII, so 8 data bits carry them unchanged.
-  profile_.drive.link.data_bits = 8;
+  // The drive keeps the profile's 7E1: the serial transport accepts any format on a pty
+  // (daq/transport/serial_transport.hpp).
   // Watchdog time as the host sets it, in simulated seconds: the same wall-clock silence trips it.
   profile_.drive.watchdog_s = rig.drive.watchdog_s * options.time_scale;
 

@@ -2,6 +2,8 @@
 
 #include <linux/serial.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 
 #include "daq/transport/detail/asio.hpp"
@@ -22,7 +24,7 @@ struct SerialTransport::Impl {
 
 namespace {
 
-void apply(asio::serial_port& port, const SerialSettings& s, const std::string& device) {
+void apply(asio::serial_port& port, const SerialSettings& s, const std::string& device, bool pty) {
   using base = asio::serial_port_base;
   boost::system::error_code ec;
   port.set_option(base::baud_rate(s.baud), ec);
@@ -60,13 +62,25 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
                              (now.c_iflag & (INPCK | IGNPAR)) == (tio.c_iflag & (INPCK | IGNPAR));
     if (!iflags_took) throw LinkError(device + ": cannot set parity: " + std::strerror(err));
   }
-  port.set_option(base::character_size(s.data_bits), ec);
+  // A pty has no UART: Linux forces CS8 on it (drivers/tty/pty.c, pty_set_termios) and glibc's
+  // tcsetattr reports EINVAL when the CSIZE asked for did not take. A 7-bit character travels
+  // unchanged in an 8-bit byte, so on a pty the line stays at 8 data bits whatever the profile says.
+  port.set_option(base::character_size(pty ? 8u : s.data_bits), ec);
   if (!ec) port.set_option(base::stop_bits(s.stop_bits == 1 ? base::stop_bits::one : base::stop_bits::two), ec);
   if (!ec) port.set_option(base::flow_control(base::flow_control::none), ec);
   if (ec) throw LinkError(device + ": cannot set " + to_string(s) + ": " + ec.message());
 }
 
 }  // namespace
+
+bool is_pty_slave(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISCHR(st.st_mode)) return false;
+  // Linux's device numbers (Documentation/admin-guide/devices.txt): Unix98 pty slaves
+  // (/dev/pts/N) are majors 136-143, the legacy BSD slaves (/dev/ttyp*) major 3.
+  const unsigned m = ::major(st.st_rdev);
+  return (m >= 136 && m <= 143) || m == 3;
+}
 
 SerialTransport::SerialTransport(std::string device_path, const SerialSettings& settings)
     : impl_(std::make_unique<Impl>()), device_path_(std::move(device_path)), settings_(settings) {
@@ -88,7 +102,7 @@ std::size_t SerialTransport::read_some(std::span<std::uint8_t> buffer, std::chro
 }
 
 void SerialTransport::configure(const SerialSettings& settings) {
-  apply(impl_->port, settings, device_path_);
+  apply(impl_->port, settings, device_path_, pty_);
   settings_ = settings;
 }
 
@@ -101,7 +115,15 @@ void SerialTransport::reopen() {
   boost::system::error_code ec;
   impl_->port.open(device_path_, ec);
   if (ec) throw LinkError("cannot open serial port " + device_path_ + ": " + ec.message());
-  apply(impl_->port, settings_, device_path_);
+  pty_ = is_pty_slave(impl_->port.native_handle());
+  if (pty_ && !pty_noted_) {
+    pty_noted_ = true;
+    log_link_note(device_path_ + " is a pty: it carries bytes, not a character format; " + to_string(settings_) +
+                  " is accepted as asked" +
+                  (settings_.data_bits != 8 ? " (its " + std::to_string(settings_.data_bits) + "-bit characters travel in 8-bit bytes)" : "") +
+                  (settings_.parity != Parity::none ? ", parity only as the input flags a simulator can read" : ""));
+  }
+  apply(impl_->port, settings_, device_path_, pty_);
   discard_input();
 }
 
@@ -119,6 +141,8 @@ std::uint64_t SerialTransport::line_errors() const {
          static_cast<std::uint64_t>(counts.overrun) + static_cast<std::uint64_t>(counts.buf_overrun);
 }
 
-std::string SerialTransport::describe() const { return "serial:" + device_path_ + "@" + to_string(settings_); }
+std::string SerialTransport::describe() const {
+  return (pty_ ? "pty:" : "serial:") + device_path_ + "@" + to_string(settings_);
+}
 
 }  // namespace rheo::daq

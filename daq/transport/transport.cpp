@@ -1,6 +1,8 @@
 #include "daq/transport/transport.hpp"
 
+#include <atomic>
 #include <charconv>
+#include <cstdio>
 
 #include "daq/transport/serial_transport.hpp"
 #include "daq/transport/tcp_transport.hpp"
@@ -29,6 +31,17 @@ SerialSettings serial_settings(const profile::SerialLink& link) {
                                                     : Parity::odd;
   s.stop_bits = link.stop_bits;
   return s;
+}
+
+namespace {
+std::atomic<LinkNoteSink> link_note_sink{nullptr};
+}  // namespace
+
+void set_link_note_sink(LinkNoteSink sink) { link_note_sink.store(sink); }
+
+void log_link_note(const std::string& note) {
+  if (const LinkNoteSink sink = link_note_sink.load()) return sink(note);
+  std::fprintf(stderr, "rheo: %s\n", note.c_str());
 }
 
 std::unique_ptr<Transport> open_transport(const std::string& endpoint, const SerialSettings& settings) {

@@ -86,6 +86,13 @@ class Transport {
   }
 };
 
+// Where a transport says something worth one line of log (a pty accepting a character format it
+// cannot carry). Default: "rheo: <note>" on standard error. Tests and GUIs may redirect it;
+// nullptr restores the default.
+using LinkNoteSink = void (*)(const std::string& note);
+void set_link_note_sink(LinkNoteSink sink);
+void log_link_note(const std::string& note);
+
 // Opens an endpoint by name: "tcp:HOST:PORT" for a serial-device server; anything else
 // ("/dev/ttyS0", "/dev/pts/5", optionally prefixed "serial:") is a device path, opened as a
 // serial port with `settings`.

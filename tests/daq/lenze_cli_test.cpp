@@ -139,16 +139,16 @@ std::string patched_profile(const std::string& from, const std::string& to, cons
 struct Sim {
   Child process;
   std::string port;
-  explicit Sim(std::vector<std::string> extra)
+  explicit Sim(std::vector<std::string> extra, const std::string& link = "tcp:0")
       : process([&] {
-          std::vector<std::string> a{rheo_binary, "sim", "lenze", "--link", "tcp:0"};
+          std::vector<std::string> a{rheo_binary, "sim", "lenze", "--link", link};
           a.insert(a.end(), extra.begin(), extra.end());
           return a;
         }()) {
     auto first = process.line();
     REQUIRE(first);
     port = *first;
-    REQUIRE(port.rfind("tcp:", 0) == 0);
+    REQUIRE(port.rfind(link == "pty" ? "/dev/pts/" : "tcp:", 0) == 0);
   }
   // Asks the simulated drive over LECOM, as a second host would.
   template <class F>
@@ -266,4 +266,41 @@ TEST_CASE("cli: status, read and write", "[lenze][cli]") {
   Child unknown({rheo_binary, "lenze", "read", "--port", sim.port, "--code", "C0999"});
   CHECK(unknown.wait() == 1);
   CHECK_THAT(unknown.output(), Catch::Contains("has no code C0999"));
+}
+
+namespace {
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+}  // namespace
+
+// What a new user does first: `rheo sim lenze` (a pty by default) and `rheo lenze status` on it,
+// with the rig's own profile (9600-7E1). A pty carries bytes, not a character format: the
+// transport accepts 7E1 there and says so once. The same over TCP, where there is no UART at all.
+TEST_CASE("lenze cli: rheo lenze status and set-speed on rheo sim lenze with the rig's 7E1 profile, on a pty and on TCP",
+          "[lenze][cli]") {
+  const std::string link = GENERATE(std::string("pty"), std::string("tcp:0"));
+  INFO("link " << link);
+  Sim sim({"--profile", profile_path()}, link);
+  Child status({rheo_binary, "lenze", "status", "--port", sim.port, "--profile", profile_path()});
+  CHECK(status.wait() == 0);
+  INFO(status.output());
+  CHECK_THAT(status.output(), Catch::Contains("output frequency: 0.00 Hz") &&
+                                  Catch::Contains("controller inhibited, pulses off") &&
+                                  Catch::Contains("current fault:    noEr"));
+  CHECK_THAT(status.output(), !Catch::Contains("cannot set"));
+  if (link == "pty") {
+    CHECK_THAT(status.output(), Catch::Contains("drive 01 on pty:" + sim.port + "@9600-7E1"));
+    CHECK(count_of(status.output(), sim.port + " is a pty") == 1);
+    CHECK_THAT(status.output(), Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
+  } else {
+    CHECK(count_of(status.output(), "is a pty") == 0);
+  }
+  Child run = set_speed(sim, 100, 1.5);
+  CHECK(run.wait() == 0);
+  INFO(run.output());
+  CHECK_THAT(run.output(), Catch::Contains("actual speed:") && Catch::Contains("drive inhibited (C0040 = 0 ACKed)"));
+  check_inhibited_by_host(sim);
 }

@@ -71,14 +71,14 @@ Run run(const std::string& command) {
   return r;
 }
 
-// The rows on standard output; driver events ("spider8: warning ...") go to standard error, which
-// run() merges.
+// The rows on standard output; driver events ("spider8: warning ...") and link notes ("rheo:
+// /dev/pts/3 is a pty ...") go to standard error, which run() merges.
 std::vector<std::vector<double>> csv_rows(const std::string& text) {
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.starts_with("spider8:")) continue;
+    if (line.starts_with("spider8:") || line.starts_with("rheo:")) continue;
     std::vector<double> fields;
     std::istringstream fs(line);
     std::string f;
@@ -125,6 +125,27 @@ TEST_CASE("rheo spider8 read streams rows from rheo sim spider8 over a pty") {
     CHECK(bad.status != 0);
     CHECK_THAT(bad.out, Catch::Contains("sample rate 55"));
   }
+}
+
+namespace {
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("spider8 cli: rheo spider8 probe on the pty of rheo sim spider8 at the rig's 8E1, then at 76800 baud") {
+  SimProcess sim({"--link", "pty"});
+  REQUIRE(sim.address.starts_with("/dev/pts/"));
+  const auto probe = run(rheo + " spider8 probe --port " + sim.address + " --baud 76800");
+  INFO(probe.out);
+  CHECK(probe.status == 0);
+  CHECK_THAT(probe.out, Catch::Contains("HBM,Spider8-55/01,F00197,P24") &&
+                            Catch::Contains("link      pty:" + sim.address + "@76800-8E1"));
+  // Said once, although the baud switch configures the line a second time.
+  CHECK(count_of(probe.out, sim.address + " is a pty") == 1);
+  CHECK_THAT(probe.out, Catch::Contains("9600-8E1 is accepted as asked"));
 }
 
 TEST_CASE("rheo sim spider8 serves on TCP too") {

@@ -97,7 +97,6 @@ TEST_CASE("kill -9 of rheo acquire mid-run: the drive's communication monitoring
   std::string text = base.toml_text;
   text = replace_line(text, "port = \"/dev/ttyS0\"", "port = \"" + rig.profile().amplifier.link.port + "\"");
   text = replace_line(text, "port = \"/dev/ttyS1\"", "port = \"" + rig.profile().drive.link.port + "\"");
-  text = replace_line(text, "data_bits = 7", "data_bits = 8");  // a pty refuses CS7; see rig/simulated_rig.cpp
   text = replace_line(text, "watchdog_s = 1.0", fmt::format("watchdog_s = {}", rig.profile().drive.watchdog_s));
   const auto profile_path = dir / "rig-on-ptys.toml";
   std::ofstream(profile_path) << text;
