@@ -2,7 +2,8 @@
 // LAMMPS inputs of the identical strip, generated from a prepared ShearCell: the same grains,
 // positions and velocities (data file), the same contact law (pair granular hertz/material,
 // mindlin/force, damping tsuji), walls, load, time step and rates, with the same strains per
-// rate. Run with `lmp -in in.shear` inside the folder; read back with sim/lammps_output.hpp.
+// rate. Run with `lmp -in in.shear` inside the folder; bench/dem/lammps_report.cpp reads log.lammps
+// back and sets it beside our run (bench/dem/run_lammps_comparison.sh does both).
 #include <string>
 #include <vector>
 

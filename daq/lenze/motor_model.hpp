@@ -8,8 +8,8 @@
 
 namespace rheo::daq::lenze {
 
-// Torque the cell asks of the gearbox output shaft. Constant now; the powder bed of the rig model
-// plugs in here later.
+// Torque the cell asks of the gearbox output shaft: ConstantLoad below (`rheo sim lenze --load-Nm`),
+// or the simulated rig's plant (rig/simulated_rig.cpp: the powder bed and the seal, plant/).
 class LoadTorque {
  public:
   virtual ~LoadTorque() = default;
