@@ -38,7 +38,8 @@ struct OpenOptions {
   bool must_exist = false;
   // A quota: the store refuses to grow beyond about this size, exactly as on a full disk
   // (StoreFullError). Tests use it to fill the "disk" without filling the machine's.
-  std::optional<std::uint64_t> max_size_bytes;
+  // (The {} lets designated initialisers leave it out without -Wmissing-field-initializers.)
+  std::optional<std::uint64_t> max_size_bytes{};
 };
 
 class Store {
