@@ -31,10 +31,16 @@ namespace {
 
 // The simulated operator of a dry run: does what each prompt asks, on the simulated rig, and
 // takes a few seconds of amplifier time to do it (the plate settling shows in the log as idle).
+// At the "fill the cell" prompt (the one that shows δ) it fills the cell afresh, once: the plant
+// draws that fill's bed (plant::FillScatter), so repetitions differ as on a real rig.
 class DryRunOperator final : public run::Operator {
  public:
   explicit DryRunOperator(rig::SimulatedRig& rig) : rig_(rig) {}
   bool prompt_done(const run::Step& step, double elapsed_s, double /*bed_height_mm*/) override {
+    if (step.show_bed_height && step.rep != filled_rep_) {
+      filled_rep_ = step.rep;
+      rig_.fill_cell();
+    }
     if (step.plate_lifted) rig_.lift_plate();
     else rig_.lower_plate();
     return elapsed_s >= 5.0;
@@ -42,6 +48,7 @@ class DryRunOperator final : public run::Operator {
 
  private:
   rig::SimulatedRig& rig_;
+  int filled_rep_ = 0;
 };
 
 // The operator at the rig: the prompt and the live bed height are on the status line (and the
@@ -180,6 +187,9 @@ void dryrun_command(const RunArgs& a) {
   options.seed = static_cast<std::int64_t>(a.seed);
   options.device_clock_scale = a.speedup;
   options.metadata_json = nlohmann::json{{"dry_run", true}, {"speedup", a.speedup}, {"plant", "mu(I) bed, plant/bed_model.hpp"},
+                                         {"fill_scatter", {{"packing_sd", sim.fill.packing_sd},
+                                                           {"friction_per_packing", sim.fill.friction_per_packing},
+                                                           {"height_sd_mm", sim.fill.height_sd_mm}}},
                                          {"moisture_pct", sim.powder.moisture_pct}}.dump();
   std::cerr << fmt::format("rheo: dry run of {} on simulated {} (SPIDER8 on {}, Lenze on {}), {}x real time\n", a.plan,
                            rig_profile.id, rig.profile().amplifier.link.port, rig.profile().drive.link.port, a.speedup);
@@ -222,7 +232,7 @@ void add_run_commands(CLI::App& rheo) {
   dry->add_option("--speedup", args.speedup, "simulated seconds per wall-clock second")->capture_default_str()->check(CLI::Range(1.0, 500.0));
   dry->add_option("--db", args.db, "SQLite run store")->capture_default_str();
   dry->add_option("--report", args.report_dir, "folder for the report (points, figure)")->capture_default_str();
-  dry->add_option("--seed", args.seed, "noise seed of the simulated rig")->capture_default_str();
+  dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")->capture_default_str();
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
   dry->add_option("--live-port", args.live_port, "serve the live page on http://127.0.0.1:PORT/ (0 = any free port)");
   dry->callback([] { dryrun_command(args); });

@@ -17,6 +17,8 @@ double cell_torque_Nm(const profile::Geometry& g, double Ft_N) {
   return Ft_N * g.moment_arm_mm * 1e-3;  // torque balance at the moment arm (Opalinski et al. 2016, Eq. 3)
 }
 
+double static_friction(const PowderModel& p) { return p.mu_s_dry + p.mu_s_per_pct * p.moisture_pct; }
+
 SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powder, const SealFriction& seal,
                          double speed_rpm) {
   SteadyTruth s{};
@@ -33,7 +35,7 @@ SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powd
   s.Fn_N = powder.Fn_at_rest_N + (powder.Fn_at_rest_N >= 0 ? 1 : -1) * powder.Fn_per_shear_rate_N_s * s.gamma_dot_per_s;
   s.sigma_Pa = reduction::normal_stress_Pa(rig.geometry, s.Fn_N, s.tare_Fn_N);
   const double I = s.gamma_dot_per_s * powder.particle_d_mm * 1e-3 / std::sqrt(s.sigma_Pa / powder.particle_density_kg_m3);
-  const double mu_s = powder.mu_s_dry + powder.mu_s_per_pct * powder.moisture_pct;
+  const double mu_s = static_friction(powder);
   s.ratio = mu_s + (powder.mu_2 - mu_s) / (1 + powder.I_0 / I);  // μ(I): Jop, Forterre & Pouliquen 2006, Eq. 2
   s.tau_Pa = s.ratio * s.sigma_Pa;
   s.Ft_N = Ft_for_tau(rig.geometry, s.tau_Pa) + s.tare_Ft_N;

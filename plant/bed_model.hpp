@@ -34,6 +34,9 @@ struct SteadyTruth {
   double setpoint_rpm, gamma_dot_per_s, sigma_Pa, tau_Pa, ratio, Fn_N, Ft_N, tare_Fn_N, tare_Ft_N, bed_height_mm;
 };
 
+// μ_s of a powder: mu_s_dry + mu_s_per_pct * moisture_pct.
+double static_friction(const PowderModel& powder);
+
 // The model's exact steady state at one cell speed on one rig (what a perfect reduction returns).
 SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powder, const SealFriction& seal,
                          double speed_rpm);

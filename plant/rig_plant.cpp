@@ -23,19 +23,49 @@ double gaussian(std::uint64_t seed, std::uint64_t channel, std::uint64_t index) 
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);  // Box-Muller
 }
 
+// The fills' draws use their own channels, apart from the transducers' (0, 1, 2).
+constexpr std::uint64_t fill_packing_channel = 16, fill_height_channel = 17;
+
 }  // namespace
 
+BedFill draw_fill(const PowderModel& nominal, const FillScatter& scatter, std::uint64_t seed, int number) {
+  BedFill f;
+  f.number = number;
+  f.powder = nominal;
+  const auto k = static_cast<std::uint64_t>(number);
+  f.packing_deviation = scatter.packing_sd * gaussian(seed, fill_packing_channel, k);
+  // μ_s = (mu_s_dry + mu_s_per_pct w)(1 + m ε): both terms scale, so μ_s's moisture slope does too.
+  const double factor = 1 + scatter.friction_per_packing * f.packing_deviation;
+  f.powder.mu_s_dry *= factor;
+  f.powder.mu_s_per_pct *= factor;
+  f.powder.bed_height_mm += scatter.height_sd_mm * gaussian(seed, fill_height_channel, k);
+  return f;
+}
+
 RigPlant::RigPlant(const profile::RigProfile& rig, PowderModel powder, SealFriction seal, TransducerNoise noise,
-                   std::uint64_t seed, double settle_time_constant_s)
-    : rig_(rig), powder_(powder), seal_(seal), noise_(noise), seed_(seed), tau_s_(settle_time_constant_s) {
+                   std::uint64_t seed, double settle_time_constant_s, FillScatter fill_scatter)
+    : rig_(rig),
+      powder_(powder),
+      fill_scatter_(fill_scatter),
+      seal_(seal),
+      noise_(noise),
+      seed_(seed),
+      tau_s_(settle_time_constant_s) {
+  fill_.powder = powder_;
   state_ = target(0);
+}
+
+const BedFill& RigPlant::new_fill() {
+  fill_ = draw_fill(powder_, fill_scatter_, seed_, fill_.number + 1);
+  return fill_;
 }
 
 PlantReadings RigPlant::target(double cell_speed_rpm) const {
   const double rpm = std::max(0.0, cell_speed_rpm);
-  const SteadyTruth s = steady_truth(rig_, powder_, seal_, std::max(rpm, 1e-6));
-  if (plate_lifted_) return {s.tare_Fn_N, seal_.Ft_N + seal_.Ft_per_rpm_N * rpm, powder_.bed_height_mm};
-  if (rpm <= 0) return {powder_.Fn_at_rest_N, 0.0, powder_.bed_height_mm};
+  const PowderModel& bed = fill_.powder;
+  const SteadyTruth s = steady_truth(rig_, bed, seal_, std::max(rpm, 1e-6));
+  if (plate_lifted_) return {s.tare_Fn_N, seal_.Ft_N + seal_.Ft_per_rpm_N * rpm, bed.bed_height_mm};
+  if (rpm <= 0) return {bed.Fn_at_rest_N, 0.0, bed.bed_height_mm};
   return {s.Fn_N, s.Ft_N, s.bed_height_mm};
 }
 

@@ -19,11 +19,44 @@ struct PlantReadings {
   double Fn_N = 0, Ft_N = 0, delta_mm = 0;
 };
 
+// A real bed differs from fill to fill: the operator pours, levels and sets the plate by hand, so
+// each fill packs a little differently and sits at a slightly different height. The stated model
+// (assumptions, not measurements; set both SDs to 0 for the noise-free bed):
+//   each fill k draws ε_k ~ N(0, packing_sd), the relative deviation of the bed's bulk solid
+//     fraction from its mean (1.5 %: hand-poured, levelled beds of a fine powder; assumed);
+//   its static friction follows the packing, μ_s,k = μ_s (1 + friction_per_packing ε_k) (a denser
+//     bed has more contacts, and in a moist powder more liquid bridges; 1:1 assumed);
+//   its height at rest is where the operator set it, δ_k = δ + N(0, height_sd_mm) (0.03 mm: a
+//     third of the bundled plan's ±0.10 mm tolerance, so that a setting is almost always in it).
+// Through μ(I) this gives τ/σ_n an SD between fills of about 1.5 % at 5 rpm, falling to about 0.8 %
+// at 300 rpm (where μ_2 weighs more than μ_s); σ_n, set by the plate's weight, barely moves.
+// The draws depend on (seed, k) alone: a seed reproduces its fills.
+struct FillScatter {
+  double packing_sd = 0.015;
+  double friction_per_packing = 1.0;
+  double height_sd_mm = 0.03;
+};
+
+struct BedFill {
+  int number = 0;              // 1 = the first fill; 0 = the nominal bed (no fill drawn yet)
+  double packing_deviation = 0;  // ε
+  PowderModel powder;          // the nominal powder with this fill's μ_s and bed height
+};
+
+// Fill `number` (1, 2, ...) of `nominal` under `scatter`, seeded by `seed`.
+BedFill draw_fill(const PowderModel& nominal, const FillScatter& scatter, std::uint64_t seed, int number);
+
 // Not thread-safe: the simulated rig serialises access.
 class RigPlant {
  public:
   RigPlant(const profile::RigProfile& rig, PowderModel powder, SealFriction seal, TransducerNoise noise,
-           std::uint64_t seed, double settle_time_constant_s = 4.0);
+           std::uint64_t seed, double settle_time_constant_s = 4.0, FillScatter fill_scatter = {});
+
+  // The operator fills the cell afresh (the plan's "fill the cell" prompt): the next fill is drawn
+  // (draw_fill) and the bed answers with it from now on. Returns it.
+  const BedFill& new_fill();
+  // The bed now: the nominal one until the first new_fill().
+  const BedFill& fill() const { return fill_; }
 
   void lift_plate() { plate_lifted_ = true; }
   void lower_plate() { plate_lifted_ = false; }
@@ -44,7 +77,9 @@ class RigPlant {
   PlantReadings target(double cell_speed_rpm) const;
 
   profile::RigProfile rig_;
-  PowderModel powder_;
+  PowderModel powder_;  // nominal
+  FillScatter fill_scatter_;
+  BedFill fill_;         // the bed in the cell
   SealFriction seal_;
   TransducerNoise noise_;
   std::uint64_t seed_;

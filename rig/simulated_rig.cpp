@@ -11,7 +11,7 @@ namespace rheo::rig {
 // are never held together (the drive calls cell_torque_Nm with its own lock held).
 struct SimulatedRig::Coupling final : daq::spider8::SignalSource, daq::lenze::LoadTorque {
   Coupling(const profile::RigProfile& rig, const SimulatedRigOptions& o)
-      : profile(rig), plant(rig, o.powder, o.seal, o.noise, o.seed, o.settle_time_constant_s) {}
+      : profile(rig), plant(rig, o.powder, o.seal, o.noise, o.seed, o.settle_time_constant_s, o.fill) {}
 
   double mV_per_V(int channel, std::uint64_t sample_index, double rate_hz) override {
     const double speed = drive ? drive->state().cell_rpm : 0.0;
@@ -38,6 +38,7 @@ struct SimulatedRig::Coupling final : daq::spider8::SignalSource, daq::lenze::Lo
   mutable std::mutex mutex;
   plant::RigPlant plant;
   plant::PlantReadings readings;
+  std::vector<plant::BedFill> fills;
   std::uint64_t last_index = ~0ULL;
   std::atomic<double> torque_Nm{0.0};
   const daq::lenze::SimulatedDrive* drive = nullptr;
@@ -79,6 +80,15 @@ SimulatedRig::~SimulatedRig() {
   if (drive_thread_.joinable()) drive_thread_.join();
 }
 
+plant::BedFill SimulatedRig::fill_cell() {
+  std::lock_guard lock(coupling_->mutex);
+  coupling_->fills.push_back(coupling_->plant.new_fill());
+  return coupling_->fills.back();
+}
+std::vector<plant::BedFill> SimulatedRig::fills() const {
+  std::lock_guard lock(coupling_->mutex);
+  return coupling_->fills;
+}
 void SimulatedRig::lift_plate() {
   std::lock_guard lock(coupling_->mutex);
   coupling_->plant.lift_plate();

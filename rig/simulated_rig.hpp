@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "daq/lenze/simulator.hpp"
 #include "daq/spider8/simulator.hpp"
@@ -22,6 +23,7 @@ struct SimulatedRigOptions {
   plant::PowderModel powder;
   plant::SealFriction seal;
   plant::TransducerNoise noise;
+  plant::FillScatter fill;  // the bed's scatter from fill to fill, seeded by `seed`
   double settle_time_constant_s = 4;
 };
 
@@ -38,7 +40,11 @@ class SimulatedRig {
   const profile::RigProfile& profile() const { return profile_; }
   const SimulatedRigOptions& options() const { return options_; }
 
-  // What the (simulated) operator does at a prompt.
+  // What the (simulated) operator does at a prompt. fill_cell() is the plan's "fill the cell"
+  // prompt: the plant draws the next fill's bed (plant::draw_fill); call it once per fill.
+  plant::BedFill fill_cell();
+  // Every fill so far, in order (empty before the first: the nominal bed).
+  std::vector<plant::BedFill> fills() const;
   void lift_plate();
   void lower_plate();
   bool plate_lifted() const;

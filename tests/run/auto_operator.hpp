@@ -1,6 +1,6 @@
 #pragma once
 // What the run tests share: the simulated operator, who does what each prompt asks on the
-// simulated rig (lifts or lowers the plate) and takes `seconds` of amplifier time to do it, and a
+// simulated rig (fills the cell, lifts or lowers the plate) and takes `seconds` of amplifier time to do it, and a
 // short plan (two speeds, automatic tare) that completes in seconds at 50x.
 #include <string>
 
@@ -13,6 +13,10 @@ class AutoOperator final : public run::Operator {
  public:
   explicit AutoOperator(rig::SimulatedRig& rig, double seconds = 3.0) : rig_(rig), seconds_(seconds) {}
   bool prompt_done(const run::Step& step, double elapsed_s, double) override {
+    if (step.show_bed_height && step.rep != filled_rep_) {  // "fill the cell": a new bed, once
+      filled_rep_ = step.rep;
+      rig_.fill_cell();
+    }
     if (step.plate_lifted) rig_.lift_plate();
     else rig_.lower_plate();
     ++prompts;
@@ -23,6 +27,7 @@ class AutoOperator final : public run::Operator {
  private:
   rig::SimulatedRig& rig_;
   double seconds_;
+  int filled_rep_ = 0;
 };
 
 inline std::string short_plan_toml(int repetitions, const std::string& more_tables = "") {

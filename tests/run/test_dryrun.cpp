@@ -2,6 +2,7 @@
 // must complete, every row must be in the store, and its reduction must return the plant's input.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "plant/bed_model.hpp"
@@ -46,14 +47,24 @@ TEST_CASE("a dry run of a short plan completes and its reduction returns the pla
   REQUIRE(log.rows() == outcome.rows);
   for (std::size_t i = 1; i < log.rows(); ++i) REQUIRE(log.t_s[i] - log.t_s[i - 1] == Approx(0.02));
 
+  // Each repetition is a fill of its own (plant::FillScatter): the input is the mean of the two
+  // fills' steady states, and the two fills differ.
+  const auto fills = rig.fills();
+  REQUIRE(fills.size() == 2);
+  CHECK(fills[0].number == 1);
+  CHECK(fills[1].number == 2);
+  CHECK(plant::static_friction(fills[0].powder) != plant::static_friction(fills[1].powder));
   const auto reduced = reduction::reduce_log(log, profile);
   REQUIRE(reduced.points.size() == 2);
   for (const auto& p : reduced.points) {
-    const auto truth = plant::steady_truth(profile, options.powder, options.seal, p.setpoint_rpm);
+    const auto t1 = plant::steady_truth(profile, fills[0].powder, options.seal, p.setpoint_rpm);
+    const auto t2 = plant::steady_truth(profile, fills[1].powder, options.seal, p.setpoint_rpm);
     INFO("setpoint " << p.setpoint_rpm);
     CHECK(p.tau_Pa.n == 2);
-    CHECK(p.sigma_Pa.mean == Approx(truth.sigma_Pa).epsilon(0.003));
-    CHECK(p.tau_Pa.mean == Approx(truth.tau_Pa).epsilon(0.01));
-    CHECK(p.ratio.mean == Approx(truth.ratio).epsilon(0.01));
+    CHECK(p.sigma_Pa.mean == Approx((t1.sigma_Pa + t2.sigma_Pa) / 2).epsilon(0.003));
+    CHECK(p.tau_Pa.mean == Approx((t1.tau_Pa + t2.tau_Pa) / 2).epsilon(0.005));
+    CHECK(p.ratio.mean == Approx((t1.ratio + t2.ratio) / 2).epsilon(0.005));
+    // The SD of two repetitions is |r1 - r2| / sqrt(2): the fills' difference, not the noise's.
+    CHECK(p.ratio.sd == Approx(std::abs(t1.ratio - t2.ratio) / std::sqrt(2.0)).epsilon(0.25).margin(0.0005));
   }
 }
