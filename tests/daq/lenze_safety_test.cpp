@@ -1,7 +1,8 @@
 // Every exit path of a program that enabled the drive ends with the simulated drive inhibited:
 // normal end, error, exception, lost link (broadcast fallback, and the drive's own CE0 when even
 // that cannot get through), host silence with monitoring on. The signal and kill -9 paths run the
-// real binary: lenze_cli_test.cpp.
+// real binary: lenze_cli_test.cpp; std::exit and std::terminate a child process running the engine:
+// tests/run/test_exit_hooks.cpp.
 #include <catch2/catch.hpp>
 
 #include <stdexcept>
