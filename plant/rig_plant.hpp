@@ -28,8 +28,8 @@ struct PlantReadings {
 //     bed has more contacts, and in a moist powder more liquid bridges; 1:1 assumed);
 //   its height at rest is where the operator set it, δ_k = δ + N(0, height_sd_mm) (0.03 mm: a
 //     third of the bundled plan's ±0.10 mm tolerance, so that a setting is almost always in it).
-// Through μ(I) this gives τ/σ_n an SD between fills of about 1.5 % at 5 rpm, falling to about 0.8 %
-// at 300 rpm (where μ_2 weighs more than μ_s); σ_n, set by the plate's weight, barely moves.
+// Through μ(I) this gives τ/σ_n an SD between fills of 1.5 % at 5 rpm (0.009), falling to 0.6 %
+// at 300 rpm (0.005), where μ_2 weighs more than μ_s; σ_n, set by the plate's weight, barely moves.
 // The draws depend on (seed, k) alone: a seed reproduces its fills.
 struct FillScatter {
   double packing_sd = 0.015;

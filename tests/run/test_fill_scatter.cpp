@@ -93,11 +93,9 @@ TEST_CASE("plant: tau/sigma_n scatters between fills by 1-3 % at low speed, as m
     const double relative_sd = r.sd / r.mean;
     CHECK(r.sd == Approx(predicted_sd).epsilon(0.08));
     if (rpm == 5.0) {
-      CHECK(relative_sd > 0.012);
-      CHECK(relative_sd < 0.018);  // the model's figure: about 1.5 % at 5 rpm
+      CHECK(relative_sd == Approx(0.0146).epsilon(0.08));  // the model's figure: 1.5 % at 5 rpm
     } else {
-      CHECK(relative_sd > 0.006);
-      CHECK(relative_sd < 0.010);  // and about 0.8 % at 300 rpm
+      CHECK(relative_sd == Approx(0.0061).epsilon(0.08));  // and 0.6 % at 300 rpm
     }
     CHECK(mean_sd(sigma).sd / mean_sd(sigma).mean < 0.001);  // σ_n is the plate's weight
   }
