@@ -1,7 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <numeric>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -73,6 +77,50 @@ TEST_CASE("pty: the slave opens like a serial port and carries every byte value 
     std::uint8_t b[4];
     CHECK(host.read_some(b, 20ms) == 0);
   }
+}
+
+namespace {
+std::vector<std::string> link_notes;
+void keep_link_note(const std::string& note) { link_notes.push_back(note); }
+}  // namespace
+
+TEST_CASE("pty: the serial transport accepts the rig's 9600-7E1 on a pty slave, keeps 8 data bits, says so once") {
+  link_notes.clear();
+  set_link_note_sink(keep_link_note);
+  PtyMaster master;
+  {
+    SerialTransport host(master.slave_path(), {9600, 7, Parity::even, 1});  // threw EINVAL before
+    CHECK(host.describe() == "pty:" + master.slave_path() + "@9600-7E1");
+    auto peer = master.peer_settings();
+    REQUIRE(peer);
+    CHECK(peer->data_bits == 8);  // what the pty carries
+    CHECK(peer->parity == Parity::even);
+    CHECK(peer->baud == 9600);
+    host.write(std::string_view{"\x04" "01C50\x05"});  // a LECOM read: 7-bit characters arrive unchanged
+    CHECK(read_exactly(master, 7) == std::vector<std::uint8_t>{0x04, '0', '1', 'C', '5', '0', 0x05});
+    host.configure({19200, 7, Parity::odd, 2});
+    host.reopen();
+    peer = master.peer_settings();
+    CHECK(peer->parity == Parity::odd);
+    CHECK(peer->baud == 19200);
+    CHECK(peer->stop_bits == 2);
+  }
+  set_link_note_sink(nullptr);
+  REQUIRE(link_notes.size() == 1);  // once per transport, not per configure or reopen
+  CHECK_THAT(link_notes[0], Catch::Contains(master.slave_path() + " is a pty") &&
+                                Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
+}
+
+TEST_CASE("pty: is_pty_slave tells a pty slave from other character devices") {
+  PtyMaster master;
+  const int slave = ::open(master.slave_path().c_str(), O_RDWR | O_NOCTTY);
+  REQUIRE(slave >= 0);
+  CHECK(is_pty_slave(slave));
+  ::close(slave);
+  const int null = ::open("/dev/null", O_RDWR);
+  REQUIRE(null >= 0);
+  CHECK_FALSE(is_pty_slave(null));  // a character device, major 1
+  ::close(null);
 }
 
 TEST_CASE("open_transport names its endpoint in errors") {
