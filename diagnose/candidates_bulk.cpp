@@ -115,6 +115,7 @@ CandidatePtr dilatancy() {
         return "dilatancy moves the bed height, and Eq. 4 already takes the measured height, so τ/σ(γ̇) does not show "
                "it; this diagnosis does not fit the bed height against the simulated solid fraction";
       },
+      .look_alikes = {},
       .apply = [](const VisitColumns&, const Baseline&, std::size_t, std::span<const double>, Prediction&) {},
       .describe = [](std::size_t, std::span<const double>, std::span<const double>) { return std::string(); },
   });

@@ -61,6 +61,7 @@ CandidatePtr seal_friction() {
         return "the tare was taken at every speed, so the seal's speed part is tared out, and its load part is a level "
                "that the calibration absorbs";
       },
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // T_seal ∝ 1 + (k_S − 1) exp(−(v/v_S)) (catalogue C12): the part of g(n) = A exp(−n/n_s) that a
@@ -126,6 +127,7 @@ CandidatePtr radial_rate_variation() {
       .plan = "none",
       .variants = [](const VisitColumns&) { return std::vector<Variant>{{"annulus", {}}}; },
       .cannot_constrain = {},
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double>, Prediction& p) {
             // T = 2π ∫ τ(ωr/δ) r² dr over R_i..R_o (catalogue C14), by 8-point Gauss–Legendre quadrature.
@@ -172,6 +174,7 @@ CandidatePtr load_cell_drift() {
                  "that the calibration absorbs";
         return std::nullopt;
       },
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // F_meas = F + Z_0 + z_1 t (catalogue C15): the tare cancels Z_0 and the drift up to its own time.

@@ -141,6 +141,7 @@ CandidatePtr rolling_resistance() {
                "parameters (μ_rol, or the level) absorbs by construction; it shows in the bed height against the "
                "simulated solid fraction, which this diagnosis does not fit";
       },
+      .look_alikes = {},
       .apply = [](const VisitColumns&, const Baseline&, std::size_t, std::span<const double>, Prediction&) {},
       .describe = [](std::size_t, std::span<const double>, std::span<const double>) { return std::string(); },
   });
@@ -169,6 +170,7 @@ CandidatePtr grain_softening() {
                  "moisture series is needed";
         return std::nullopt;
       },
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // A Fermi-type drop across T_g(X) (Peleg 1993 form, catalogue A5), in moisture at the test

@@ -26,6 +26,10 @@ constexpr double tie_threshold_bic = 6;
 constexpr double heldout_improvement = 0.98;
 // A visit that disagrees with its repetitions by this many robust SDs is an outlier (reported).
 constexpr double outlier_robust_sd = 6;
+// An effect must move the calibrated prediction by at least this much (RMS over the visits, in
+// τ/σ) to be named: below it, it is smaller than the rig's repeatability from fill to fill and
+// no lab decision would change.
+constexpr double minimum_footprint = 0.002;
 
 VisitColumns columns(const DiagnosisInput& in) {
   const auto& visits = in.visits.visits;
@@ -198,6 +202,7 @@ struct Tried {
   bool constrained = true;
   std::string why_not;
   double delta_bic = 0;
+  double footprint = 0;  // RMS change of the calibrated prediction, τ/σ
   bool supported = false;
 };
 
@@ -236,7 +241,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   std::vector<Tried> tried;
   for (const auto& c : candidates()) {
-    Tried t{c.get(), {}, true, "", 0, false};
+    Tried t{c.get(), {}, true, "", 0, 0, false};
     if (auto why = c->cannot_constrain(v)) {
       t.constrained = false;
       t.why_not = *why;
@@ -250,7 +255,16 @@ Diagnosis diagnose(const DiagnosisInput& input) {
     }
     t.fit.heldout_rmse = heldout_rmse(model, t.fit, folds, use, options);
     t.delta_bic = t.fit.bic - base.bic;
-    t.supported = t.delta_bic <= name_threshold_bic && t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse;
+    double footprint = 0;
+    std::size_t n_used = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!use[i]) continue;
+      footprint += std::pow(t.fit.gls.fitted[i] - base.gls.fitted[i], 2);
+      ++n_used;
+    }
+    t.footprint = std::sqrt(footprint / static_cast<double>(std::max<std::size_t>(n_used, 1)));
+    t.supported = t.delta_bic <= name_threshold_bic && t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse &&
+                  t.footprint >= minimum_footprint;
     tried.push_back(std::move(t));
   }
   std::vector<Tried*> supported;
@@ -334,6 +348,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
     if (t.constrained) {
       r.delta_bic = t.delta_bic;
       r.heldout_rmse = t.fit.heldout_rmse;
+      r.footprint = t.footprint;
+      r.supported = t.supported;
       for (std::size_t j = 0; j < t.fit.theta.size(); ++j) r.parameters[t.fit.specs[j].name] = t.fit.theta[j];
     }
     d.candidates.push_back(std::move(r));

@@ -55,6 +55,8 @@ struct CandidateResult {
   std::string why_not;
   double delta_bic = 0;         // candidate BIC - baseline BIC (negative: better)
   double heldout_rmse = 0;
+  double footprint = 0;         // RMS change it makes to the calibrated prediction, τ/σ
+  bool supported = false;       // earned its place (ΔBIC, held-out error, footprint)
   std::map<std::string, double> parameters;
 };
 

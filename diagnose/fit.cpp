@@ -12,6 +12,10 @@ namespace rheo::diagnose {
 namespace {
 
 constexpr double log_noise_low = -11.5, log_noise_high = -0.7;  // 1e-5 .. 0.5 in τ/σ
+// A visit's τ/σ does not repeat better than this between visits of one fill, whatever its window
+// SE says (the bed's state, the tare's own error): without a floor a few visits let σ_r collapse
+// and any wiggle looks significant.
+constexpr double log_visit_scatter_floor = -7.6;  // 5e-4 in τ/σ
 
 double to_physical(const ParameterSpec& s, double z) {
   return s.log_scale ? std::exp(std::log(s.low) + z * (std::log(s.high) - std::log(s.low)))
@@ -87,7 +91,7 @@ ModelFit fit_model(const Model& model, const std::vector<Term>& terms, const std
   if (start && start->theta.size() == k) {
     std::vector<double> x(dim);
     for (std::size_t j = 0; j < k; ++j) x[j] = to_unit(best.specs[j], start->theta[j]);
-    x[k] = std::clamp(std::log(start->noise.sigma_r), log_noise_low, log_noise_high);
+    x[k] = std::clamp(std::log(start->noise.sigma_r), log_visit_scatter_floor, log_noise_high);
     x[k + 1] = std::clamp(std::log(start->noise.tau_fill), log_noise_low, log_noise_high);
     starts.push_back(x);
   }
@@ -103,7 +107,8 @@ ModelFit fit_model(const Model& model, const std::vector<Term>& terms, const std
   }
 
   std::vector<double> lower(dim, 0.0), upper(dim, 1.0);
-  lower[k] = lower[k + 1] = log_noise_low;
+  lower[k] = log_visit_scatter_floor;
+  lower[k + 1] = log_noise_low;
   upper[k] = upper[k + 1] = log_noise_high;
   double best_value = std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
@@ -245,7 +250,9 @@ double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<
       ++count;
     }
   }
-  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+  // Held-out error that could not be measured on at least half the visits is no evidence.
+  if (2 * count < count_used(use)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(sum / static_cast<double>(count));
 }
 
 }  // namespace rheo::diagnose

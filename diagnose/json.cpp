@@ -1,4 +1,5 @@
 // The diagnosis as JSON, and simulated curves read from `rheo simulate --json`.
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -13,7 +14,7 @@ nlohmann::json fit_json(const FitSummary& f) {
           {"r_squared", f.r_squared},
           {"chi2_red", f.chi2_red},
           {"bic", f.bic},
-          {"heldout_rmse", f.heldout_rmse}};
+          {"heldout_rmse", std::isfinite(f.heldout_rmse) ? nlohmann::json(f.heldout_rmse) : nlohmann::json(nullptr)}};
 }
 
 double number_at(const nlohmann::json& j, const char* key, const std::string& where, const std::string& source) {
@@ -48,7 +49,9 @@ nlohmann::json to_json(const Diagnosis& d) {
     nlohmann::json cj = {{"id", c.id}, {"constrained", c.constrained}};
     if (c.constrained) {
       cj["delta_bic"] = c.delta_bic;
-      cj["heldout_rmse"] = c.heldout_rmse;
+      cj["heldout_rmse"] = std::isfinite(c.heldout_rmse) ? nlohmann::json(c.heldout_rmse) : nlohmann::json(nullptr);
+      cj["footprint"] = c.footprint;
+      cj["supported"] = c.supported;
       cj["parameters"] = c.parameters;
     } else {
       cj["why_not"] = c.why_not;
