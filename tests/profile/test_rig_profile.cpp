@@ -96,3 +96,12 @@ TEST_CASE("amplifier assumptions can be overridden from the profile") {
   CHECK_THROWS_WITH(profile::parse_profile(read_file(kDefault) + "\n[amplifier.assumptions]\nring_rows = \"many\"\n", "bad.toml"),
                     Catch::Matchers::Contains("'amplifier.assumptions.ring_rows'"));
 }
+
+TEST_CASE("steady_state.drift_z is read when present, defaults to 4 when absent, and must not be negative") {
+  CHECK(profile::parse_profile(read_file(kDefault), "p.toml").steady_state.drift_z == 4.0);
+  // A profile written before the key keeps working, with the default.
+  CHECK(profile::parse_profile(with_line("drift_z = 4.0\n", ""), "old.toml").steady_state.drift_z == 4.0);
+  CHECK(profile::parse_profile(with_line("drift_z = 4.0", "drift_z = 2.5"), "p.toml").steady_state.drift_z == 2.5);
+  CHECK_THAT(error_of(with_line("drift_z = 4.0", "drift_z = -1")),
+             Catch::Matches("bad.toml:\\d+: 'steady_state.drift_z': expected a number >= 0, got -1"));
+}

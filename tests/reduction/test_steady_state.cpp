@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -203,4 +204,32 @@ TEST_CASE("a first-order transient (tau = 20 s) under AR(1) noise is refused unt
   WARN("transient: refused until 3 tau in " << refused << " of " << seeds << "; median start "
        << (starts.empty() ? 0.0 : starts[starts.size() / 2]) << " s");
   CHECK(static_cast<double>(refused) / seeds >= 0.95);
+}
+
+TEST_CASE("the live check (trailing_window_unsteady) refuses the transient until 3 tau and accepts the stationary signal") {
+  // As the run engine calls it: after every amplifier block (here 0.2 s, two samples), on the
+  // samples of the dwell so far.
+  constexpr double tau_s = 20.0;
+  constexpr int live_seeds = 200;
+  int refused = 0, steady_at_end = 0;
+  for (int seed = 1; seed <= live_seeds; ++seed) {
+    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, phi, noise_sd_N, 180, rate_hz, 7000 + 2 * seed);
+    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 180, rate_hz, 7001 + 2 * seed);
+    double first_steady_s = std::numeric_limits<double>::infinity();
+    for (std::size_t end = 2; end <= Fn.t.size(); end += 2) {
+      const std::span<const double> t(Fn.t.data(), end), a(Fn.y.data(), end), b(Ft.y.data(), end);
+      if (!reduction::trailing_window_unsteady(t, {a, b}, {"Fn_N", "Ft_N"}, coloured_noise_criteria())) {
+        first_steady_s = Fn.t[end - 1];
+        break;
+      }
+    }
+    if (first_steady_s >= 3 * tau_s) ++refused;
+    const auto S = ar1_signal(level_N, level_N, 0, phi, noise_sd_N, 60, rate_hz, 9000 + 2 * seed);
+    const auto T = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 60, rate_hz, 9001 + 2 * seed);
+    if (!reduction::trailing_window_unsteady(S.t, {S.y, T.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria())) ++steady_at_end;
+  }
+  WARN("live check: transient not called steady before 3 tau in " << refused << " of " << live_seeds
+                                                                 << "; stationary steady at 60 s in " << steady_at_end);
+  CHECK(refused >= live_seeds * 95 / 100);
+  CHECK(steady_at_end >= live_seeds * 95 / 100);
 }

@@ -351,3 +351,23 @@ TEST_CASE("the ratio's SE from the window SEs matches the Monte-Carlo SD of the 
   CHECK(mean_se / mc_sd > 0.85);
   CHECK(mean_se / mc_sd < 1.15);
 }
+
+TEST_CASE("reduce_visits reduces each log and labels its visits with the log's position") {
+  const auto rig = opalinski();
+  auto dry = examples::generate_log(rig, {}, {}, exact_plan(), "semolina");
+  examples::PowderModel moist;
+  moist.moisture_pct = 18;
+  auto wet = examples::generate_log(rig, moist, {}, exact_plan(), "semolina");
+  dry.source = "dry.csv";
+  wet.source = "wet.csv";
+  const auto table = reduction::reduce_visits({dry, wet}, {rig, rig});
+  REQUIRE(table.visits.size() == 8);
+  for (std::size_t i = 0; i < 8; ++i) {
+    CHECK(table.visits[i].log_index == i / 4);
+    CHECK(table.visits[i].log == (i < 4 ? "dry.csv" : "wet.csv"));
+  }
+  CHECK(table.visits[5].moisture_pct == 18.0);
+  // Wetter powder, higher μ_s: a higher ratio at the same speed.
+  CHECK(table.visits[4].ratio > table.visits[0].ratio);
+  CHECK_THROWS_AS(reduction::reduce_visits({dry}, {}), std::invalid_argument);
+}
