@@ -225,8 +225,8 @@ std::vector<Visit> visits_of(const forcelog::ForceLog& log, const LogReduction& 
   std::vector<RecordedTare> recorded;
   for (const auto& s : reduced.segments) {
     if (s.segment.phase != forcelog::Phase::tare || !s.steady) continue;
-    recorded.push_back({s.segment.setpoint_rpm, s.segment.rep, s.segment.leg, 0.5 * (s.steady_begin_s + s.t_end_s),
-                        s.Fn_N.mean, s.Ft_N.mean});
+    recorded.push_back({s.segment.setpoint_rpm, s.segment.rep, 0.5 * (s.steady_begin_s + s.t_end_s), s.Fn_N.mean,
+                        s.Ft_N.mean, s.segment.leg});
   }
 
   for (std::size_t index = 0; index < reduced.segments.size(); ++index) {

@@ -32,10 +32,10 @@ struct WindowChannel {
 struct RecordedTare {
   double setpoint_rpm = 0;
   int rep = 0;
-  Leg leg = Leg::single;
   double t_mid_s = 0;  // centre of its steady window
   double Fn_N = 0;
   double Ft_N = 0;
+  Leg leg = Leg::single;  // last, so that aggregate initialisers written before it still mean the same
 };
 
 struct Visit {
@@ -58,8 +58,9 @@ struct Visit {
   WindowChannel Fn_N, Ft_N, delta_mm, n_rpm;
   std::map<std::string, WindowChannel> extra;  // temp_c, drive_current_a, drive_freq_hz, rh_pct, any numeric extra
   double Ft_variance_N2 = 0;    // variance of F_t about its window mean
-  double Ft_dominant_hz = 0;    // frequency of the largest periodogram peak of F_t (0 = none above noise)
-  double Ft_peak_to_noise = 0;  // that peak's height over the local noise level of the periodogram
+  double Ft_dominant_hz = 0;    // frequency of the periodogram peak of F_t standing highest above its AR(1) noise
+                                // background (0 = none stands out; see dominant_frequency)
+  double Ft_peak_to_noise = 0;  // that peak's height over the background
 
   TareMatch tare;                      // the tare matched (as reduce_log matched it)
   double tare_t_mid_s = 0;             // centre time of the matched tare(s) (mean when several)
@@ -98,8 +99,8 @@ struct SpectralPeak {
   double peak_to_noise = 0;  // periodogram ordinate over the fitted noise background's mean there
 };
 // The periodogram peak of y (uniformly sampled at sample_rate_hz, line removed, Hann window) that
-// stands highest above the AR(1) noise background fitted to y (Mann & Lees 1996); "stands out" means above the level that noise alone
-// reaches with probability 0.001 over the whole periodogram.
+// stands highest above the AR(1) noise background fitted to y (Mann & Lees 1996); it "stands
+// out" above the level that noise alone reaches with probability 0.001 over the whole periodogram.
 SpectralPeak dominant_frequency(std::span<const double> y, double sample_rate_hz);
 
 }  // namespace rheo::reduction

@@ -219,7 +219,7 @@ TEST_CASE("an up-down sweep keeps its two legs apart in the visits, with and wit
   }
 }
 
-TEST_CASE("every numeric extra channel is summarised over the window; a text column is left out with a warning") {
+TEST_CASE("every numeric extra channel is summarised over the window, and a text column is left out with a warning") {
   const auto rig = opalinski();
   auto log = examples::generate_log(rig, {}, {}, exact_plan(), "semolina");
   std::vector<std::string> temp, rh, note;
