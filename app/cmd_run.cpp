@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/visit_records.hpp"
 #include "daq/lenze/safety.hpp"
 #include "daq/transport/transport.hpp"
 #include "live/live_feed.hpp"
@@ -133,14 +134,20 @@ void report_run(store::Store& db, store::RunId run, const profile::RigProfile& r
   record.inputs.push_back({run, "", ""});
   record.parameters_json = report::reduction_parameters_json(result, {rig}, options).dump();
   record.points_json = points.dump();
+  reduction::VisitTable visits;
+  visits.visits = reduction::visits_of(log, result.logs.front(), rig, 0, &visits.warnings);
+  for (const auto& w : visits.warnings) std::cerr << "rheo: warning: " << w << "\n";
+  record.visits = visit_records(visits);
   const auto reduction_id = db.add_reduction(record);
   std::filesystem::create_directories(report_dir);
   std::ofstream(std::filesystem::path(report_dir) / "points.json") << points.dump(2) << "\n";
   std::ofstream csv(std::filesystem::path(report_dir) / "points.csv");
   report::write_points_csv(result, csv);
+  std::ofstream visits_csv(std::filesystem::path(report_dir) / "visits.csv");
+  report::write_visits_csv(visits, visits_csv);
   const auto files = report::draw_figure(report::reduction_figure(result), std::filesystem::path(report_dir) / "curve");
-  std::cerr << fmt::format("rheo: run {} reduced (reduction {}); report in {}: points.json, points.csv, {}, {}\n", run,
-                           reduction_id, report_dir, files.png.filename().string(), files.svg.filename().string());
+  std::cerr << fmt::format("rheo: run {} reduced (reduction {}); report in {}: points.json, points.csv, visits.csv, {}, {}\n",
+                           run, reduction_id, report_dir, files.png.filename().string(), files.svg.filename().string());
 }
 
 int finish(store::Store& db, const run::RunOutcome& outcome, const profile::RigProfile& rig, const std::string& report_dir) {
