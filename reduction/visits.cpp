@@ -262,9 +262,23 @@ std::vector<Visit> visits_of(const forcelog::ForceLog& log, const LogReduction& 
     v.Ft_variance_N2 = v.Ft_N.sd * v.Ft_N.sd;
     const double span_s = v.t_end_s - v.t_begin_s;
     if (b - a > 1 && span_s > 0) {
-      const SpectralPeak peak = dominant_frequency(window(log.Ft_N), static_cast<double>(b - a - 1) / span_s);
-      v.Ft_dominant_hz = peak.frequency_hz;
-      v.Ft_peak_to_noise = peak.peak_to_noise;
+      // The periodogram takes the samples as evenly spaced; a gap (a lost amplifier block) would
+      // fold the spectrum, so such a window gets no dominant frequency, and says why.
+      const double dt = span_s / static_cast<double>(b - a - 1);
+      std::size_t gap = 0;
+      for (std::size_t i = a + 1; i < b && !gap; ++i)
+        if (std::abs(log.t_s[i] - log.t_s[i - 1] - dt) > 0.1 * dt) gap = i;
+      if (gap) {
+        if (warnings)
+          warnings->push_back(fmt::format("{}: work segment at {:g} rpm (rep {}): samples not evenly spaced in the steady "
+                                          "window (data row {}, t = {:g} s, after {:g} s); no dominant frequency of Ft_N",
+                                          log.source, v.setpoint_rpm, v.rep, gap + 1, log.t_s[gap],
+                                          log.t_s[gap] - log.t_s[gap - 1]));
+      } else {
+        const SpectralPeak peak = dominant_frequency(window(log.Ft_N), 1.0 / dt);
+        v.Ft_dominant_hz = peak.frequency_hz;
+        v.Ft_peak_to_noise = peak.peak_to_noise;
+      }
     }
 
     v.tare = rp->tare;

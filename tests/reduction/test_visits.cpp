@@ -371,3 +371,23 @@ TEST_CASE("reduce_visits reduces each log and labels its visits with the log's p
   CHECK(table.visits[4].ratio > table.visits[0].ratio);
   CHECK_THROWS_AS(reduction::reduce_visits({dry}, {}), std::invalid_argument);
 }
+
+TEST_CASE("a steady window with a gap in its samples gets no dominant frequency, and a warning naming the row") {
+  const auto rig = opalinski();
+  auto plan = exact_plan();
+  plan.sample_rate_hz = 10;
+  plan.force_noise_N = 0.02;
+  auto log = examples::generate_log(rig, {}, {}, plan, "semolina");
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    if (log.phase[i] == forcelog::Phase::work) log.Ft_N[i] += 0.05 * std::sin(2 * std::numbers::pi * 0.9 * log.t_s[i]);
+    if (i >= 100) log.t_s[i] += 1.0;  // a lost second (an amplifier gap) 10 s into the first dwell
+  }
+  std::vector<std::string> warnings;
+  const auto visits = reduction::visits_of(log, reduction::reduce_log(log, rig), rig, 0, &warnings);
+  REQUIRE(visits.size() == 4);
+  CHECK(visits[0].Ft_dominant_hz == 0);
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Contains("work segment at 10 rpm (rep 1): samples not evenly spaced") &&
+                              Contains("data row 101, t = 11 s, after 1.1 s"));
+  CHECK_THAT(visits[1].Ft_dominant_hz, WithinAbs(0.9, 0.05));  // the other windows are unaffected
+}
