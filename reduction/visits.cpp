@@ -1,5 +1,7 @@
 #include "reduction/visits.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace rheo::reduction {
 namespace {
@@ -62,9 +62,10 @@ std::vector<double> cumulative_strain(const forcelog::ForceLog& log, const profi
   for (std::size_t i = 0; i < n; ++i) {
     if (log.phase[i] != forcelog::Phase::work) continue;
     if (!(log.delta_mm[i] > 0))
-      throw std::runtime_error(fmt::format("{}: data row {} (t = {:g} s): 'delta_mm' is {:g}; Eq. 4 (the shear rate, "
-                                           "for the visits' strain) needs a positive bed height on work rows",
-                                           log.source, i + 1, log.t_s[i], log.delta_mm[i]));
+      throw std::runtime_error(
+          fmt::format("{}: data row {} (t = {:g} s): 'delta_mm' is {:g}; Eq. 4 (the shear rate, "
+                      "for the visits' strain) needs a positive bed height on work rows",
+                      log.source, i + 1, log.t_s[i], log.delta_mm[i]));
     rate[i] = shear_rate_per_s(g, log.n_rpm[i], log.delta_mm[i]);  // γ̇ = π d n / δ, Opalinski et al. 2016, Eq. 4
   }
   for (std::size_t i = 1; i < n; ++i) {
@@ -181,7 +182,7 @@ SpectralPeak dominant_frequency(std::span<const double> y, double sample_rate_hz
     if (i + 1 < n) lag += e * (y[i + 1] - my - slope * (static_cast<double>(i + 1) - mx));
   }
   const double r = std::clamp(lag / var, 0.0, 0.95);
-  const double per_bin = static_cast<double>(size) / nd;  // padded bins per Fourier bin
+  const double per_bin = static_cast<double>(size) / nd;               // padded bins per Fourier bin
   const auto lobe = static_cast<std::size_t>(std::ceil(2 * per_bin));  // the Hann main lobe round DC
   std::vector<double> shape(bins + 1, 0.0), scaled;
   for (std::size_t k = lobe; k <= bins; ++k) {
@@ -270,10 +271,10 @@ std::vector<Visit> visits_of(const forcelog::ForceLog& log, const LogReduction& 
         if (std::abs(log.t_s[i] - log.t_s[i - 1] - dt) > 0.1 * dt) gap = i;
       if (gap) {
         if (warnings)
-          warnings->push_back(fmt::format("{}: work segment at {:g} rpm (rep {}): samples not evenly spaced in the steady "
-                                          "window (data row {}, t = {:g} s, after {:g} s); no dominant frequency of Ft_N",
-                                          log.source, v.setpoint_rpm, v.rep, gap + 1, log.t_s[gap],
-                                          log.t_s[gap] - log.t_s[gap - 1]));
+          warnings->push_back(
+              fmt::format("{}: work segment at {:g} rpm (rep {}): samples not evenly spaced in the steady "
+                          "window (data row {}, t = {:g} s, after {:g} s); no dominant frequency of Ft_N",
+                          log.source, v.setpoint_rpm, v.rep, gap + 1, log.t_s[gap], log.t_s[gap] - log.t_s[gap - 1]));
       } else {
         const SpectralPeak peak = dominant_frequency(window(log.Ft_N), 1.0 / dt);
         v.Ft_dominant_hz = peak.frequency_hz;
@@ -311,7 +312,8 @@ VisitTable reduce_visits(const std::vector<forcelog::ForceLog>& logs, const std:
     const LogReduction reduced = reduce_log(logs[i], rigs[i], options);
     table.warnings.insert(table.warnings.end(), reduced.warnings.begin(), reduced.warnings.end());
     auto visits = visits_of(logs[i], reduced, rigs[i], i, &table.warnings);
-    table.visits.insert(table.visits.end(), std::make_move_iterator(visits.begin()), std::make_move_iterator(visits.end()));
+    table.visits.insert(table.visits.end(), std::make_move_iterator(visits.begin()),
+                        std::make_move_iterator(visits.end()));
   }
   return table;
 }

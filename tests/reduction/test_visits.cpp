@@ -1,9 +1,8 @@
 // The visit-level reduction: one row per steady window of a work segment, against values computed
 // by hand from the plan's arithmetic (noise-free generated logs), and against Monte-Carlo
 // spreads where a value is a statistic.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -272,8 +271,8 @@ TEST_CASE("the dominant frequency of F_t: an injected sine is found, noise alone
     false_alarms_red += reduction::dominant_frequency(red, rate_hz).frequency_hz != 0;
   }
   INFO("found " << found << ", false alarms white " << false_alarms_white << ", AR(1) " << false_alarms_red);
-  WARN("dominant frequency: sine found in " << found << " of " << seeds << "; false peaks in white noise " << false_alarms_white
-                                            << ", in AR(1) noise " << false_alarms_red);
+  WARN("dominant frequency: sine found in " << found << " of " << seeds << "; false peaks in white noise "
+                                            << false_alarms_white << ", in AR(1) noise " << false_alarms_red);
   // Amplitude 0.015 N under 0.02 N white noise: peak/noise ≈ a² n / (8 σ²) = 42 with the Hann window.
   CHECK(found >= seeds * 95 / 100);
   CHECK(false_alarms_white <= seeds * 5 / 100);
