@@ -1,9 +1,8 @@
 // The visit-level reduction: one row per steady window of a work segment, against values computed
 // by hand from the plan's arithmetic (noise-free generated logs), and against Monte-Carlo
 // spreads where a value is a statistic.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -219,7 +218,7 @@ TEST_CASE("an up-down sweep keeps its two legs apart in the visits, with and wit
   }
 }
 
-TEST_CASE("every numeric extra channel is summarised over the window; a text column is left out with a warning") {
+TEST_CASE("every numeric extra channel is summarised over the window, and a text column is left out with a warning") {
   const auto rig = opalinski();
   auto log = examples::generate_log(rig, {}, {}, exact_plan(), "semolina");
   std::vector<std::string> temp, rh, note;
@@ -272,8 +271,8 @@ TEST_CASE("the dominant frequency of F_t: an injected sine is found, noise alone
     false_alarms_red += reduction::dominant_frequency(red, rate_hz).frequency_hz != 0;
   }
   INFO("found " << found << ", false alarms white " << false_alarms_white << ", AR(1) " << false_alarms_red);
-  WARN("dominant frequency: sine found in " << found << " of " << seeds << "; false peaks in white noise " << false_alarms_white
-                                            << ", in AR(1) noise " << false_alarms_red);
+  WARN("dominant frequency: sine found in " << found << " of " << seeds << "; false peaks in white noise "
+                                            << false_alarms_white << ", in AR(1) noise " << false_alarms_red);
   // Amplitude 0.015 N under 0.02 N white noise: peak/noise ≈ a² n / (8 σ²) = 42 with the Hann window.
   CHECK(found >= seeds * 95 / 100);
   CHECK(false_alarms_white <= seeds * 5 / 100);
@@ -350,4 +349,44 @@ TEST_CASE("the ratio's SE from the window SEs matches the Monte-Carlo SD of the 
   // 300 seeds estimate an SD to about ±4 %; the SE of one window is itself uncertain.
   CHECK(mean_se / mc_sd > 0.85);
   CHECK(mean_se / mc_sd < 1.15);
+}
+
+TEST_CASE("reduce_visits reduces each log and labels its visits with the log's position") {
+  const auto rig = opalinski();
+  auto dry = examples::generate_log(rig, {}, {}, exact_plan(), "semolina");
+  examples::PowderModel moist;
+  moist.moisture_pct = 18;
+  auto wet = examples::generate_log(rig, moist, {}, exact_plan(), "semolina");
+  dry.source = "dry.csv";
+  wet.source = "wet.csv";
+  const auto table = reduction::reduce_visits({dry, wet}, {rig, rig});
+  REQUIRE(table.visits.size() == 8);
+  for (std::size_t i = 0; i < 8; ++i) {
+    CHECK(table.visits[i].log_index == i / 4);
+    CHECK(table.visits[i].log == (i < 4 ? "dry.csv" : "wet.csv"));
+  }
+  CHECK(table.visits[5].moisture_pct == 18.0);
+  // Wetter powder, higher μ_s: a higher ratio at the same speed.
+  CHECK(table.visits[4].ratio > table.visits[0].ratio);
+  CHECK_THROWS_AS(reduction::reduce_visits({dry}, {}), std::invalid_argument);
+}
+
+TEST_CASE("a steady window with a gap in its samples gets no dominant frequency, and a warning naming the row") {
+  const auto rig = opalinski();
+  auto plan = exact_plan();
+  plan.sample_rate_hz = 10;
+  plan.force_noise_N = 0.02;
+  auto log = examples::generate_log(rig, {}, {}, plan, "semolina");
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    if (log.phase[i] == forcelog::Phase::work) log.Ft_N[i] += 0.05 * std::sin(2 * std::numbers::pi * 0.9 * log.t_s[i]);
+    if (i >= 100) log.t_s[i] += 1.0;  // a lost second (an amplifier gap) 10 s into the first dwell
+  }
+  std::vector<std::string> warnings;
+  const auto visits = reduction::visits_of(log, reduction::reduce_log(log, rig), rig, 0, &warnings);
+  REQUIRE(visits.size() == 4);
+  CHECK(visits[0].Ft_dominant_hz == 0);
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Contains("work segment at 10 rpm (rep 1): samples not evenly spaced") &&
+                              Contains("data row 101, t = 11 s, after 1.1 s"));
+  CHECK_THAT(visits[1].Ft_dominant_hz, WithinAbs(0.9, 0.05));  // the other windows are unaffected
 }
