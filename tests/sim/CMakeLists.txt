@@ -4,3 +4,4 @@ rheo_add_test(sim_neighbour_grid_test SOURCES neighbour_grid_test.cpp LIBS rheo:
 rheo_add_test(sim_shear_cell_test SOURCES shear_cell_test.cpp LIBS rheo::sim)
 rheo_add_test(sim_stiffness_scaling_test SOURCES stiffness_scaling_test.cpp LIBS rheo::sim LABEL slow)
 rheo_add_test(sim_moist_parts_test SOURCES moist_parts_test.cpp LIBS rheo::sim)
+rheo_add_test(sim_block_average_test SOURCES block_average_test.cpp LIBS rheo::sim)

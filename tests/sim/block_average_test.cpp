@@ -1,0 +1,106 @@
+// The blocking estimator of the standard error of a mean (sim/block_average.hpp) on series whose
+// answer is known: white noise (SE = sigma / sqrt(n)) and an AR(1) process x_{t+1} = phi x_t + e_t,
+// whose mean has SE^2 = sigma_x^2 / n * (1 + phi) / (1 - phi) for n >> 1/(1 - phi) (sigma_x^2 =
+// s_e^2 / (1 - phi^2); e.g. Flyvbjerg & Petersen 1989, or any text on AR(1)). Over many seeds the
+// true mean (0) must lie within +-1.96 SE in about 95 % of the series, and the SE must be right
+// on average; the naive SE of a correlated series fails the same check.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "sim/block_average.hpp"
+
+using rheo::sim::block_average;
+using rheo::sim::BlockAverage;
+
+namespace {
+
+// A stationary AR(1) series: x_0 from the stationary distribution, unit innovations.
+std::vector<double> ar1(double phi, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> e(0.0, 1.0);
+  std::vector<double> x(n);
+  x[0] = e(rng) / std::sqrt(1 - phi * phi);
+  for (std::size_t t = 1; t < n; ++t) x[t] = phi * x[t - 1] + e(rng);
+  return x;
+}
+
+struct Coverage {
+  double covered = 0;        // fraction of seeds with |mean| <= 1.96 se
+  double naive_covered = 0;  // the same with the SE of uncorrelated samples (level 0)
+  double mean_se_ratio = 0;  // mean over seeds of se / true se
+  double plateau = 0;        // fraction of seeds where the criterion held
+  double mean_blocks = 0;
+};
+
+Coverage coverage(double phi, std::size_t n, int seeds) {
+  const double sigma2 = 1 / (1 - phi * phi);
+  const double true_se = std::sqrt(sigma2 / static_cast<double>(n) * (1 + phi) / (1 - phi));
+  Coverage c;
+  for (int s = 0; s < seeds; ++s) {
+    const BlockAverage b = block_average(ar1(phi, n, 1000 + static_cast<std::uint64_t>(s)));
+    c.covered += std::abs(b.mean) <= 1.96 * b.se ? 1 : 0;
+    c.naive_covered += std::abs(b.mean) <= 1.96 * b.levels.front().se ? 1 : 0;
+    c.mean_se_ratio += b.se / true_se;
+    c.plateau += b.plateau ? 1 : 0;
+    c.mean_blocks += static_cast<double>(b.blocks);
+  }
+  c.covered /= seeds;
+  c.naive_covered /= seeds;
+  c.mean_se_ratio /= seeds;
+  c.plateau /= seeds;
+  c.mean_blocks /= seeds;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[sim][blocking]") {
+  const Coverage c = coverage(0.0, 4096, 1000);
+  INFO("coverage " << c.covered << ", se/true " << c.mean_se_ratio << ", blocks " << c.mean_blocks);
+  // 1000 seeds: the binomial sd of a 95 % coverage is 0.7 %.
+  CHECK(c.covered > 0.93);
+  CHECK(c.covered < 0.97);
+  CHECK(c.mean_se_ratio == Approx(1.0).margin(0.03));
+  CHECK(c.plateau == 1.0);
+  CHECK(c.mean_blocks >= 10);
+}
+
+TEST_CASE("blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 % coverage", "[sim][blocking]") {
+  const Coverage c = coverage(0.9, 16384, 2000);
+  INFO("coverage " << c.covered << ", naive " << c.naive_covered << ", se/true " << c.mean_se_ratio
+                   << ", blocks " << c.mean_blocks << ", plateau " << c.plateau);
+  // 2000 seeds (binomial sd 0.5 %). Expected a little under 95 %: the chosen blocks keep a bias
+  // ~ n_corr / B of the variance (se/true 0.975 here) and ~60 blocks make the ratio Student-t.
+  CHECK(c.covered > 0.915);
+  CHECK(c.covered < 0.97);
+  CHECK(c.mean_se_ratio == Approx(1.0).margin(0.05));
+  CHECK(c.plateau > 0.95);
+  CHECK(c.mean_blocks >= 10);
+  // Without blocking the SE is sqrt(19) times too small: coverage 2 Phi(1.96/4.36) - 1 = 35 %.
+  CHECK(c.naive_covered < 0.45);
+}
+
+TEST_CASE("blocking: AR(1) phi = 0.5 on a short series of 1024", "[sim][blocking]") {
+  const Coverage c = coverage(0.5, 1024, 1000);
+  INFO("coverage " << c.covered << ", se/true " << c.mean_se_ratio << ", blocks " << c.mean_blocks);
+  CHECK(c.covered > 0.92);
+  CHECK(c.covered < 0.97);
+  CHECK(c.mean_se_ratio == Approx(1.0).margin(0.06));
+}
+
+TEST_CASE("blocking: a series too short for its correlation says so", "[sim][blocking]") {
+  // phi = 0.99 (n_corr ~ 200) over 400 samples: no level with 10 blocks is past the correlation.
+  const BlockAverage b = block_average(ar1(0.99, 400, 7));
+  CHECK_FALSE(b.plateau);
+  CHECK(b.blocks >= 10);
+  CHECK(b.block_size == 32);  // the largest block size that keeps 10 blocks of 400 samples
+  const BlockAverage tiny = block_average({1.0});
+  CHECK(std::isnan(tiny.se));
+  CHECK(tiny.blocks == 0);
+  const BlockAverage constant = block_average(std::vector<double>(64, 2.5));
+  CHECK(constant.mean == 2.5);
+  CHECK(constant.se == 0);
+}
