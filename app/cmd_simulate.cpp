@@ -29,6 +29,7 @@ struct SimulateArgs {
   std::string json_path, plot_path, db_path, lammps_dir;
   std::optional<std::uint64_t> steps;
   std::optional<double> kappa;
+  std::optional<double> target_se;
   bool quiet = false;
   // Overrides of the file, by option name.
   std::map<std::string, double> numbers;
@@ -126,6 +127,14 @@ sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source
     config.numerics.stiffness_scale =
         std::min(1.0, sim::stiffness_scale_for_kappa(config.material, *args.kappa, config.cell.normal_stress_Pa));
   }
+  if (args.target_se) {
+    // Given on the command line it asks for a target: 0 (off, as in a file) is refused here.
+    if (!(*args.target_se > 0 && *args.target_se < 1))
+      throw InputError({"command line", 0, "--target-se"},
+                       fmt::format("expected a relative standard error of tau/sigma in (0, 1), e.g. 0.01 for 1 %, "
+                                   "got {}", *args.target_se));
+    config.protocol.target_se = *args.target_se;
+  }
   for (std::size_t k = 0; k < args.rates.size(); ++k)
     if (!(args.rates[k] > 0) || !std::isfinite(args.rates[k]))
       throw InputError({"command line", 0, "--rates"},
@@ -195,12 +204,20 @@ void run_simulate(const SimulateArgs& args) {
   std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n",
                            rig.id, software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
                            config.numerics.seed);
-  std::cout << fmt::format("{:>10} {:>8} {:>10} {:>10} {:>7} {:>9} {:>8} {:>6} {:>9} {}\n", "rate_1/s", "tau/sig",
-                           "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps", "steady");
+  // "+- SE": the standard error of tau/sigma from blocking the recording window (sim/block_average.hpp);
+  // "blocks" its effective number of independent blocks, marked * where the blocking criterion did
+  // not hold (the SE is then a lower bound).
+  const bool target = config.protocol.target_se > 0;
+  std::cout << fmt::format("{:>10} {:>8} {:>8} {:>7} {:>10} {:>10} {:>7} {:>9} {:>8} {:>6} {:>9} {}{}\n", "rate_1/s",
+                           "tau/sig", "+- SE", "blocks", "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps",
+                           "steady", target ? " SE_target" : "");
   for (const auto& p : curve.points)
-    std::cout << fmt::format("{:>10.4g} {:>8.4f} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} {:>9} {}\n",
-                             p.gamma_dot_per_s, p.ratio, p.sigma_Pa, p.tau_Pa, p.solid_fraction, p.inertial_number,
-                             p.band_width_mm, p.coordination, p.steps, p.steady ? "yes" : "NO");
+    std::cout << fmt::format("{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "
+                             "{:>9} {}{}\n",
+                             p.gamma_dot_per_s, p.ratio, p.ratio_se, p.independent_blocks, p.se_plateau ? " " : "*",
+                             p.sigma_Pa, p.tau_Pa, p.solid_fraction, p.inertial_number, p.band_width_mm,
+                             p.coordination, p.steps, p.steady ? "yes" : "NO",
+                             target ? (p.target_se_met ? " met" : " NOT met (max-strain)") : "");
   std::cout << fmt::format("# preparation {:.1f} s, shear {:.1f} s (wall clock, {} thread(s))\n",
                            curve.preparation_wall_s, curve.shear_wall_s, config.numerics.threads);
   nlohmann::json j = sim::curve_json(config, curve);
@@ -265,6 +282,9 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--steps", args->steps, "benchmark: exactly N shear steps at the first rate after preparation");
   simulate->add_option("--lammps", args->lammps_dir, "write LAMMPS inputs of the prepared strip into this folder and stop");
   simulate->add_option("--kappa", args->kappa, "choose the stiffness scale that gives this kappa");
+  simulate->add_option("--target-se", args->target_se,
+                       "continue each rate (beyond the steady criterion) until the relative standard error of "
+                       "tau/sigma is below this, up to --max-strain; e.g. 0.01");
   simulate->add_option("--particles", args->particles, "number of flowing grains");
   simulate->add_option("--seed", args->seed, "random seed (recorded)");
   simulate->add_option("--threads", args->threads, "OpenMP threads");

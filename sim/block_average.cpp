@@ -1,5 +1,6 @@
 #include "sim/block_average.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -53,6 +54,30 @@ BlockAverage block_average(const std::vector<double>& series, std::size_t min_bl
   r.se = chosen->se;
   r.block_size = chosen->block_size;
   r.blocks = chosen->blocks;
+  return r;
+}
+
+double BlockAverage::se_guarded() const {
+  double se_max = se;
+  for (std::size_t k = 1; k < levels.size(); ++k)
+    if (levels[k].block_size == block_size) se_max = std::max(se_max, levels[k - 1].se);
+  return se_max;
+}
+
+BlockAverage block_average_ratio(const std::vector<double>& num, const std::vector<double>& den,
+                                 std::size_t min_blocks) {
+  const std::size_t n = std::min(num.size(), den.size());
+  double sum_num = 0, sum_den = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sum_num += num[k];
+    sum_den += den[k];
+  }
+  const double ratio = sum_num / sum_den;
+  const double den_mean = sum_den / static_cast<double>(n);
+  std::vector<double> z(n);
+  for (std::size_t k = 0; k < n; ++k) z[k] = (num[k] - ratio * den[k]) / den_mean;
+  BlockAverage r = block_average(z, min_blocks);
+  r.mean = ratio;
   return r;
 }
 

@@ -6,7 +6,11 @@
 // B^3 > 2 n (SE(B)/SE(1))^4 (Lee, Conduit, Nemec, Lopez Rios & Drummond 2011, PRE 83:066706,
 // Eq. 14; Wolff 2004, Comput. Phys. Commun. 156:143, Eq. 47: the block size at which the bias of
 // the blocked estimate, ~ n_corr / B, is no larger than its own statistical error), among the
-// levels that keep at least `min_blocks` blocks (batch means need ~10 or more to be usable).
+// levels that keep at least `min_blocks` blocks. Batch means need ~10 or more; we default to 16
+// (the SE of an SE from m blocks is ~ SE / sqrt(2 (m - 1)): 18 % at 16, 24 % at 10), because with
+// 10 a downward fluctuation of the top level's SE makes the criterion pass too easily, and a run
+// that stops on its SE (--target-se) would then stop on luck (seen on the 160-grain strip: 0.018
+// with no plateau at strain 1.51, 0.010 "at a plateau" of 10 blocks at 1.61).
 #include <cstddef>
 #include <vector>
 
@@ -29,9 +33,19 @@ struct BlockAverage {
   // that keeps min_blocks) is probably an underestimate.
   bool plateau = false;
   std::vector<BlockLevel> levels;  // every level with at least 2 blocks, for diagnostics
+  // The SE at the chosen level or the one below, whichever is larger: a guard against a chosen
+  // level whose SE fluctuated low (for positively correlated data the true SE rises with B).
+  double se_guarded() const;
 };
 
 // Needs at least 2 samples for a finite se (fewer give se = NaN, blocks = 0).
-BlockAverage block_average(const std::vector<double>& series, std::size_t min_blocks = 10);
+BlockAverage block_average(const std::vector<double>& series, std::size_t min_blocks = 16);
+
+// The ratio of means R = mean(num) / mean(den) (tau/sigma of a wall) and its standard error by
+// linearisation (the delta method): R - R_true ~ mean(z) with z_i = (num_i - R den_i) / mean(den),
+// a series that is blocked like any other (e.g. Cochran 1977, Sampling Techniques, ch. 6, for
+// independent samples). `mean` is R; levels, blocks and plateau are those of z.
+BlockAverage block_average_ratio(const std::vector<double>& num, const std::vector<double>& den,
+                                 std::size_t min_blocks = 16);
 
 }  // namespace rheo::sim

@@ -93,13 +93,23 @@ nlohmann::json parameters_json(const SimulationConfig& c) {
                    {"steady-count", c.protocol.steady_count},
                    {"steady-tolerance", c.protocol.steady_tolerance},
                    {"max-strain", c.protocol.max_strain},
-                   {"profile-interval-strain", c.protocol.profile_interval_strain}};
+                   {"profile-interval-strain", c.protocol.profile_interval_strain},
+                   {"target-se", c.protocol.target_se},
+                   {"se-bin-strain", c.protocol.se_bin_strain}};
   return j;
 }
 
 nlohmann::json point_json(const RatePoint& p) {
-  return {{"gamma_dot_per_s", p.gamma_dot_per_s},
+  nlohmann::json j = {{"gamma_dot_per_s", p.gamma_dot_per_s},
           {"ratio", p.ratio},
+          {"ratio_se", p.ratio_se},
+          {"solid_fraction_se", p.solid_fraction_se},
+          {"independent_blocks", p.independent_blocks},
+          {"solid_fraction_blocks", p.solid_fraction_blocks},
+          {"ratio_block_strain", p.ratio_block_strain},
+          {"se_plateau", p.se_plateau},
+          {"ratio_se_block_strain", p.ratio_se_block_strain},
+          {"ratio_se_by_block", p.ratio_se_by_block},
           {"sigma_Pa", p.sigma_Pa},
           {"tau_Pa", p.tau_Pa},
           {"solid_fraction", p.solid_fraction},
@@ -116,6 +126,12 @@ nlohmann::json point_json(const RatePoint& p) {
           {"steady", p.steady},
           {"profile_height_mm", p.profile_height_mm},
           {"profile_velocity_m_s", p.profile_velocity_m_s}};
+  // Only when a target was asked for, so that a run without one records what it always did.
+  if (p.target_se > 0) {
+    j["target_se"] = p.target_se;
+    j["target_se_met"] = p.target_se_met;
+  }
+  return j;
 }
 
 nlohmann::json curve_json(const SimulationConfig& config, const Curve& curve) {

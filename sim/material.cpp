@@ -173,6 +173,9 @@ void validate(const SimulationConfig& config, const std::string& source) {
               num(p.transient_strain + p.sample_strain * p.steady_count) + "), got " +
               num(p.max_strain));
   positive(p.profile_interval_strain, "profile-interval-strain");
+  require(std::isfinite(p.target_se) && p.target_se >= 0 && p.target_se < 1, source, "target-se",
+          "expected a relative standard error of tau/sigma in (0, 1) (0 = off), got " + num(p.target_se));
+  positive(p.se_bin_strain, "se-bin-strain");
 }
 
 }  // namespace rheo::sim

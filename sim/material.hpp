@@ -89,6 +89,13 @@ struct Protocol {
   double steady_tolerance = 0.01;     // ... within 1 % (of the running mean of tau/sigma)
   double max_strain = 1.5;            // give up (point marked not steady) after this strain
   double profile_interval_strain = 0.005;  // velocity-profile snapshot spacing
+  // Continue a rate until the relative standard error of tau/sigma is below this (and the steady
+  // criterion holds), up to max_strain; 0 = off (the paper's rule alone). Checked every sample.
+  double target_se = 0;
+  // The lid's per-step forces are averaged over bins of this strain for the blocking estimate:
+  // fine enough that the bins are correlated (the estimator needs levels below the correlation
+  // strain), coarse enough to store (2000 bins per unit strain).
+  double se_bin_strain = 0.0005;
 };
 
 struct SimulationConfig {

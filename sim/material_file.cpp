@@ -144,6 +144,8 @@ void apply_material_text(const std::string& toml_text, const std::string& source
   p["steady-tolerance"] = b.number(c.protocol.steady_tolerance);
   p["max-strain"] = b.number(c.protocol.max_strain);
   p["profile-interval-strain"] = b.number(c.protocol.profile_interval_strain);
+  p["target-se"] = b.number(c.protocol.target_se);
+  p["se-bin-strain"] = b.number(c.protocol.se_bin_strain);
 
   for (const auto& [table_key, node] : root) {
     const std::string table_name(table_key.str());

@@ -8,6 +8,7 @@
 
 #include <time.h>
 
+#include "sim/block_average.hpp"
 #include "sim/contact_registry.hpp"
 #include "sim/measurement.hpp"
 #include "sim/steady_state.hpp"
@@ -214,6 +215,7 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   const std::uint64_t per_sample = steps_for(protocol.sample_strain);
   const std::uint64_t per_profile = steps_for(protocol.profile_interval_strain);
   const std::uint64_t max_steps = steps_for(protocol.max_strain);
+  const std::uint64_t per_bin = steps_for(protocol.se_bin_strain);
   for (std::uint64_t k = 0; k < transient; ++k) dem_->step();
 
   const double bottom = bottom_line_m();
@@ -223,26 +225,56 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   const double area = stress_area_m2();
   double tau = 0, sigma = 0, tau_b = 0, sigma_b = 0, gap_sum = 0, samples = 0;
   double phi = 0, coordination = 0, snapshots = 0;
+  // The series for the standard errors: bin means of the lid's tau and sigma (one push per bin,
+  // not per step) and the solid-fraction snapshots. Only complete bins enter.
+  std::vector<double> tau_bins, sigma_bins, phi_series;
+  const std::size_t bins_expected = static_cast<std::size_t>((max_steps - transient) / per_bin) + 1;
+  tau_bins.reserve(bins_expected);
+  sigma_bins.reserve(bins_expected);
+  double bin_tau = 0, bin_sigma = 0;
+  BlockAverage ratio_blocks;
+  bool target_met = false;
   std::uint64_t steps = transient;
   while (steps < max_steps) {
     dem_->step();
     ++steps;
     const auto& w = dem_->wall_forces();
-    tau += w.lid_x_N / area;
-    sigma += w.lid_y_N / area;
+    const double tau_now = w.lid_x_N / area, sigma_now = w.lid_y_N / area;
+    tau += tau_now;
+    sigma += sigma_now;
+    bin_tau += tau_now;
+    bin_sigma += sigma_now;
     tau_b += -w.bottom_x_N / area;
     sigma_b += -w.bottom_y_N / area;
     samples += 1;
     const std::uint64_t recorded = steps - transient;
+    if (recorded % per_bin == 0) {
+      tau_bins.push_back(bin_tau / static_cast<double>(per_bin));
+      sigma_bins.push_back(bin_sigma / static_cast<double>(per_bin));
+      bin_tau = bin_sigma = 0;
+    }
     if (recorded % per_profile == 0) {
       const double lid = lid_line_m();
       profile.add_snapshot(dem_->particles());
-      phi += solid_fraction(dem_->particles(), length_m_, bottom + 3 * d_mean, lid - 3 * d_mean);
+      const double phi_now = solid_fraction(dem_->particles(), length_m_, bottom + 3 * d_mean, lid - 3 * d_mean);
+      phi += phi_now;
+      phi_series.push_back(phi_now);
       coordination += coordination_number(*dem_);
       gap_sum += lid - bottom - wall_diameter_m_;
       snapshots += 1;
     }
-    if (recorded % per_sample == 0 && detector.add(tau / sigma)) break;
+    if (recorded % per_sample == 0 && detector.add(tau / sigma)) {
+      if (protocol.target_se <= 0) break;
+      // With a target the paper's rule is necessary but not enough: go on until the blocked
+      // relative SE is below it, at a level where the blocking criterion holds (a shorter series
+      // gives a lower bound only, and stopping on it would stop on luck); guarded by the level
+      // below, so that one low fluctuation of the top level does not end the run.
+      ratio_blocks = block_average_ratio(tau_bins, sigma_bins);
+      if (ratio_blocks.plateau && ratio_blocks.se_guarded() < protocol.target_se * std::abs(ratio_blocks.mean)) {
+        target_met = true;
+        break;
+      }
+    }
   }
   RatePoint point;
   point.gamma_dot_per_s = gamma_dot_per_s;
@@ -270,10 +302,27 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   point.steps = steps;
   point.strain = static_cast<double>(steps) * gamma_dot_per_s * dt;
   point.steady = detector.steady();
+  ratio_blocks = block_average_ratio(tau_bins, sigma_bins);
+  const BlockAverage phi_blocks = block_average(phi_series);
+  point.ratio_se = ratio_blocks.se;
+  point.independent_blocks = ratio_blocks.blocks;
+  point.se_plateau = ratio_blocks.plateau;
+  point.ratio_block_strain = static_cast<double>(ratio_blocks.block_size * per_bin) * gamma_dot_per_s * dt;
+  for (const auto& level : ratio_blocks.levels) {
+    point.ratio_se_block_strain.push_back(static_cast<double>(level.block_size * per_bin) * gamma_dot_per_s * dt);
+    point.ratio_se_by_block.push_back(level.se);
+  }
+  point.solid_fraction_se = phi_blocks.se;
+  point.solid_fraction_blocks = phi_blocks.blocks;
+  point.target_se = protocol.target_se;
+  point.target_se_met = target_met;
   if (progress) {
-    char line[200];
-    std::snprintf(line, sizeof line, "rate %g 1/s: tau/sigma = %.4f after strain %.2f (%s, %llu steps)",
-                  gamma_dot_per_s, point.ratio, point.strain, point.steady ? "steady" : "NOT steady",
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "rate %g 1/s: tau/sigma = %.4f +- %.4f (SE, %zu blocks%s) after strain %.2f (%s%s, %llu steps)",
+                  gamma_dot_per_s, point.ratio, point.ratio_se, point.independent_blocks,
+                  point.se_plateau ? "" : ", no plateau", point.strain, point.steady ? "steady" : "NOT steady",
+                  protocol.target_se > 0 ? (target_met ? ", SE target met" : ", SE target NOT met") : "",
                   static_cast<unsigned long long>(steps));
     progress(line);
   }

@@ -31,6 +31,19 @@ struct RatePoint {
   double strain = 0;               // shear strain run at this rate (nominal)
   std::uint64_t steps = 0;
   bool steady = false;
+  // Standard errors of the means above from the recording window, by blocking
+  // (sim/block_average.hpp): tau/sigma from the lid's per-step forces averaged over bins of
+  // Protocol::se_bin_strain, the solid fraction from its snapshots.
+  double ratio_se = 0;
+  double solid_fraction_se = 0;
+  std::size_t independent_blocks = 0;       // blocks of the tau/sigma estimate
+  std::size_t solid_fraction_blocks = 0;
+  double ratio_block_strain = 0;            // strain spanned by one of those blocks
+  bool se_plateau = false;                  // the blocking criterion held (else se is a lower bound)
+  double target_se = 0;                     // Protocol::target_se of the run (0 = none)
+  bool target_se_met = false;               // relative ratio_se < target_se, at a plateau
+  // The blocking curve of tau/sigma: SE at each block size (as strain), to see the plateau.
+  std::vector<double> ratio_se_block_strain, ratio_se_by_block;
   std::vector<double> profile_height_mm, profile_velocity_m_s;
 };
 

@@ -65,7 +65,7 @@ TEST_CASE("blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[sim]
   CHECK(c.covered < 0.97);
   CHECK(c.mean_se_ratio == Approx(1.0).margin(0.03));
   CHECK(c.plateau == 1.0);
-  CHECK(c.mean_blocks >= 10);
+  CHECK(c.mean_blocks >= 16);
 }
 
 TEST_CASE("blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 % coverage", "[sim][blocking]") {
@@ -78,7 +78,7 @@ TEST_CASE("blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 %
   CHECK(c.covered < 0.97);
   CHECK(c.mean_se_ratio == Approx(1.0).margin(0.05));
   CHECK(c.plateau > 0.95);
-  CHECK(c.mean_blocks >= 10);
+  CHECK(c.mean_blocks >= 16);
   // Without blocking the SE is sqrt(19) times too small: coverage 2 Phi(1.96/4.36) - 1 = 35 %.
   CHECK(c.naive_covered < 0.45);
 }
@@ -92,15 +92,47 @@ TEST_CASE("blocking: AR(1) phi = 0.5 on a short series of 1024", "[sim][blocking
 }
 
 TEST_CASE("blocking: a series too short for its correlation says so", "[sim][blocking]") {
-  // phi = 0.99 (n_corr ~ 200) over 400 samples: no level with 10 blocks is past the correlation.
+  // phi = 0.99 (n_corr ~ 200) over 400 samples: no level with 16 blocks is past the correlation.
   const BlockAverage b = block_average(ar1(0.99, 400, 7));
   CHECK_FALSE(b.plateau);
-  CHECK(b.blocks >= 10);
-  CHECK(b.block_size == 32);  // the largest block size that keeps 10 blocks of 400 samples
+  CHECK(b.blocks >= 16);
+  CHECK(b.block_size == 16);  // the largest block size that keeps 16 blocks of 400 samples (25)
+  CHECK(b.se < 0.5 * std::sqrt(1 / (1 - 0.99 * 0.99) / 400.0 * 199));  // far below the true SE
+  const BlockAverage ten = block_average(ar1(0.99, 400, 7), 10);
+  CHECK(ten.block_size == 32);
   const BlockAverage tiny = block_average({1.0});
   CHECK(std::isnan(tiny.se));
   CHECK(tiny.blocks == 0);
   const BlockAverage constant = block_average(std::vector<double>(64, 2.5));
   CHECK(constant.mean == 2.5);
   CHECK(constant.se == 0);
+}
+
+TEST_CASE("blocking: the SE of a ratio of means by linearisation", "[sim][blocking]") {
+  // With a constant denominator c the ratio's SE is exactly the numerator's SE / c.
+  const auto noise = ar1(0.8, 8192, 11);
+  std::vector<double> tau(noise.size()), sigma(noise.size(), 8000.0);
+  for (std::size_t k = 0; k < tau.size(); ++k) tau[k] = 2400 + 100 * noise[k];
+  const BlockAverage r = rheo::sim::block_average_ratio(tau, sigma);
+  const BlockAverage t = block_average(tau);
+  CHECK(r.mean == Approx(t.mean / 8000).epsilon(1e-12));
+  CHECK(r.se == Approx(t.se / 8000).epsilon(1e-9));
+  CHECK(r.blocks == t.blocks);
+  // Over seeds, with a fluctuating denominator: the true R is 0.3 and is covered ~95 % of the time.
+  int covered = 0;
+  const int seeds = 500;
+  for (int s = 0; s < seeds; ++s) {
+    const auto a = ar1(0.8, 4096, 5000 + static_cast<std::uint64_t>(s));
+    const auto b = ar1(0.8, 4096, 9000 + static_cast<std::uint64_t>(s));
+    std::vector<double> num(a.size()), den(a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      den[k] = 8000 + 400 * b[k];
+      num[k] = 0.3 * den[k] + 100 * a[k];
+    }
+    const BlockAverage q = rheo::sim::block_average_ratio(num, den);
+    covered += std::abs(q.mean - 0.3) <= 1.96 * q.se ? 1 : 0;
+  }
+  INFO("ratio coverage " << covered / double(seeds));
+  CHECK(covered / double(seeds) > 0.91);
+  CHECK(covered / double(seeds) < 0.98);
 }
