@@ -204,12 +204,12 @@ void run_simulate(const SimulateArgs& args) {
   std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n",
                            rig.id, software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
                            config.numerics.seed);
-  // "+- SE": the standard error of tau/sigma from blocking the recording window (sim/block_average.hpp);
+  // "± SE": the standard error of tau/sigma from blocking the recording window (sim/block_average.hpp);
   // "blocks" its effective number of independent blocks, marked * where the blocking criterion did
   // not hold (the SE is then a lower bound).
   const bool target = config.protocol.target_se > 0;
   std::cout << fmt::format("{:>10} {:>8} {:>8} {:>7} {:>10} {:>10} {:>7} {:>9} {:>8} {:>6} {:>9} {}{}\n", "rate_1/s",
-                           "tau/sig", "+- SE", "blocks", "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps",
+                           "tau/sig", "± SE", "blocks", "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps",
                            "steady", target ? " SE_target" : "");
   for (const auto& p : curve.points)
     std::cout << fmt::format("{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "

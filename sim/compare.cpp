@@ -48,7 +48,16 @@ std::vector<SimulatedPoint> simulated_points(const nlohmann::json& j, const std:
   std::vector<SimulatedPoint> out;
   const auto& array = point_array(j, source);
   for (std::size_t k = 0; k < array.size(); ++k) {
-    SimulatedPoint s{field(array[k], "gamma_dot_per_s", source, k), field(array[k], "ratio", source, k)};
+    SimulatedPoint s{field(array[k], "gamma_dot_per_s", source, k), field(array[k], "ratio", source, k), std::nullopt};
+    if (array[k].contains("ratio_se")) {
+      const auto& se = array[k]["ratio_se"];
+      // A NaN is written by nlohmann as null: a point too short for an SE reads as unknown.
+      if (se.is_number() && std::isfinite(se.get<double>()) && se.get<double>() >= 0)
+        s.ratio_se = se.get<double>();
+      else if (!se.is_null())
+        throw InputError(InputLocation{source, 0, "points[" + std::to_string(k) + "].ratio_se"},
+                         "expected a standard error >= 0 (or null)");
+    }
     if (!(s.gamma_dot_per_s > 0))
       throw InputError(InputLocation{source, 0, "points[" + std::to_string(k) + "].gamma_dot_per_s"},
                        "expected a positive shear rate");

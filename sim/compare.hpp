@@ -22,6 +22,9 @@ struct MeasuredPoint {
 struct SimulatedPoint {
   double gamma_dot_per_s = 0;
   double ratio = 0;
+  // Standard error of ratio from blocking the recording window (`rheo simulate` since the SE
+  // fields, docs/dem.md); absent in older files, which then read as nullopt.
+  std::optional<double> ratio_se;
 };
 
 struct ComparedPoint {

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "sim/compare.hpp"
 #include "sim/contact_registry.hpp"
+#include "sim/curve.hpp"
 #include "sim/material_file.hpp"
 #include "sim/measurement.hpp"
 #include "sim/shear_cell.hpp"
@@ -188,7 +189,7 @@ TEST_CASE("shear band of a linear and of a localised profile", "[sim][measure]")
 }
 
 TEST_CASE("compare interpolates on log rate and sums up R^2 and RMSE", "[sim][compare]") {
-  const std::vector<SimulatedPoint> sim = {{10, 0.30}, {100, 0.40}};
+  const std::vector<SimulatedPoint> sim = {{10, 0.30, {}}, {100, 0.40, {}}};
   CHECK(*interpolate_ratio(sim, std::sqrt(10.0 * 100.0)) == Approx(0.35));
   CHECK_FALSE(interpolate_ratio(sim, 5).has_value());
   std::vector<MeasuredPoint> measured(3);
@@ -208,4 +209,71 @@ TEST_CASE("compare interpolates on log rate and sums up R^2 and RMSE", "[sim][co
   CHECK(measured_points(j, "m.json").at(0).material == "semolina");
   CHECK_THROWS_WITH(simulated_points(nlohmann::json::parse(R"({"points": [{"ratio": 0.3}]})"), "s.json"),
                     Catch::Contains("points[0].gamma_dot_per_s"));
+  // ratio_se is optional: read when present, nullopt when absent or null (an older file).
+  const auto with_se = simulated_points(nlohmann::json::parse(
+      R"({"points": [{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": 0.012}, {"gamma_dot_per_s": 20, "ratio": 0.31},
+                     {"gamma_dot_per_s": 30, "ratio": 0.32, "ratio_se": null}]})"), "s.json");
+  REQUIRE(with_se.size() == 3);
+  REQUIRE(with_se[0].ratio_se.has_value());
+  CHECK(*with_se[0].ratio_se == 0.012);
+  CHECK_FALSE(with_se[1].ratio_se.has_value());
+  CHECK_FALSE(with_se[2].ratio_se.has_value());
+  CHECK_THROWS_WITH(simulated_points(nlohmann::json::parse(
+                        R"([{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": -1}])"), "s.json"),
+                    Catch::Contains("points[0].ratio_se"));
+}
+
+TEST_CASE("a point carries finite positive SEs, and a target SE runs a rate longer until it is met",
+          "[sim][uncertainty]") {
+  // The 160-grain strip at 2 kPa and kappa = 1000, 100 1/s, after a transient of 0.3 strain.
+  auto c = small_strip();
+  c.cell.normal_stress_Pa = 2000;
+  c.numerics.stiffness_scale = stiffness_scale_for_kappa(c.material, 1000, c.cell.normal_stress_Pa);
+  c.numerics.seed = 3;
+  c.protocol.transient_strain = 0.3;
+  c.protocol.max_strain = 5;
+  auto run = [](const SimulationConfig& config) {
+    ShearCell cell(config);
+    cell.settle();
+    cell.compact();
+    return cell.shear(100);
+  };
+  const RatePoint plain = run(c);
+  INFO("without a target: strain " << plain.strain << ", tau/sigma " << plain.ratio << " +- " << plain.ratio_se
+                                   << ", phi " << plain.solid_fraction << " +- " << plain.solid_fraction_se);
+  CHECK(plain.steady);
+  CHECK(std::isfinite(plain.ratio_se));
+  CHECK(plain.ratio_se > 0);
+  CHECK(plain.ratio_se < 0.5 * plain.ratio);
+  CHECK(std::isfinite(plain.solid_fraction_se));
+  CHECK(plain.solid_fraction_se > 0);
+  CHECK(plain.solid_fraction_se < 0.05 * plain.solid_fraction);
+  CHECK(plain.independent_blocks >= 16);
+  CHECK(plain.solid_fraction_blocks >= 16);
+  CHECK_FALSE(plain.target_se_met);
+  // The blocking curve is there and its first level is the naive SE of the bins (below the chosen).
+  REQUIRE(plain.ratio_se_by_block.size() >= 5);
+  CHECK(plain.ratio_se_by_block.front() < plain.ratio_se);
+
+  c.protocol.target_se = 0.05;
+  const RatePoint targeted = run(c);
+  INFO("with a 5 % target: strain " << targeted.strain << ", tau/sigma " << targeted.ratio << " +- "
+                                    << targeted.ratio_se << " (" << targeted.independent_blocks << " blocks)");
+  CHECK(targeted.strain > 1.5 * plain.strain);
+  if (targeted.target_se_met) {
+    CHECK(targeted.se_plateau);
+    CHECK(targeted.ratio_se < 0.05 * targeted.ratio);
+    CHECK(targeted.strain < c.protocol.max_strain);
+  } else {
+    CHECK(targeted.strain >= c.protocol.max_strain * 0.999);
+  }
+  // On this seed it is met (4.6 % at strain 3.8, 16 Dec 2026): a change that never meets it fails.
+  CHECK(targeted.target_se_met);
+  // The same bed up to the first stop: the longer run starts as the plain one did.
+  CHECK(targeted.steps > plain.steps);
+  const auto j = point_json(targeted);
+  CHECK(j["ratio_se"].get<double>() == targeted.ratio_se);
+  CHECK(j["target_se_met"] == true);
+  CHECK(j["target_se"] == 0.05);
+  CHECK_FALSE(point_json(plain).contains("target_se_met"));
 }
