@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -51,4 +52,75 @@ TEST_CASE("rheo simulate --extra-parts runs a short wet strip and records the pa
   CHECK(j["time_step_limited_by"] == "bridge_viscous");
   REQUIRE(j["points"].size() == 1);
   CHECK(j["points"][0]["ratio"].get<double>() > 0.3);  // 0.40 with these bridges, 0.16 dry (seed 1)
+}
+
+TEST_CASE("rheo simulate reports each point's standard errors in the JSON and the table") {
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-simulate";
+  std::filesystem::create_directories(dir);
+  const auto json = (dir / "se.json").string();
+  const auto r = run_command(rheo_binary() + small_strip + " --json " + json);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Contains("± SE") && Contains("blocks"));
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  REQUIRE(j["points"].size() == 1);
+  const auto& p = j["points"][0];
+  // Every key a point had before is still there.
+  for (const char* key : {"gamma_dot_per_s", "ratio", "sigma_Pa", "tau_Pa", "solid_fraction", "steady", "strain"})
+    CHECK(p.contains(key));
+  REQUIRE(p["ratio_se"].is_number());
+  REQUIRE(p["solid_fraction_se"].is_number());
+  const double ratio_se = p["ratio_se"].get<double>(), phi_se = p["solid_fraction_se"].get<double>();
+  CHECK(std::isfinite(ratio_se));
+  CHECK(ratio_se > 0);
+  CHECK(ratio_se < p["ratio"].get<double>());
+  CHECK(std::isfinite(phi_se));
+  CHECK(phi_se > 0);
+  CHECK(phi_se < 0.05);
+  CHECK(p["independent_blocks"].get<int>() >= 16);
+  CHECK(p["se_plateau"].is_boolean());
+  CHECK_FALSE(p.contains("target_se_met"));  // only with --target-se
+}
+
+TEST_CASE("rheo simulate --target-se refuses values outside (0, 1) naming the option") {
+  for (const char* bad : {"0", "-0.01", "1", "1.5", "nan"}) {
+    const auto r = run_command(rheo_binary() + small_strip + " --target-se " + bad);
+    INFO("--target-se " << bad << ": " << r.err);
+    CHECK(r.exit_status != 0);
+    CHECK_THAT(r.err, Contains("--target-se") && Contains("(0, 1)"));
+    CHECK_THAT(r.err, !Contains("tau/sigma ="));  // refused before any work
+  }
+}
+
+TEST_CASE("rheo simulate --target-se runs a rate longer than without and meets the target or says max-strain") {
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-simulate";
+  std::filesystem::create_directories(dir);
+  // The same strip after a transient of 0.3 and up to a strain of 5, seed 3 (about 2 s).
+  const std::string strip =
+      " simulate --particles 160 --strip-length-mm 2 --min-layer-diameters 10 --rates 100 --kappa 1000"
+      " --normal-stress-Pa 2000 --max-strain 5 --transient-strain 0.3 --sample-strain 0.01"
+      " --settle-time-s 0.001 --compaction-time-s 0.001 --quiet --seed 3";
+  const auto plain_json = (dir / "plain.json").string(), target_json = (dir / "target.json").string();
+  REQUIRE(run_command(rheo_binary() + strip + " --json " + plain_json).exit_status == 0);
+  const auto r = run_command(rheo_binary() + strip + " --target-se 0.05 --json " + target_json);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Contains("SE_target"));
+  std::ifstream plain_in(plain_json), target_in(target_json);
+  const auto plain = nlohmann::json::parse(plain_in)["points"][0];
+  const auto target = nlohmann::json::parse(target_in)["points"][0];
+  CHECK(target["strain"].get<double>() > plain["strain"].get<double>());
+  CHECK(target["target_se"] == 0.05);
+  const double relative = target["ratio_se"].get<double>() / target["ratio"].get<double>();
+  if (target["target_se_met"].get<bool>()) {
+    CHECK(relative < 0.05);
+    CHECK(target["se_plateau"] == true);
+    CHECK_THAT(r.out, Contains(" met"));
+  } else {
+    CHECK(target["strain"].get<double>() >= 5 * 0.999);
+    CHECK_THAT(r.out, Contains("NOT met (max-strain)"));
+  }
+  // A target the strip cannot reach by its max-strain (0.3) says so.
+  const auto hard = run_command(rheo_binary() + small_strip + " --target-se 0.001");
+  REQUIRE(hard.exit_status == 0);
+  CHECK_THAT(hard.out, Contains("NOT met (max-strain)"));
 }
