@@ -232,6 +232,7 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   tau_bins.reserve(bins_expected);
   sigma_bins.reserve(bins_expected);
   double bin_tau = 0, bin_sigma = 0;
+  std::uint64_t bin_left = per_bin;  // a countdown, not a division per step
   BlockAverage ratio_blocks;
   bool target_met = false;
   std::uint64_t steps = transient;
@@ -248,10 +249,11 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
     sigma_b += -w.bottom_y_N / area;
     samples += 1;
     const std::uint64_t recorded = steps - transient;
-    if (recorded % per_bin == 0) {
+    if (--bin_left == 0) {
       tau_bins.push_back(bin_tau / static_cast<double>(per_bin));
       sigma_bins.push_back(bin_sigma / static_cast<double>(per_bin));
       bin_tau = bin_sigma = 0;
+      bin_left = per_bin;
     }
     if (recorded % per_profile == 0) {
       const double lid = lid_line_m();
