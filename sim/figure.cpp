@@ -1,5 +1,6 @@
 #include "sim/figure.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -57,13 +58,16 @@ std::vector<std::string> plot_simulated_curve(const std::string& path, const std
                                               const std::string& title) {
   std::ostringstream data;
   data << "$sim << EOD\n";
-  for (const auto& p : points) data << p.gamma_dot_per_s << " " << p.ratio << " " << p.solid_fraction << "\n";
+  // Column 4: the point's blocked SE of tau/sigma (0 when unknown), drawn as error bars.
+  for (const auto& p : points)
+    data << p.gamma_dot_per_s << " " << p.ratio << " " << p.solid_fraction << " "
+         << (std::isfinite(p.ratio_se) ? p.ratio_se : 0.0) << "\n";
   data << "EOD\n";
   std::ostringstream body;
   body << "set title " << quoted(title) << "\nset logscale x\nset xlabel 'shear rate {/Symbol g}'' (1/s)'\n"
        << "set ylabel '{/Symbol t}/{/Symbol s}'\nset y2label 'solid fraction'\nset ytics nomirror\nset y2tics\n"
        << "set key bottom right\nset grid\n"
-       << "plot $sim using 1:2 with linespoints pt 7 lw 2 title 'DEM {/Symbol t}/{/Symbol s}', "
+       << "plot $sim using 1:2:4 with yerrorlines pt 7 lw 2 title 'DEM {/Symbol t}/{/Symbol s} ± SE', "
        << "$sim using 1:3 axes x1y2 with linespoints pt 6 dt 2 title 'DEM solid fraction'";
   return render(path, data.str(), body.str());
 }
@@ -86,7 +90,7 @@ std::vector<std::string> plot_comparison(const std::string& path, const std::vec
     data << "EOD\n";
   }
   data << "$sim << EOD\n";
-  for (const auto& s : simulated) data << s.gamma_dot_per_s << " " << s.ratio << "\n";
+  for (const auto& s : simulated) data << s.gamma_dot_per_s << " " << s.ratio << " " << s.ratio_se.value_or(0.0) << "\n";
   data << "EOD\n";
   char title[200];
   std::snprintf(title, sizeof title, "measured vs DEM: R^2 = %.3f, RMSE = %.4f (%zu points)",
@@ -100,7 +104,7 @@ std::vector<std::string> plot_comparison(const std::string& path, const std::vec
          << ", ";
     ++index;
   }
-  body << "$sim using 1:2 with linespoints lw 2 pt 7 title 'DEM'";
+  body << "$sim using 1:2:3 with yerrorlines lw 2 pt 7 title 'DEM (bars: SE where recorded)'";
   return render(path, data.str(), body.str());
 }
 

@@ -6,6 +6,7 @@
 // on average; the naive SE of a correlated series fails the same check.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -57,7 +58,7 @@ Coverage coverage(double phi, std::size_t n, int seeds) {
 
 }  // namespace
 
-TEST_CASE("blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[sim][blocking]") {
+TEST_CASE("sim blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[sim][blocking]") {
   const Coverage c = coverage(0.0, 4096, 1000);
   INFO("coverage " << c.covered << ", se/true " << c.mean_se_ratio << ", blocks " << c.mean_blocks);
   // 1000 seeds: the binomial sd of a 95 % coverage is 0.7 %.
@@ -68,7 +69,7 @@ TEST_CASE("blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[sim]
   CHECK(c.mean_blocks >= 16);
 }
 
-TEST_CASE("blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 % coverage", "[sim][blocking]") {
+TEST_CASE("sim blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 % coverage", "[sim][blocking]") {
   const Coverage c = coverage(0.9, 16384, 2000);
   INFO("coverage " << c.covered << ", naive " << c.naive_covered << ", se/true " << c.mean_se_ratio
                    << ", blocks " << c.mean_blocks << ", plateau " << c.plateau);
@@ -83,7 +84,7 @@ TEST_CASE("blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 %
   CHECK(c.naive_covered < 0.45);
 }
 
-TEST_CASE("blocking: AR(1) phi = 0.5 on a short series of 1024", "[sim][blocking]") {
+TEST_CASE("sim blocking: AR(1) phi = 0.5 on a short series of 1024", "[sim][blocking]") {
   const Coverage c = coverage(0.5, 1024, 1000);
   INFO("coverage " << c.covered << ", se/true " << c.mean_se_ratio << ", blocks " << c.mean_blocks);
   CHECK(c.covered > 0.92);
@@ -91,7 +92,7 @@ TEST_CASE("blocking: AR(1) phi = 0.5 on a short series of 1024", "[sim][blocking
   CHECK(c.mean_se_ratio == Approx(1.0).margin(0.06));
 }
 
-TEST_CASE("blocking: a series too short for its correlation says so", "[sim][blocking]") {
+TEST_CASE("sim blocking: a series too short for its correlation says so", "[sim][blocking]") {
   // phi = 0.99 (n_corr ~ 200) over 400 samples: no level with 16 blocks is past the correlation.
   const BlockAverage b = block_average(ar1(0.99, 400, 7));
   CHECK_FALSE(b.plateau);
@@ -100,6 +101,13 @@ TEST_CASE("blocking: a series too short for its correlation says so", "[sim][blo
   CHECK(b.se < 0.5 * std::sqrt(1 / (1 - 0.99 * 0.99) / 400.0 * 199));  // far below the true SE
   const BlockAverage ten = block_average(ar1(0.99, 400, 7), 10);
   CHECK(ten.block_size == 32);
+  // The guard for --target-se: the larger of the chosen level's SE and the one below it.
+  const BlockAverage g = block_average(ar1(0.9, 4096, 3));
+  REQUIRE(g.block_size > 1);
+  double below = 0;
+  for (const auto& level : g.levels)
+    if (2 * level.block_size == g.block_size) below = level.se;
+  CHECK(g.se_guarded() == std::max(g.se, below));
   const BlockAverage tiny = block_average({1.0});
   CHECK(std::isnan(tiny.se));
   CHECK(tiny.blocks == 0);
@@ -108,7 +116,7 @@ TEST_CASE("blocking: a series too short for its correlation says so", "[sim][blo
   CHECK(constant.se == 0);
 }
 
-TEST_CASE("blocking: the SE of a ratio of means by linearisation", "[sim][blocking]") {
+TEST_CASE("sim blocking: the SE of a ratio of means by linearisation", "[sim][blocking]") {
   // With a constant denominator c the ratio's SE is exactly the numerator's SE / c.
   const auto noise = ar1(0.8, 8192, 11);
   std::vector<double> tau(noise.size()), sigma(noise.size(), 8000.0);

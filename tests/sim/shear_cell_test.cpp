@@ -71,6 +71,13 @@ TEST_CASE("unphysical or inconsistent parameters are refused before any work", "
   c.numerics.force = true;
   CHECK(error_of(c).empty());
   c = small_strip();
+  c.protocol.target_se = 1.5;
+  const auto target = error_of(c);
+  CHECK(target.find("target-se") != std::string::npos);
+  CHECK(target.find("(0, 1)") != std::string::npos);
+  c.protocol.target_se = 0;  // off
+  CHECK(error_of(c).empty());
+  c = small_strip();
   c.material.rolling_model = "rolling_z";
   CHECK(error_of(c).find("eq16, ai_a, ai_c, none") != std::string::npos);
   // The ShearCell itself validates: nothing is built from bad input.
@@ -223,7 +230,7 @@ TEST_CASE("compare interpolates on log rate and sums up R^2 and RMSE", "[sim][co
                     Catch::Contains("points[0].ratio_se"));
 }
 
-TEST_CASE("a point carries finite positive SEs, and a target SE runs a rate longer until it is met",
+TEST_CASE("sim: a point carries finite positive SEs, and a target SE runs a rate longer until it is met",
           "[sim][uncertainty]") {
   // The 160-grain strip at 2 kPa and kappa = 1000, 100 1/s, after a transient of 0.3 strain.
   auto c = small_strip();
