@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "forcelog/columns.hpp"
 #include "forcelog/detail/line_reader.hpp"
+#include "forcelog/detail/memory.hpp"
 #include "forcelog/detail/numbers.hpp"
 #include "profile/rig_profile.hpp"
 
@@ -276,6 +277,8 @@ class Parser {
       }
     }
     fields_.resize(columns_.size());
+    numbers_.resize(columns_.size());
+    time_column_ = time_column();
   }
 
   void data_rows(detail::LineReader& lines) {
@@ -300,7 +303,11 @@ class Parser {
         }
         first_blank = 0;
       }
-      row_or_skip([&] { row(line, number); });
+      if (!fast_row(line)) {
+        row_or_skip([&] { row(line, number); });
+      } else {
+        last_row_line_ = number;
+      }
       if (!reserved_) {
         reserve_from(line, lines.bytes_consumed());
       }
@@ -316,19 +323,26 @@ class Parser {
     }
     const std::uint64_t estimate = (size_hint_bytes_ - consumed) / (first_row.size() + 1) * 11 / 10 + 16;
     const auto rows = static_cast<std::size_t>(std::min<std::uint64_t>(estimate, std::uint64_t{1} << 32));
+    // Each column is written once, front to back, right after this: on huge pages that costs one
+    // page fault per 2 MiB instead of one per 4 KiB (a third of the reader's time on a 10-million-
+    // row log went to page faults).
+    const auto reserve = [rows](auto& v) {
+      v.reserve(rows);
+      detail::advise_huge_pages(v.data(), v.capacity() * sizeof(v[0]));
+    };
     for (auto* v : {&log_.t_s, &log_.Fn_N, &log_.Ft_N, &log_.delta_mm, &log_.n_rpm}) {
-      v->reserve(rows);
+      reserve(*v);
     }
-    log_.phase.reserve(rows);
+    reserve(log_.phase);
     for (const auto& c : columns_) {
       if (c.kind == Kind::setpoint_rpm) {
-        log_.setpoint_rpm.reserve(rows);
+        reserve(log_.setpoint_rpm);
       }
       if (c.kind == Kind::rep) {
-        log_.rep.reserve(rows);
+        reserve(log_.rep);
       }
       if (c.kind == Kind::numeric_text || c.kind == Kind::text) {
-        log_.extra[c.extra_index].second.reserve(rows);
+        reserve(log_.extra[c.extra_index].second);
       }
     }
   }
@@ -346,6 +360,118 @@ class Parser {
         log_.skipped_reasons.emplace_back(e.what());
       }
     }
+  }
+
+  // The fast path for a well-formed row: fields are found and converted in one pass over the
+  // line, with no blanks around them, and appended to the columns. Anything it does not take
+  // as it stands (blanks, an empty or malformed number, an unknown phase, a wrong field count,
+  // time that does not increase, a number outside the fast grammar that std::from_chars also
+  // refuses) returns false before the log is touched, and row() reads the line again: it
+  // accepts the row or throws the error it always threw, at the same line and column.
+  bool fast_row(std::string_view line) {
+    const std::size_t n = columns_.size();
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      const bool last = c + 1 == n;
+      const char* field_end = nullptr;
+      switch (columns_[c].kind) {
+        case Kind::t_s:
+        case Kind::Fn_N:
+        case Kind::Ft_N:
+        case Kind::delta_mm:
+        case Kind::n_rpm:
+        case Kind::setpoint_rpm:
+        case Kind::numeric_text:
+          field_end = detail::scan_number(p, end, numbers_[c]);
+          if (field_end == nullptr) {
+            return false;
+          }
+          break;
+        case Kind::phase: {
+          if (end - p < 4) {
+            return false;
+          }
+          const auto phase = phase_from_string(std::string_view(p, 4));
+          if (!phase) {
+            return false;
+          }
+          phase_ = *phase;
+          field_end = p + 4;
+          break;
+        }
+        case Kind::rep: {
+          std::int32_t rep = 0;
+          const char* q = p;
+          while (q != end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10) {
+            rep = rep * 10 + (*q - '0');
+            ++q;
+          }
+          if (rep < 1) {  // also no digits at all
+            return false;
+          }
+          rep_ = rep;
+          field_end = q;
+          break;
+        }
+        case Kind::text: {
+          const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+          field_end = comma != nullptr ? comma : end;
+          auto text = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' ||
+                                text.back() == '\t')) {
+            text = trim(text);
+          }
+          fields_[c] = text;
+          break;
+        }
+      }
+      if (last ? field_end != end : field_end == end || *field_end != ',') {
+        return false;
+      }
+      if (columns_[c].kind == Kind::numeric_text) {
+        fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+      }
+      p = field_end + 1;
+    }
+    const double t = numbers_[time_column_];
+    if (!log_.t_s.empty() && !(t > log_.t_s.back())) {
+      return false;
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      const auto& col = columns_[c];
+      switch (col.kind) {
+        case Kind::t_s:
+          log_.t_s.push_back(numbers_[c]);
+          break;
+        case Kind::Fn_N:
+          log_.Fn_N.push_back(numbers_[c]);
+          break;
+        case Kind::Ft_N:
+          log_.Ft_N.push_back(numbers_[c]);
+          break;
+        case Kind::delta_mm:
+          log_.delta_mm.push_back(numbers_[c]);
+          break;
+        case Kind::n_rpm:
+          log_.n_rpm.push_back(numbers_[c]);
+          break;
+        case Kind::setpoint_rpm:
+          log_.setpoint_rpm.push_back(numbers_[c]);
+          break;
+        case Kind::phase:
+          log_.phase.push_back(phase_);
+          break;
+        case Kind::rep:
+          log_.rep.push_back(rep_);
+          break;
+        case Kind::numeric_text:
+        case Kind::text:
+          log_.extra[col.extra_index].second.emplace_back(fields_[c]);
+          break;
+      }
+    }
+    return true;
   }
 
   void split(std::string_view line, std::size_t number) {
@@ -471,6 +597,10 @@ class Parser {
   std::map<std::string, std::size_t, std::less<>> key_lines_;
   std::vector<Column> columns_;
   std::vector<std::string_view> fields_;
+  std::vector<double> numbers_;  // the fast path's numbers of one row, by column
+  Phase phase_ = Phase::idle;
+  std::int32_t rep_ = 0;
+  std::size_t time_column_ = 0;
   std::uint64_t size_hint_bytes_ = 0;
   bool reserved_ = false;
   std::size_t last_row_line_ = 0;
@@ -482,6 +612,12 @@ ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& opt
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(file.c_str(), "rb"), &std::fclose);
   if (!in) {
     throw InputError({file.string(), 0, ""}, "cannot open: " + std::generic_category().message(errno));
+  }
+  // A regular file is mapped and read in place; anything that cannot be mapped (a pipe, an empty
+  // file) is read in chunks.
+  if (const auto mapped = detail::MappedFile::map(fileno(in.get()))) {
+    detail::LineReader lines(mapped->text());
+    return Parser(file.string(), options, mapped->text().size()).parse(lines);
   }
   detail::LineReader lines([&](char* buffer, std::size_t size) {
     const std::size_t got = std::fread(buffer, 1, size, in.get());

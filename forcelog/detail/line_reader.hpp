@@ -1,6 +1,7 @@
 #pragma once
-// Hands out the lines of an input read in large chunks (256 KiB), without a copy per line: the reader's
-// speed on a 10-million-row log comes from here and from std::from_chars.
+// Hands out the lines of an input without a copy per line: either of an input read in large
+// chunks (256 KiB by default), or of one block of memory that holds the whole input (a mapped
+// file), which is never copied at all.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -15,14 +16,20 @@ class LineReader {
   // fill(buffer, size) puts up to size bytes into buffer and returns how many; 0 = end of input.
   using Fill = std::function<std::size_t(char*, std::size_t)>;
   explicit LineReader(Fill fill, std::size_t chunk_bytes = std::size_t{1} << 18)
-      : fill_(std::move(fill)), buffer_(std::make_unique_for_overwrite<char[]>(chunk_bytes)), capacity_(chunk_bytes) {}
+      : fill_(std::move(fill)),
+        buffer_(std::make_unique_for_overwrite<char[]>(chunk_bytes)),
+        data_(buffer_.get()),
+        capacity_(chunk_bytes) {}
+  // The lines of `whole`, which must stay valid while the reader is used.
+  explicit LineReader(std::string_view whole) : data_(whole.data()), end_(whole.size()), eof_(true) {}
 
   // The next line without its '\n' (nor a '\r' before it); false at the end of the input. The view
   // is valid until the next call.
   bool next(std::string_view& line) {
     for (;;) {
-      const char* begin = buffer_.get() + pos_;
-      const auto* newline = static_cast<const char*>(std::memchr(begin, '\n', end_ - pos_));
+      const char* begin = data_ + pos_;
+      const auto* newline =
+          pos_ < end_ ? static_cast<const char*>(std::memchr(begin, '\n', end_ - pos_)) : nullptr;
       if (newline != nullptr) {
         const auto length = static_cast<std::size_t>(newline - begin);
         pos_ += length + 1;
@@ -52,6 +59,7 @@ class LineReader {
         auto bigger = std::make_unique_for_overwrite<char[]>(capacity_ * 2);
         std::memcpy(bigger.get(), buffer_.get(), end_);
         buffer_ = std::move(bigger);
+        data_ = buffer_.get();
         capacity_ *= 2;
       }
       const std::size_t got = fill_(buffer_.get() + end_, capacity_ - end_);
@@ -77,6 +85,7 @@ class LineReader {
 
   Fill fill_;
   std::unique_ptr<char[]> buffer_;  // not zero-filled: every byte read is written by fill_ first
+  const char* data_ = nullptr;      // buffer_, or the caller's whole input
   std::size_t capacity_ = 0;
   std::size_t pos_ = 0;
   std::size_t end_ = 0;

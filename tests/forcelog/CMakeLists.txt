@@ -1,1 +1,2 @@
-rheo_add_test(test_forcelog SOURCES test_read.cpp test_write.cpp test_garbage.cpp LIBS rheo::forcelog)
+rheo_add_test(test_forcelog SOURCES test_read.cpp test_write.cpp test_garbage.cpp test_fast_read.cpp reference_reader.cpp
+              LIBS rheo::forcelog rheo::profile)
