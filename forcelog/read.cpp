@@ -152,6 +152,7 @@ class Parser {
                : "expected a header line (column names) after the metadata block, got end of file");
     }
     data_rows(lines);
+    prefault_.stop();
     return std::move(log_);
   }
 
@@ -261,7 +262,7 @@ class Parser {
       Column column{name, kind_of(name), 0};
       if (column.kind == Kind::numeric_text || column.kind == Kind::text) {
         column.extra_index = log_.extra.size();
-        log_.extra.emplace_back(name, std::vector<std::string>{});
+        log_.extra.emplace_back(name, TextColumn{});
       }
       columns_.push_back(std::move(column));
       log_.columns.push_back(name);
@@ -284,7 +285,19 @@ class Parser {
   void data_rows(detail::LineReader& lines) {
     std::string_view line;
     std::size_t first_blank = 0;
-    while (lines.next(line)) {
+    for (;;) {
+      // The usual row: straight out of the reader's buffer, line end and all.
+      if (reserved_ && first_blank == 0) {
+        const auto rest = lines.buffered();
+        if (const char* after = fast_row<true>(rest.data(), rest.data() + rest.size())) {
+          lines.skip_line(static_cast<std::size_t>(after - rest.data()));
+          last_row_line_ = lines.line_number();
+          continue;
+        }
+      }
+      if (!lines.next(line)) {
+        break;
+      }
       const std::size_t number = lines.line_number();
       if (trim(line).empty()) {
         if (first_blank == 0) {
@@ -326,9 +339,10 @@ class Parser {
     // Each column is written once, front to back, right after this: on huge pages that costs one
     // page fault per 2 MiB instead of one per 4 KiB (a third of the reader's time on a 10-million-
     // row log went to page faults).
-    const auto reserve = [rows](auto& v) {
+    const auto reserve = [this, rows](auto& v) {
       v.reserve(rows);
       detail::advise_huge_pages(v.data(), v.capacity() * sizeof(v[0]));
+      prefault_.add(v.data(), v.capacity() * sizeof(v[0]));
     };
     for (auto* v : {&log_.t_s, &log_.Fn_N, &log_.Ft_N, &log_.delta_mm, &log_.n_rpm}) {
       reserve(*v);
@@ -342,8 +356,24 @@ class Parser {
         reserve(log_.rep);
       }
       if (c.kind == Kind::numeric_text || c.kind == Kind::text) {
-        reserve(log_.extra[c.extra_index].second);
+        // The text's bytes: the first row's field and a few bytes more per row, never more than
+        // the rest of the file holds; a column of longer fields grows by doubling.
+        auto& text = log_.extra[c.extra_index].second;
+        const std::uint64_t bytes =
+            std::min<std::uint64_t>(static_cast<std::uint64_t>(rows) * (fields_[&c - columns_.data()].size() + 4),
+                                    size_hint_bytes_ - consumed);
+        reserve(text.ends_buffer());
+        text.bytes_buffer().reserve(static_cast<std::size_t>(bytes));
+        detail::advise_huge_pages(text.bytes_buffer().data(), text.bytes_buffer().capacity());
+        // The reservation may be well above what the column needs: fault in what the first row's
+        // field length (and a byte) in every row would need.
+        prefault_.add(text.bytes_buffer().data(),
+                      std::min<std::size_t>(rows * (fields_[&c - columns_.data()].size() + 1),
+                                            text.bytes_buffer().capacity()));
       }
+    }
+    if (rows >= prefault_min_rows) {
+      prefault_.start();
     }
   }
 
@@ -368,10 +398,16 @@ class Parser {
   // time that does not increase, a number outside the fast grammar that std::from_chars also
   // refuses) returns false before the log is touched, and row() reads the line again: it
   // accepts the row or throws the error it always threw, at the same line and column.
-  bool fast_row(std::string_view line) {
+  bool fast_row(std::string_view line) { return fast_row<false>(line.data(), line.data() + line.size()) != nullptr; }
+
+  // With Raw = false, [p, end) is one line without its line end, and the row must fill it. With
+  // Raw = true, [p, end) is what the input holds from the start of a line on, and the row must
+  // end in '\n' or "\r\n" before `end` (LineReader's line ends); nothing runs past a '\n', so a
+  // line is never searched for twice. Returns where the row ended (past its '\n' when Raw), or
+  // nullptr, before touching the log, for what row() has to judge.
+  template <bool Raw>
+  const char* fast_row(const char* p, const char* const end) {
     const std::size_t n = columns_.size();
-    const char* p = line.data();
-    const char* const end = p + line.size();
     for (std::size_t c = 0; c < n; ++c) {
       const bool last = c + 1 == n;
       const char* field_end = nullptr;
@@ -385,16 +421,16 @@ class Parser {
         case Kind::numeric_text:
           field_end = detail::scan_number(p, end, numbers_[c]);
           if (field_end == nullptr) {
-            return false;
+            return nullptr;
           }
           break;
         case Kind::phase: {
           if (end - p < 4) {
-            return false;
+            return nullptr;
           }
           const auto phase = phase_from_string(std::string_view(p, 4));
           if (!phase) {
-            return false;
+            return nullptr;
           }
           phase_ = *phase;
           field_end = p + 4;
@@ -408,16 +444,29 @@ class Parser {
             ++q;
           }
           if (rep < 1) {  // also no digits at all
-            return false;
+            return nullptr;
           }
           rep_ = rep;
           field_end = q;
           break;
         }
         case Kind::text: {
-          const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-          field_end = comma != nullptr ? comma : end;
-          auto text = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          std::string_view text;
+          if constexpr (Raw) {
+            const char* q = p;
+            while (q != end && *q != ',' && *q != '\n') {
+              ++q;
+            }
+            field_end = q;
+            text = std::string_view(p, static_cast<std::size_t>(q - p));
+            if (q != end && *q == '\n' && !text.empty() && text.back() == '\r') {
+              text.remove_suffix(1);  // the '\r' of "\r\n", as LineReader drops it
+            }
+          } else {
+            const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+            field_end = comma != nullptr ? comma : end;
+            text = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          }
           if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' ||
                                 text.back() == '\t')) {
             text = trim(text);
@@ -426,17 +475,30 @@ class Parser {
           break;
         }
       }
-      if (last ? field_end != end : field_end == end || *field_end != ',') {
-        return false;
-      }
       if (columns_[c].kind == Kind::numeric_text) {
         fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
       }
-      p = field_end + 1;
+      if (last) {
+        if constexpr (Raw) {
+          if (field_end != end && *field_end == '\r') {
+            ++field_end;
+          }
+          if (field_end == end || *field_end != '\n') {
+            return nullptr;
+          }
+        } else if (field_end != end) {
+          return nullptr;
+        }
+      } else if (field_end == end || *field_end != ',') {
+        return nullptr;
+      }
+      if (!last || Raw) {
+        p = field_end + 1;
+      }
     }
     const double t = numbers_[time_column_];
     if (!log_.t_s.empty() && !(t > log_.t_s.back())) {
-      return false;
+      return nullptr;
     }
     for (std::size_t c = 0; c < n; ++c) {
       const auto& col = columns_[c];
@@ -471,7 +533,7 @@ class Parser {
           break;
       }
     }
-    return true;
+    return Raw ? p : end;
   }
 
   void split(std::string_view line, std::size_t number) {
@@ -602,6 +664,9 @@ class Parser {
   std::int32_t rep_ = 0;
   std::size_t time_column_ = 0;
   std::uint64_t size_hint_bytes_ = 0;
+  // Declared after log_, so destroyed (stopped) before log_'s buffers are freed.
+  detail::Prefaulter prefault_;
+  static constexpr std::size_t prefault_min_rows = 200000;
   bool reserved_ = false;
   std::size_t last_row_line_ = 0;
 };

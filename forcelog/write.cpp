@@ -3,6 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "forcelog/columns.hpp"
@@ -15,12 +16,12 @@ namespace {
 
 // A metadata value or a text field must read back as the same text: no line break, no comma in
 // a field, no leading or trailing blank (the reader trims those).
-void check_text(const std::string& text, const std::string& what, bool is_field) {
+void check_text(std::string_view text, const std::string& what, bool is_field) {
   if (text.find_first_of(is_field ? ",\n\r" : "\n\r") != std::string::npos) {
-    refuse(what + " contains a " + (is_field ? "comma or " : "") + "line break: '" + text + "'");
+    refuse(what + " contains a " + (is_field ? "comma or " : "") + "line break: '" + std::string(text) + "'");
   }
   if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
-    refuse(what + " has leading or trailing blanks, which a reader would drop: '" + text + "'");
+    refuse(what + " has leading or trailing blanks, which a reader would drop: '" + std::string(text) + "'");
   }
 }
 
@@ -86,7 +87,7 @@ struct OutColumn {
   std::string name;
   Source source = Source::numbers;
   const std::vector<double>* numbers = nullptr;
-  const std::vector<std::string>* text = nullptr;
+  const TextColumn* text = nullptr;
 };
 
 std::vector<OutColumn> columns_to_write(const ForceLog& log) {

@@ -63,7 +63,7 @@ std::vector<double>* numbers_of(ForceLog& log, const std::string& column) {
   return const_cast<std::vector<double>*>(numbers_of(static_cast<const ForceLog&>(log), column));
 }
 
-const std::vector<std::string>* extra_of(const ForceLog& log, const std::string& column) {
+const forcelog::TextColumn* extra_of(const ForceLog& log, const std::string& column) {
   for (const auto& [name, values] : log.extra) {
     if (name == column) {
       return &values;
@@ -147,7 +147,9 @@ RunId import_forcelog(Store& store, const ForceLog& log, const ImportOptions& op
         if (values == nullptr || values->size() != rows) {
           throw InputError({log.source, 0, column}, "column listed without a full set of values");
         }
-        store.append_block(stream, at, std::span<const std::string>(values->data() + first, n));
+        const std::vector<std::string> text(values->begin() + static_cast<std::ptrdiff_t>(first),
+                                            values->begin() + static_cast<std::ptrdiff_t>(first + n));
+        store.append_block(stream, at, std::span<const std::string>(text));
       }
     }
   }

@@ -70,6 +70,17 @@ class LineReader {
     }
   }
 
+  // What is in the buffer from the start of the next line on (possibly part of a line only, or
+  // nothing, when the buffer needs a refill: next() does that). For a caller that finds the end of
+  // the next line itself and then steps over it with skip_line().
+  std::string_view buffered() const { return {data_ + pos_, end_ - pos_}; }
+  // Steps over the next line, `bytes` long with its '\n', as if next() had returned it.
+  void skip_line(std::size_t bytes) {
+    pos_ += bytes;
+    consumed_ += bytes;
+    ++number_;
+  }
+
   // 1-based number of the line last returned (0 before the first).
   std::size_t line_number() const { return number_; }
   // Bytes of input handed out so far, line ends included.
