@@ -279,7 +279,31 @@ class Parser {
     }
     fields_.resize(columns_.size());
     numbers_.resize(columns_.size());
-    time_column_ = time_column();
+    sinks_.assign(columns_.size(), nullptr);
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      switch (columns_[c].kind) {
+        case Kind::t_s:
+          sinks_[c] = &log_.t_s;
+          break;
+        case Kind::Fn_N:
+          sinks_[c] = &log_.Fn_N;
+          break;
+        case Kind::Ft_N:
+          sinks_[c] = &log_.Ft_N;
+          break;
+        case Kind::delta_mm:
+          sinks_[c] = &log_.delta_mm;
+          break;
+        case Kind::n_rpm:
+          sinks_[c] = &log_.n_rpm;
+          break;
+        case Kind::setpoint_rpm:
+          sinks_[c] = &log_.setpoint_rpm;
+          break;
+        default:
+          break;
+      }
+    }
   }
 
   void data_rows(detail::LineReader& lines) {
@@ -396,7 +420,8 @@ class Parser {
   // line, with no blanks around them, and appended to the columns. Anything it does not take
   // as it stands (blanks, an empty or malformed number, an unknown phase, a wrong field count,
   // time that does not increase, a number outside the fast grammar that std::from_chars also
-  // refuses) returns false before the log is touched, and row() reads the line again: it
+  // refuses) is given up on, what was appended for the row is taken back (rollback), and row()
+  // reads the line again: it
   // accepts the row or throws the error it always threw, at the same line and column.
   bool fast_row(std::string_view line) { return fast_row<false>(line.data(), line.data() + line.size()) != nullptr; }
 
@@ -404,7 +429,7 @@ class Parser {
   // Raw = true, [p, end) is what the input holds from the start of a line on, and the row must
   // end in '\n' or "\r\n" before `end` (LineReader's line ends); nothing runs past a '\n', so a
   // line is never searched for twice. Returns where the row ended (past its '\n' when Raw), or
-  // nullptr, before touching the log, for what row() has to judge.
+  // nullptr, with what it appended for the row taken back, for what row() has to judge.
   template <bool Raw>
   const char* fast_row(const char* p, const char* const end) {
     const std::size_t n = columns_.size();
@@ -421,16 +446,16 @@ class Parser {
         case Kind::numeric_text:
           field_end = detail::scan_number(p, end, numbers_[c]);
           if (field_end == nullptr) {
-            return nullptr;
+            return rollback(c);
           }
           break;
         case Kind::phase: {
           if (end - p < 4) {
-            return nullptr;
+            return rollback(c);
           }
           const auto phase = phase_from_string(std::string_view(p, 4));
           if (!phase) {
-            return nullptr;
+            return rollback(c);
           }
           phase_ = *phase;
           field_end = p + 4;
@@ -444,7 +469,7 @@ class Parser {
             ++q;
           }
           if (rep < 1) {  // also no digits at all
-            return nullptr;
+            return rollback(c);
           }
           rep_ = rep;
           field_end = q;
@@ -484,42 +509,26 @@ class Parser {
             ++field_end;
           }
           if (field_end == end || *field_end != '\n') {
-            return nullptr;
+            return rollback(c);
           }
         } else if (field_end != end) {
-          return nullptr;
+          return rollback(c);
         }
       } else if (field_end == end || *field_end != ',') {
-        return nullptr;
+        return rollback(c);
       }
-      if (!last || Raw) {
-        p = field_end + 1;
-      }
-    }
-    const double t = numbers_[time_column_];
-    if (!log_.t_s.empty() && !(t > log_.t_s.back())) {
-      return nullptr;
-    }
-    for (std::size_t c = 0; c < n; ++c) {
-      const auto& col = columns_[c];
-      switch (col.kind) {
+      switch (columns_[c].kind) {
         case Kind::t_s:
-          log_.t_s.push_back(numbers_[c]);
-          break;
+          if (!log_.t_s.empty() && !(numbers_[c] > log_.t_s.back())) {
+            return rollback(c);
+          }
+          [[fallthrough]];
         case Kind::Fn_N:
-          log_.Fn_N.push_back(numbers_[c]);
-          break;
         case Kind::Ft_N:
-          log_.Ft_N.push_back(numbers_[c]);
-          break;
         case Kind::delta_mm:
-          log_.delta_mm.push_back(numbers_[c]);
-          break;
         case Kind::n_rpm:
-          log_.n_rpm.push_back(numbers_[c]);
-          break;
         case Kind::setpoint_rpm:
-          log_.setpoint_rpm.push_back(numbers_[c]);
+          sinks_[c]->push_back(numbers_[c]);
           break;
         case Kind::phase:
           log_.phase.push_back(phase_);
@@ -529,11 +538,41 @@ class Parser {
           break;
         case Kind::numeric_text:
         case Kind::text:
-          log_.extra[col.extra_index].second.emplace_back(fields_[c]);
+          log_.extra[columns_[c].extra_index].second.push_back(fields_[c]);
           break;
+      }
+      if (!last || Raw) {
+        p = field_end + 1;
       }
     }
     return Raw ? p : end;
+  }
+
+  // Takes back what fast_row appended for columns [0, c) of a row it then gave up on.
+  const char* rollback(std::size_t c) {
+    for (std::size_t k = 0; k < c; ++k) {
+      switch (columns_[k].kind) {
+        case Kind::t_s:
+        case Kind::Fn_N:
+        case Kind::Ft_N:
+        case Kind::delta_mm:
+        case Kind::n_rpm:
+        case Kind::setpoint_rpm:
+          sinks_[k]->pop_back();
+          break;
+        case Kind::phase:
+          log_.phase.pop_back();
+          break;
+        case Kind::rep:
+          log_.rep.pop_back();
+          break;
+        case Kind::numeric_text:
+        case Kind::text:
+          log_.extra[columns_[k].extra_index].second.pop_back();
+          break;
+      }
+    }
+    return nullptr;
   }
 
   void split(std::string_view line, std::size_t number) {
@@ -659,10 +698,10 @@ class Parser {
   std::map<std::string, std::size_t, std::less<>> key_lines_;
   std::vector<Column> columns_;
   std::vector<std::string_view> fields_;
-  std::vector<double> numbers_;  // the fast path's numbers of one row, by column
+  std::vector<double> numbers_;  // the fast path's number of each column of the row at hand
   Phase phase_ = Phase::idle;
   std::int32_t rep_ = 0;
-  std::size_t time_column_ = 0;
+  std::vector<std::vector<double>*> sinks_;  // the typed column each numeric column goes to
   std::uint64_t size_hint_bytes_ = 0;
   // Declared after log_, so destroyed (stopped) before log_'s buffers are freed.
   detail::Prefaulter prefault_;
