@@ -62,6 +62,11 @@ Limits limits_for(const WindowStats& s, const profile::SteadyState& c) {
           std::max(c.max_sd_N, c.max_sd_rel * std::abs(s.mean))};
 }
 
+bool unsteady(const WindowStats& s, const profile::SteadyState& c) {
+  const Limits lim = limits_for(s, c);
+  return s.scatter > lim.scatter || std::abs(s.drift) > lim.drift;
+}
+
 // Why a window is not steady, or nothing when it is.
 std::optional<std::string> judge(const WindowStats& s, const std::string& name, const profile::SteadyState& c) {
   const Limits lim = limits_for(s, c);
@@ -118,20 +123,27 @@ SteadyVerdict find_steady_window(std::span<const double> t_s, const std::vector<
   std::size_t start = 0;
   std::optional<std::size_t> last_bad_end;
   bool evaluated_any = false;
-  std::string last_failure;
+  // The last unsteady window's channel and statistics; its message is written once, at the end
+  // (formatting one for every unsteady window was a fifth of the reduction's time).
+  std::size_t last_bad_channel = 0;
+  WindowStats last_bad_stats;
   for (std::size_t j = 0; j < n; ++j) {
     while (start < j && t_s[j] - t_s[start + 1] >= needed_span) ++start;
     const double span = t_s[j] - t_s[start];
     if (span < needed_span) continue;
     evaluated_any = true;
     for (std::size_t c = 0; c < channels.size(); ++c) {
-      if (auto failure = judge(sums[c].stats(start, j + 1, span), channel_names[c], criteria)) {
+      const WindowStats stats = sums[c].stats(start, j + 1, span);
+      if (unsteady(stats, criteria)) {
         last_bad_end = j;
-        last_failure = std::move(*failure);
+        last_bad_channel = c;
+        last_bad_stats = stats;
         break;
       }
     }
   }
+  const std::string last_failure =
+      last_bad_end ? judge(last_bad_stats, channel_names[last_bad_channel], criteria).value_or("") : std::string();
   if (!evaluated_any) {
     verdict.reason = "segment too short for one steady-state window";
     return verdict;
