@@ -271,3 +271,20 @@ TEST_CASE("values split across the 256 KiB chunks of a stream, and lines longer 
   std::istringstream bad(broken);
   CHECK_THROWS_WITH(read_forcelog(bad, "t.csv"), Catch::StartsWith("t.csv:" + std::to_string(rows_line + 25000) + ": 'Fn_N'"));
 }
+
+TEST_CASE("a log big enough for the reserved, prefaulted columns reads as the old reader read it", "[forcelog]") {
+  // 250,000 rows: above the reader's threshold for faulting the columns in on a second thread.
+  std::string text = head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,setpoint_rpm,rep,drive_freq_hz,comment\n";
+  std::mt19937_64 random(21);
+  for (int i = 0; i < 250000; ++i) {
+    text += std::to_string(i) + ".5," + random_number(random) + ",3.25,2.9973," + random_number(random) + "," +
+            (i % 2 == 0 ? "work" : "tare") + ",20," + std::to_string(1 + i / 10000) + ",3.33," +
+            (i % 1000 == 0 ? "a longer comment than the first row's" : "") + "\n";
+  }
+  check_against_reference(text);
+  // An error near the end, thrown while the second thread may still be at work.
+  std::string broken = text;
+  broken.replace(broken.find("\n249990.5,") + 1, 8, "249980.5");
+  check_against_reference(broken);
+  check_against_reference(broken, {.skip_bad_rows = true});
+}
