@@ -14,9 +14,9 @@
 // then the throughput ratios to the ceiling and the load average before and after. The stages
 // run one after the other in one process, so each ratio compares runs under the same load.
 // --only parse|reduce runs that stage (and what it needs) alone, for a profiler.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -68,7 +68,8 @@ std::string load_average() {
 
 std::size_t log_bytes(const rheo::forcelog::ForceLog& log) {
   std::size_t bytes = (log.t_s.size() + log.Fn_N.size() + log.Ft_N.size() + log.delta_mm.size() + log.n_rpm.size() +
-                       log.setpoint_rpm.size()) * sizeof(double) +
+                       log.setpoint_rpm.size()) *
+                          sizeof(double) +
                       log.rep.size() * sizeof(std::int32_t) + log.phase.size();
   for (const auto& [name, text] : log.extra) {
     bytes += text.bytes().size() + text.ends().size() * sizeof(text.ends()[0]);

@@ -383,17 +383,16 @@ class Parser {
         // The text's bytes: the first row's field and a few bytes more per row, never more than
         // the rest of the file holds; a column of longer fields grows by doubling.
         auto& text = log_.extra[c.extra_index].second;
-        const std::uint64_t bytes =
-            std::min<std::uint64_t>(static_cast<std::uint64_t>(rows) * (fields_[&c - columns_.data()].size() + 4),
-                                    size_hint_bytes_ - consumed);
+        const std::uint64_t bytes = std::min<std::uint64_t>(
+            static_cast<std::uint64_t>(rows) * (fields_[&c - columns_.data()].size() + 4), size_hint_bytes_ - consumed);
         reserve(text.ends_buffer());
         text.bytes_buffer().reserve(static_cast<std::size_t>(bytes));
         detail::advise_huge_pages(text.bytes_buffer().data(), text.bytes_buffer().capacity());
         // The reservation may be well above what the column needs: fault in what the first row's
         // field length (and a byte) in every row would need.
-        prefault_.add(text.bytes_buffer().data(),
-                      std::min<std::size_t>(rows * (fields_[&c - columns_.data()].size() + 1),
-                                            text.bytes_buffer().capacity()));
+        prefault_.add(
+            text.bytes_buffer().data(),
+            std::min<std::size_t>(rows * (fields_[&c - columns_.data()].size() + 1), text.bytes_buffer().capacity()));
       }
     }
     if (rows >= prefault_min_rows) {
@@ -421,8 +420,8 @@ class Parser {
   // as it stands (blanks, an empty or malformed number, an unknown phase, a wrong field count,
   // time that does not increase, a number outside the fast grammar that std::from_chars also
   // refuses) is given up on, what was appended for the row is taken back (rollback), and row()
-  // reads the line again: it
-  // accepts the row or throws the error it always threw, at the same line and column.
+  // reads the line again: it accepts the row or throws the error it always threw, at the same
+  // line and column.
   bool fast_row(std::string_view line) { return fast_row<false>(line.data(), line.data() + line.size()) != nullptr; }
 
   // With Raw = false, [p, end) is one line without its line end, and the row must fill it. With
@@ -492,8 +491,8 @@ class Parser {
             field_end = comma != nullptr ? comma : end;
             text = std::string_view(p, static_cast<std::size_t>(field_end - p));
           }
-          if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' ||
-                                text.back() == '\t')) {
+          if (!text.empty() &&
+              (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
             text = trim(text);
           }
           fields_[c] = text;

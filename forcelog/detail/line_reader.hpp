@@ -28,8 +28,7 @@ class LineReader {
   bool next(std::string_view& line) {
     for (;;) {
       const char* begin = data_ + pos_;
-      const auto* newline =
-          pos_ < end_ ? static_cast<const char*>(std::memchr(begin, '\n', end_ - pos_)) : nullptr;
+      const auto* newline = pos_ < end_ ? static_cast<const char*>(std::memchr(begin, '\n', end_ - pos_)) : nullptr;
       if (newline != nullptr) {
         const auto length = static_cast<std::size_t>(newline - begin);
         pos_ += length + 1;

@@ -1,6 +1,9 @@
 #pragma once
 // Memory for the reader: a read-only mapping of a whole file, and the advice to back a large
 // buffer that is about to be filled with huge pages.
+#include <sys/mman.h>
+#include <sys/stat.h>
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -9,9 +12,6 @@
 #include <thread>
 #include <utility>
 #include <vector>
-
-#include <sys/mman.h>
-#include <sys/stat.h>
 
 namespace rheo::forcelog::detail {
 

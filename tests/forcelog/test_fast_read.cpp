@@ -1,6 +1,8 @@
 // The fast reader (mapped file, one-pass fields, Clinger's fast path for short numbers) against
 // the reader it replaced (reference_reader.cpp, the old code kept verbatim) and against strtod:
 // the same values bit for bit, the same errors at the same line and column.
+#include <unistd.h>
+
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "core/error.hpp"
 #include "forcelog/columns.hpp"
@@ -154,8 +155,8 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
   }
   CHECK(fast > 290000);
   // Hard cases for the fast path's bounds: 2^53 and 2^53 + 1, 22 and 23 powers of ten, 19 and 20 digits.
-  for (const std::string text : {"9007199254740992", "9007199254740993", "9007199254740993e22", "1e22", "1e23",
-                                 "1e-22", "1e-23", "1234567890123456789", "12345678901234567890", "0.1", "-0",
+  for (const std::string text : {"9007199254740992", "9007199254740993", "9007199254740993e22", "1e22", "1e23", "1e-22",
+                                 "1e-23", "1234567890123456789", "12345678901234567890", "0.1", "-0",
                                  "4.9406564584124654e-324", "2.2250738585072011e-308", "1.7976931348623157e308",
                                  "0.000000000000000000000000000001", "123456789012345678901234567890e-10"}) {
     double scanned = 0, checked = 0;
@@ -184,9 +185,11 @@ TEST_CASE("a generated log reads exactly as the old reader read it, through a st
   for (int i = 0; i < 20000; ++i) {
     text += std::to_string(i) + "." + std::to_string(random() % 10) + "," + random_number(random) + "," +
             random_number(random) + "," + random_number(random) + "," + random_number(random) + "," +
-            (i % 3 == 0 ? "work" : i % 3 == 1 ? "tare" : "idle") + "," + random_number(random) + "," +
-            std::to_string(1 + i / 1000) + "," + random_number(random) + "," + (i % 5 == 0 ? "" : "note " + std::to_string(i)) +
-            "\n";
+            (i % 3 == 0   ? "work"
+             : i % 3 == 1 ? "tare"
+                          : "idle") +
+            "," + random_number(random) + "," + std::to_string(1 + i / 1000) + "," + random_number(random) + "," +
+            (i % 5 == 0 ? "" : "note " + std::to_string(i)) + "\n";
   }
   std::istringstream in(text);
   const auto log = read_forcelog(in, "t.csv");
@@ -249,7 +252,8 @@ TEST_CASE("values split across the 256 KiB chunks of a stream, and lines longer 
   std::string text = head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,comment\n";
   const std::string big(700000, 'x');  // one field longer than two chunks
   for (int i = 0; i < 30000; ++i) {
-    text += std::to_string(i) + ".25,1.0625,-2.5e-3,3.125,400.5,work," + (i == 20000 ? big : "c" + std::to_string(i)) + "\n";
+    text += std::to_string(i) + ".25,1.0625,-2.5e-3,3.125,400.5,work," + (i == 20000 ? big : "c" + std::to_string(i)) +
+            "\n";
   }
   // The rows are 40-odd bytes: thousands of them straddle a chunk boundary somewhere in a number.
   REQUIRE(text.size() > 4 * (std::size_t{1} << 18));
@@ -269,7 +273,8 @@ TEST_CASE("values split across the 256 KiB chunks of a stream, and lines longer 
   broken.replace(broken.find("\n25000.25,1.0625") + 10, 1, "x");
   check_against_reference(broken);
   std::istringstream bad(broken);
-  CHECK_THROWS_WITH(read_forcelog(bad, "t.csv"), Catch::StartsWith("t.csv:" + std::to_string(rows_line + 25000) + ": 'Fn_N'"));
+  CHECK_THROWS_WITH(read_forcelog(bad, "t.csv"),
+                    Catch::StartsWith("t.csv:" + std::to_string(rows_line + 25000) + ": 'Fn_N'"));
 }
 
 TEST_CASE("a log big enough for the reserved, prefaulted columns reads as the old reader read it", "[forcelog]") {
