@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "forcelog/columns.hpp"
 #include "forcelog/detail/line_reader.hpp"
+#include "forcelog/detail/memory.hpp"
 #include "forcelog/detail/numbers.hpp"
 #include "profile/rig_profile.hpp"
 
@@ -151,6 +152,7 @@ class Parser {
                : "expected a header line (column names) after the metadata block, got end of file");
     }
     data_rows(lines);
+    prefault_.stop();
     return std::move(log_);
   }
 
@@ -260,7 +262,7 @@ class Parser {
       Column column{name, kind_of(name), 0};
       if (column.kind == Kind::numeric_text || column.kind == Kind::text) {
         column.extra_index = log_.extra.size();
-        log_.extra.emplace_back(name, std::vector<std::string>{});
+        log_.extra.emplace_back(name, TextColumn{});
       }
       columns_.push_back(std::move(column));
       log_.columns.push_back(name);
@@ -276,12 +278,50 @@ class Parser {
       }
     }
     fields_.resize(columns_.size());
+    numbers_.resize(columns_.size());
+    sinks_.assign(columns_.size(), nullptr);
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      switch (columns_[c].kind) {
+        case Kind::t_s:
+          sinks_[c] = &log_.t_s;
+          break;
+        case Kind::Fn_N:
+          sinks_[c] = &log_.Fn_N;
+          break;
+        case Kind::Ft_N:
+          sinks_[c] = &log_.Ft_N;
+          break;
+        case Kind::delta_mm:
+          sinks_[c] = &log_.delta_mm;
+          break;
+        case Kind::n_rpm:
+          sinks_[c] = &log_.n_rpm;
+          break;
+        case Kind::setpoint_rpm:
+          sinks_[c] = &log_.setpoint_rpm;
+          break;
+        default:
+          break;
+      }
+    }
   }
 
   void data_rows(detail::LineReader& lines) {
     std::string_view line;
     std::size_t first_blank = 0;
-    while (lines.next(line)) {
+    for (;;) {
+      // The usual row: straight out of the reader's buffer, line end and all.
+      if (reserved_ && first_blank == 0) {
+        const auto rest = lines.buffered();
+        if (const char* after = fast_row<true>(rest.data(), rest.data() + rest.size())) {
+          lines.skip_line(static_cast<std::size_t>(after - rest.data()));
+          last_row_line_ = lines.line_number();
+          continue;
+        }
+      }
+      if (!lines.next(line)) {
+        break;
+      }
       const std::size_t number = lines.line_number();
       if (trim(line).empty()) {
         if (first_blank == 0) {
@@ -300,7 +340,11 @@ class Parser {
         }
         first_blank = 0;
       }
-      row_or_skip([&] { row(line, number); });
+      if (!fast_row(line)) {
+        row_or_skip([&] { row(line, number); });
+      } else {
+        last_row_line_ = number;
+      }
       if (!reserved_) {
         reserve_from(line, lines.bytes_consumed());
       }
@@ -316,20 +360,43 @@ class Parser {
     }
     const std::uint64_t estimate = (size_hint_bytes_ - consumed) / (first_row.size() + 1) * 11 / 10 + 16;
     const auto rows = static_cast<std::size_t>(std::min<std::uint64_t>(estimate, std::uint64_t{1} << 32));
+    // Each column is written once, front to back, right after this: on huge pages that costs one
+    // page fault per 2 MiB instead of one per 4 KiB (a third of the reader's time on a 10-million-
+    // row log went to page faults).
+    const auto reserve = [this, rows](auto& v) {
+      v.reserve(rows);
+      detail::advise_huge_pages(v.data(), v.capacity() * sizeof(v[0]));
+      prefault_.add(v.data(), v.capacity() * sizeof(v[0]));
+    };
     for (auto* v : {&log_.t_s, &log_.Fn_N, &log_.Ft_N, &log_.delta_mm, &log_.n_rpm}) {
-      v->reserve(rows);
+      reserve(*v);
     }
-    log_.phase.reserve(rows);
+    reserve(log_.phase);
     for (const auto& c : columns_) {
       if (c.kind == Kind::setpoint_rpm) {
-        log_.setpoint_rpm.reserve(rows);
+        reserve(log_.setpoint_rpm);
       }
       if (c.kind == Kind::rep) {
-        log_.rep.reserve(rows);
+        reserve(log_.rep);
       }
       if (c.kind == Kind::numeric_text || c.kind == Kind::text) {
-        log_.extra[c.extra_index].second.reserve(rows);
+        // The text's bytes: the first row's field and a few bytes more per row, never more than
+        // the rest of the file holds; a column of longer fields grows by doubling.
+        auto& text = log_.extra[c.extra_index].second;
+        const std::uint64_t bytes = std::min<std::uint64_t>(
+            static_cast<std::uint64_t>(rows) * (fields_[&c - columns_.data()].size() + 4), size_hint_bytes_ - consumed);
+        reserve(text.ends_buffer());
+        text.bytes_buffer().reserve(static_cast<std::size_t>(bytes));
+        detail::advise_huge_pages(text.bytes_buffer().data(), text.bytes_buffer().capacity());
+        // The reservation may be well above what the column needs: fault in what the first row's
+        // field length (and a byte) in every row would need.
+        prefault_.add(
+            text.bytes_buffer().data(),
+            std::min<std::size_t>(rows * (fields_[&c - columns_.data()].size() + 1), text.bytes_buffer().capacity()));
       }
+    }
+    if (rows >= prefault_min_rows) {
+      prefault_.start();
     }
   }
 
@@ -346,6 +413,165 @@ class Parser {
         log_.skipped_reasons.emplace_back(e.what());
       }
     }
+  }
+
+  // The fast path for a well-formed row: fields are found and converted in one pass over the
+  // line, with no blanks around them, and appended to the columns. Anything it does not take
+  // as it stands (blanks, an empty or malformed number, an unknown phase, a wrong field count,
+  // time that does not increase, a number outside the fast grammar that std::from_chars also
+  // refuses) is given up on, what was appended for the row is taken back (rollback), and row()
+  // reads the line again: it accepts the row or throws the error it always threw, at the same
+  // line and column.
+  bool fast_row(std::string_view line) { return fast_row<false>(line.data(), line.data() + line.size()) != nullptr; }
+
+  // With Raw = false, [p, end) is one line without its line end, and the row must fill it. With
+  // Raw = true, [p, end) is what the input holds from the start of a line on, and the row must
+  // end in '\n' or "\r\n" before `end` (LineReader's line ends); nothing runs past a '\n', so a
+  // line is never searched for twice. Returns where the row ended (past its '\n' when Raw), or
+  // nullptr, with what it appended for the row taken back, for what row() has to judge.
+  template <bool Raw>
+  const char* fast_row(const char* p, const char* const end) {
+    const std::size_t n = columns_.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      const bool last = c + 1 == n;
+      const char* field_end = nullptr;
+      switch (columns_[c].kind) {
+        case Kind::t_s:
+        case Kind::Fn_N:
+        case Kind::Ft_N:
+        case Kind::delta_mm:
+        case Kind::n_rpm:
+        case Kind::setpoint_rpm:
+        case Kind::numeric_text:
+          field_end = detail::scan_number(p, end, numbers_[c]);
+          if (field_end == nullptr) {
+            return rollback(c);
+          }
+          break;
+        case Kind::phase: {
+          if (end - p < 4) {
+            return rollback(c);
+          }
+          const auto phase = phase_from_string(std::string_view(p, 4));
+          if (!phase) {
+            return rollback(c);
+          }
+          phase_ = *phase;
+          field_end = p + 4;
+          break;
+        }
+        case Kind::rep: {
+          std::int32_t rep = 0;
+          const char* q = p;
+          while (q != end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10) {
+            rep = rep * 10 + (*q - '0');
+            ++q;
+          }
+          if (rep < 1) {  // also no digits at all
+            return rollback(c);
+          }
+          rep_ = rep;
+          field_end = q;
+          break;
+        }
+        case Kind::text: {
+          std::string_view text;
+          if constexpr (Raw) {
+            const char* q = p;
+            while (q != end && *q != ',' && *q != '\n') {
+              ++q;
+            }
+            field_end = q;
+            text = std::string_view(p, static_cast<std::size_t>(q - p));
+            if (q != end && *q == '\n' && !text.empty() && text.back() == '\r') {
+              text.remove_suffix(1);  // the '\r' of "\r\n", as LineReader drops it
+            }
+          } else {
+            const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+            field_end = comma != nullptr ? comma : end;
+            text = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          }
+          if (!text.empty() &&
+              (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
+            text = trim(text);
+          }
+          fields_[c] = text;
+          break;
+        }
+      }
+      if (columns_[c].kind == Kind::numeric_text) {
+        fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+      }
+      if (last) {
+        if constexpr (Raw) {
+          if (field_end != end && *field_end == '\r') {
+            ++field_end;
+          }
+          if (field_end == end || *field_end != '\n') {
+            return rollback(c);
+          }
+        } else if (field_end != end) {
+          return rollback(c);
+        }
+      } else if (field_end == end || *field_end != ',') {
+        return rollback(c);
+      }
+      switch (columns_[c].kind) {
+        case Kind::t_s:
+          if (!log_.t_s.empty() && !(numbers_[c] > log_.t_s.back())) {
+            return rollback(c);
+          }
+          [[fallthrough]];
+        case Kind::Fn_N:
+        case Kind::Ft_N:
+        case Kind::delta_mm:
+        case Kind::n_rpm:
+        case Kind::setpoint_rpm:
+          sinks_[c]->push_back(numbers_[c]);
+          break;
+        case Kind::phase:
+          log_.phase.push_back(phase_);
+          break;
+        case Kind::rep:
+          log_.rep.push_back(rep_);
+          break;
+        case Kind::numeric_text:
+        case Kind::text:
+          log_.extra[columns_[c].extra_index].second.push_back(fields_[c]);
+          break;
+      }
+      if (!last || Raw) {
+        p = field_end + 1;
+      }
+    }
+    return Raw ? p : end;
+  }
+
+  // Takes back what fast_row appended for columns [0, c) of a row it then gave up on.
+  const char* rollback(std::size_t c) {
+    for (std::size_t k = 0; k < c; ++k) {
+      switch (columns_[k].kind) {
+        case Kind::t_s:
+        case Kind::Fn_N:
+        case Kind::Ft_N:
+        case Kind::delta_mm:
+        case Kind::n_rpm:
+        case Kind::setpoint_rpm:
+          sinks_[k]->pop_back();
+          break;
+        case Kind::phase:
+          log_.phase.pop_back();
+          break;
+        case Kind::rep:
+          log_.rep.pop_back();
+          break;
+        case Kind::numeric_text:
+        case Kind::text:
+          log_.extra[columns_[k].extra_index].second.pop_back();
+          break;
+      }
+    }
+    return nullptr;
   }
 
   void split(std::string_view line, std::size_t number) {
@@ -471,7 +697,14 @@ class Parser {
   std::map<std::string, std::size_t, std::less<>> key_lines_;
   std::vector<Column> columns_;
   std::vector<std::string_view> fields_;
+  std::vector<double> numbers_;  // the fast path's number of each column of the row at hand
+  Phase phase_ = Phase::idle;
+  std::int32_t rep_ = 0;
+  std::vector<std::vector<double>*> sinks_;  // the typed column each numeric column goes to
   std::uint64_t size_hint_bytes_ = 0;
+  // Declared after log_, so destroyed (stopped) before log_'s buffers are freed.
+  detail::Prefaulter prefault_;
+  static constexpr std::size_t prefault_min_rows = 200000;
   bool reserved_ = false;
   std::size_t last_row_line_ = 0;
 };
@@ -482,6 +715,12 @@ ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& opt
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(file.c_str(), "rb"), &std::fclose);
   if (!in) {
     throw InputError({file.string(), 0, ""}, "cannot open: " + std::generic_category().message(errno));
+  }
+  // A regular file is mapped and read in place; anything that cannot be mapped (a pipe, an empty
+  // file) is read in chunks.
+  if (const auto mapped = detail::MappedFile::map(fileno(in.get()))) {
+    detail::LineReader lines(mapped->text());
+    return Parser(file.string(), options, mapped->text().size()).parse(lines);
   }
   detail::LineReader lines([&](char* buffer, std::size_t size) {
     const std::size_t got = std::fread(buffer, 1, size, in.get());
