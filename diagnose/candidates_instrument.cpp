@@ -45,40 +45,48 @@ CandidatePtr seal_friction() {
   return make_candidate({
       .id = "seal_friction",
       .entry = "C12",
-      .signature = "a speed-dependent seal friction left over where the tare was interpolated between speeds; its "
-                   "load part is a constant of τ/σ that no σ series tells from internal friction",
-      .separating = "a lifted-plate tare at every speed, and a reference powder",
-      .plan = "tare_every_speed",
+      .signature = "a Stribeck step in speed n left by the seal: its load part (μ_s K σ A_s) is never in a lifted-plate "
+                   "tare, and its speed part is missed where the tare was interpolated between speeds",
+      .separating = "two bed heights (a seal follows n, bulk friction γ̇), a lifted-plate tare at every speed, a "
+                    "reference powder",
+      .plan = "bed_heights",
       .variants =
           [](const VisitColumns&) {
             return std::vector<Variant>{
-                {"Stribeck seal", {{"seal_excess_N", "N", -3, 3, false}, {"seal_speed_rpm", "rpm", 2, 300, true}}}};
+                {"load part", {{"seal_load_step", "", -0.3, 0.3, false}, {"seal_speed_rpm", "rpm", 2, 300, true}}},
+                {"load part and interpolated tare",
+                 {{"seal_load_step", "", -0.3, 0.3, false},
+                  {"seal_speed_rpm", "rpm", 2, 300, true},
+                  {"seal_excess_N", "N", -3, 3, false}}}};
           },
-      .cannot_constrain =
-          [](const VisitColumns& v) -> std::optional<std::string> {
-        for (std::size_t i = 0; i < v.size(); ++i)
-          if (v.tare_upper_rpm[i] - v.tare_lower_rpm[i] > 1e-6) return std::nullopt;
-        return "the tare was taken at every speed, so the seal's speed part is tared out, and its load part is a level "
-               "that the calibration absorbs";
-      },
-      .look_alikes = {},
+      .cannot_constrain = {},
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction"} : std::vector<std::string>{};
+          },
       .apply =
-          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
-            // T_seal ∝ 1 + (k_S − 1) exp(−(v/v_S)) (catalogue C12): the part of g(n) = A exp(−n/n_s) that a
-            // linear interpolation between the tares used misses, as a shear stress (Eq. 3) over σ.
-            auto g = [&](double n) { return th[0] * std::exp(-n / th[1]); };
+          [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
+            // T_seal = r_s [F_0 + μ_s K σ A_s][1 + (k_S − 1) exp(−(v/v_S)²)] + c_v v (catalogue C12). The load
+            // part over σ is a step of τ/σ in n; the F_0 part is tared, but only exactly where the tare was
+            // taken: between tares its Stribeck curvature is left (the viscous term is linear and interpolates
+            // exactly), as a shear stress (Eq. 3) over σ.
+            auto stribeck = [&](double n) { return std::exp(-(n / th[1]) * (n / th[1])); };
             for (std::size_t i = 0; i < v.size(); ++i) {
+              const double n = v.setpoint_rpm[i];
+              p.delta[i] += th[0] * stribeck(n);
+              if (variant == 0) continue;
               const double lo = v.tare_lower_rpm[i], hi = v.tare_upper_rpm[i];
               if (hi - lo <= 1e-6) continue;
-              const double n = v.setpoint_rpm[i];
-              const double interp = g(lo) + (g(hi) - g(lo)) * (n - lo) / (hi - lo);
-              p.delta[i] += v.torque_factor_Pa_per_N * (g(n) - interp) / v.sigma_Pa[i];
+              const double interp = stribeck(lo) + (stribeck(hi) - stribeck(lo)) * (n - lo) / (hi - lo);
+              p.delta[i] += v.torque_factor_Pa_per_N * th[2] * (stribeck(n) - interp) / v.sigma_Pa[i];
             }
           },
       .describe =
-          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
-            return "seal friction " + with_error(th[0], hw[0], "N") + " at rest, fading over " +
-                   with_error(th[1], hw[1], "rpm");
+          [](std::size_t variant, std::span<const double> th, std::span<const double> hw) {
+            std::string s = "a seal adding " + with_error(th[0], hw[0], "") + " to τ/σ at rest, fading over " +
+                            with_error(th[1], hw[1], "rpm");
+            if (variant == 1) s += ", and " + with_error(th[2], hw[2], "N") + " of seal friction between the tares";
+            return s;
           },
   });
 }
@@ -200,7 +208,14 @@ CandidatePtr centrifugal_vibration() {
             return std::vector<Variant>{{"∝ n²", {{"change_at_300_rpm", "", -0.3, 0.3, false}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction","inertial_rheology","bridge_lubrication"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            // n ∝ γ̇ at one bed height; a normal-stress series still parts n² (σ-independent) from
+            // the inertial and viscous numbers, but not from a σ-independent frictional step.
+            if (!one_bed_height(v)) return std::vector<std::string>{};
+            if (!one_normal_stress(v)) return std::vector<std::string>{"rate_dependent_friction"};
+            return std::vector<std::string>{"rate_dependent_friction", "inertial_rheology", "bridge_lubrication"};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Centrifugal pressure ρ_b ω² (R_o² − R_i²)/2 and vibration intensity both grow as n² (catalogue C16).

@@ -75,14 +75,21 @@ CandidatePtr bridge_lubrication() {
       .plan = "sigma_series",
       .variants =
           [](const VisitColumns&) {
-            return std::vector<Variant>{{"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}}};
+            return std::vector<Variant>{{"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}},
+                                        {"saturating in J",
+                                         {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true},
+                                          {"friction_rise", "", 0.005, 0.6, true}}}};
           },
       .cannot_constrain = {},
       .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"inertial_rheology"} : std::vector<std::string>{}; },
       .apply =
-          [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
-            // μ(J) ≈ μ_1 + k J at small J (Boyer, Guazzelli & Pouliquen 2011), J = ηγ̇/σ: Δ = β γ̇/σ, β = k η.
-            for (std::size_t i = 0; i < v.size(); ++i) p.delta[i] += th[0] * v.gamma_dot_per_s[i] / v.sigma_Pa[i];
+          [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
+            // μ(J) ≈ μ_1 + k J at small J (Boyer, Guazzelli & Pouliquen 2011), J = ηγ̇/σ: Δ = β γ̇/σ, β = k η;
+            // saturating: Δ = Δμ x/(1 + x), x = β γ̇/(σ Δμ) (Boyer's (μ_2 − μ_1)/(1 + J_0/J) term).
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double x = th[0] * v.gamma_dot_per_s[i] / v.sigma_Pa[i];
+              p.delta[i] += variant == 0 ? x : th[1] * (x / th[1]) / (1 + x / th[1]);
+            }
           },
       .describe =
           [](std::size_t, std::span<const double> th, std::span<const double> hw) {
@@ -110,7 +117,14 @@ CandidatePtr rate_dependent_friction() {
                   {"gamma_c_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"capillary_cohesion","cohesive_rheology"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            std::vector<std::string> alike;
+            if (one_normal_stress(v)) alike = {"capillary_cohesion", "cohesive_rheology"};
+            if (one_bed_height(v)) alike.push_back("centrifugal_vibration");
+            if (one_bed_height(v) && one_normal_stress(v)) alike.push_back("seal_friction");
+            return alike;
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Stribeck: μ(v) = μ_k + (μ_s − μ_k) exp(−(v/v_S)²) with the slip speed v ∝ γ̇ d (catalogue A3).

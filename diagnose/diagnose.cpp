@@ -232,8 +232,10 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   Diagnosis d;
   const auto folds = heldout_folds(v, use);
+  const auto visit_folds = interleaved_folds(v, use);
   ModelFit base = fit_model(model, {}, use, options);
   base.heldout_rmse = heldout_rmse(model, base, folds, use, options);
+  const double base_visit_heldout = heldout_rmse(model, base, visit_folds, use, options);
   d.fit_before = summary(v, base, use);
 
   const Location where = locate(v, base, use);
@@ -254,6 +256,9 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       if (f.bic < t.fit.bic) t.fit = std::move(f);
     }
     t.fit.heldout_rmse = heldout_rmse(model, t.fit, folds, use, options);
+    // A trend in time is extrapolated when a whole fill is left out; visits left out within their
+    // fills test the law's shape without that. Either must improve on the baseline.
+    const double visit_heldout = heldout_rmse(model, t.fit, visit_folds, use, options);
     t.delta_bic = t.fit.bic - base.bic;
     double footprint = 0;
     std::size_t n_used = 0;
@@ -263,14 +268,25 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       ++n_used;
     }
     t.footprint = std::sqrt(footprint / static_cast<double>(std::max<std::size_t>(n_used, 1)));
-    t.supported = t.delta_bic <= name_threshold_bic && t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse &&
-                  t.footprint >= minimum_footprint;
+    const bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
+                          visit_heldout < heldout_improvement * base_visit_heldout;
+    t.supported = t.delta_bic <= name_threshold_bic && predicts;
     tried.push_back(std::move(t));
   }
   std::vector<Tried*> supported;
   for (auto& t : tried)
     if (t.supported) supported.push_back(&t);
   std::sort(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) { return a->fit.bic < b->fit.bic; });
+  // The best explanation sets the size of the mismatch: when it moves the prediction by less than
+  // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
+  // would only be fitting the noise harder).
+  if (!supported.empty() && supported.front()->footprint < minimum_footprint) {
+    notes.push_back(fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
+                                "below the {:.3f} that a fill-to-fill repeatability allows: not named",
+                                supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
+    for (auto* t : supported) t->supported = false;
+    supported.clear();
+  }
 
   ModelFit after = base;
   if (supported.empty()) {
@@ -286,6 +302,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
     };
     for (const Tried* t : supported) {
       if (t == best) continue;
+      // A look-alike by the design ties however the two curve-level laws' shapes compare: the shapes
+      // are ours, the design's blindness is the data's.
       if (alike(t)) {
         ties.push_back(t);
         continue;

@@ -210,23 +210,24 @@ void laplace_intervals(const Model& model, ModelFit& fit, const std::vector<char
   }
 }
 
+std::vector<std::vector<std::size_t>> interleaved_folds(const VisitColumns& v, const std::vector<char>& use) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (use[i]) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return v.log[a] != v.log[b] ? v.log[a] < v.log[b] : v.gamma_dot_per_s[a] < v.gamma_dot_per_s[b];
+  });
+  std::vector<std::vector<std::size_t>> folds(5);
+  for (std::size_t r = 0; r < order.size(); ++r) folds[r % 5].push_back(order[r]);
+  std::erase_if(folds, [](const auto& f) { return f.empty(); });
+  return folds;
+}
+
 std::vector<std::vector<std::size_t>> heldout_folds(const VisitColumns& v, const std::vector<char>& use) {
-  std::vector<std::vector<std::size_t>> folds;
-  if (v.fills >= 3) {
-    folds.resize(v.fills);
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (use[i]) folds[static_cast<std::size_t>(v.fill[i])].push_back(i);
-  } else {
-    // Interleaved along the rate within each log, so that every fold spans the whole curve.
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (use[i]) order.push_back(i);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return v.log[a] != v.log[b] ? v.log[a] < v.log[b] : v.gamma_dot_per_s[a] < v.gamma_dot_per_s[b];
-    });
-    folds.resize(5);
-    for (std::size_t r = 0; r < order.size(); ++r) folds[r % 5].push_back(order[r]);
-  }
+  if (v.fills < 3) return interleaved_folds(v, use);
+  std::vector<std::vector<std::size_t>> folds(v.fills);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (use[i]) folds[static_cast<std::size_t>(v.fill[i])].push_back(i);
   std::erase_if(folds, [](const auto& f) { return f.empty(); });
   return folds;
 }

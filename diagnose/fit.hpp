@@ -46,6 +46,9 @@ void laplace_intervals(const Model& model, ModelFit& fit, const std::vector<char
 
 // The folds used for held-out error: each a list of visit indices.
 std::vector<std::vector<std::size_t>> heldout_folds(const VisitColumns& v, const std::vector<char>& use);
+// Five folds of visits interleaved along the rate within each log (every fill keeps visits to
+// train on).
+std::vector<std::vector<std::size_t>> interleaved_folds(const VisitColumns& v, const std::vector<char>& use);
 // Root-mean-square error of τ/σ on the held-out visits, each fold refitted from `full`.
 double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
                     const std::vector<char>& use, const FitOptions& options);

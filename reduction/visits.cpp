@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <string_view>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -16,7 +17,7 @@ namespace {
 // Probability that noise alone puts some periodogram ordinate above the detection level.
 constexpr double false_peak_probability = 0.001;
 
-bool parse_number(const std::string& text, double& out) {
+bool parse_number(std::string_view text, double& out) {
   const char* begin = text.data();
   const char* end = begin + text.size();
   if (begin != end && *begin == '+') ++begin;  // from_chars refuses a leading '+'

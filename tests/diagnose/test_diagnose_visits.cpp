@@ -45,8 +45,11 @@ std::vector<Case> effect_cases() {
                      const double J = 0.02 * c.gamma_dot_per_s / c.sigma_Pa;
                      return 0.38 * J / (J + 0.005);
                    }});
-  // A3: a power-law weakening in the slip speed (the candidate is Stribeck's Gaussian).
-  cases.push_back({"rate_dependent_friction", two_stresses(), [](const VisitConditions& c, std::mt19937_64&) {
+  // A3: a power-law weakening in the slip speed (the candidate is Stribeck's Gaussian), at two
+  // bed heights: at one, a step in n could as well be the seal's load part (catalogue C12).
+  Design friction = two_stresses();
+  friction.delta_mm = {3.0, 6.0};
+  cases.push_back({"rate_dependent_friction", friction, [](const VisitConditions& c, std::mt19937_64&) {
                      return -0.05 / (1 + std::pow(120.0 / c.gamma_dot_per_s, 3));
                    }});
   // A5: three moistures, the grains softening above about 15 % (an exponential approach).
@@ -88,9 +91,12 @@ std::vector<Case> effect_cases() {
                      const double f = std::max(0.05, 1 - 2.0 * c.Ft_N / c.n_rpm);
                      return c.scale * (c.sim_at_rate(c.gamma_dot_per_s * f) - c.sim_at_rate(c.gamma_dot_per_s));
                    }});
-  // C12: a seal whose friction falls as 1/(1 + n/n_0), tared only at the lowest and highest speed.
+  // C12: a seal whose friction falls as 1/(1 + n/n_0), tared only at the lowest and highest speed,
+  // at two bed heights (a seal follows n, a frictional step γ̇).
   {
     Design d;
+    d.sigma_Pa = {8000, 8000};
+    d.delta_mm = {3.0, 6.0};
     d.tare_first_last = true;
     cases.push_back({"seal_friction", d, [](const VisitConditions& c, std::mt19937_64&) {
                        auto g = [](double n) { return 1.5 / (1 + n / 20.0); };

@@ -30,7 +30,9 @@ TEST_CASE("the fill-blocked GLS likelihood equals the dense multivariate normal"
   const Noise noise{0.01, 0.02};
   const auto fit = m.fit(p, noise, std::vector<char>(6, 1));
   // Dense: residual with the fitted a, b; log N + the slope prior.
-  const double s[6] = {0.30, 0.33, 0.36, 0.30, 0.33, 0.36};
+  // The curve at 30 1/s, linear in log rate: 0.30 + 0.06 log(3)/log(10).
+  const double s30 = 0.30 + 0.06 * std::log(3.0) / std::log(10.0);
+  const double s[6] = {0.30, s30, 0.36, 0.30, s30, 0.36};
   double S[6][6];
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)

@@ -132,7 +132,7 @@ TEST_CASE("motor slip lowers the true speed more at high torque; the current fol
     int n = 0;
     for (std::size_t i = 0; i < l.rows(); ++i)
       if (l.phase[i] == forcelog::Phase::work && l.setpoint_rpm[i] == rpm) {
-        sum += std::stod(it->second[i]);
+        sum += std::stod(std::string(it->second[i]));
         ++n;
       }
     return sum / n;
