@@ -18,14 +18,19 @@
 namespace rheo::diagnose {
 namespace {
 
-// Evidence thresholds (Kass & Raftery 1995, on the BIC scale): a term must lower the BIC by 10
-// ("very strong") to be named, and candidates within 6 of the best ("positive" evidence at most)
-// cannot be told apart. A term must also predict held-out fills better than the baseline.
-constexpr double name_threshold_bic = -10;
+// Evidence thresholds (Kass & Raftery 1995, on the BIC scale): a term must lower the BIC by 14 to
+// be named — beyond their "very strong" 10, because 17 candidates with flexible shapes are tried
+// on every diagnosis and the proof's null cases with clustered outlier visits reached −13 — and
+// candidates within 6 of the best ("positive" evidence at most) cannot be told apart. A term must
+// also predict held-out data better than the baseline.
+constexpr double name_threshold_bic = -14;
 constexpr double tie_threshold_bic = 6;
 constexpr double heldout_improvement = 0.98;
 // A visit that disagrees with its repetitions by this many robust SDs is an outlier (reported).
 constexpr double outlier_robust_sd = 6;
+// ... and one the repetitions cannot vote on, this many robust SDs from the calibrated simulation
+// while its repetitions are not.
+constexpr double isolated_outlier_robust_sd = 4.5;
 // An effect must move the calibrated prediction by at least this much (RMS over the visits, in
 // τ/σ) to be named: below it, it is smaller than the rig's repeatability from fill to fill and
 // no lab decision would change.
@@ -170,6 +175,39 @@ std::vector<char> screen_outliers(const VisitColumns& v, std::vector<std::string
   return use;
 }
 
+// Outliers the repetitions cannot vote on (two fills, or one): a visit far from the calibrated
+// baseline, in units of the robust SD of all residuals, whose repetitions at the same setpoint are
+// not off the same way. A systematic effect is in every repetition and is never removed.
+void screen_isolated_outliers(const VisitColumns& v, const GlsFit& base, std::vector<char>& use,
+                              std::vector<std::string>& notes) {
+  std::vector<double> r(v.size()), a;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    r[i] = v.ratio[i] - base.fitted[i];
+    if (use[i]) a.push_back(std::abs(r[i]));
+  }
+  if (a.size() < 8) return;
+  std::nth_element(a.begin(), a.begin() + static_cast<long>(a.size() / 2), a.end());
+  const double scale = 1.4826 * a[a.size() / 2];
+  if (!(scale > 0)) return;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!use[i] || std::abs(r[i]) <= isolated_outlier_robust_sd * scale) continue;
+    bool siblings = false, sibling_agrees = false;
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      if (j == i || v.log[j] != v.log[i] || v.leg[j] != v.leg[i] ||
+          std::abs(v.setpoint_rpm[j] - v.setpoint_rpm[i]) > 1e-6)
+        continue;
+      siblings = true;
+      if (r[j] * r[i] > 0 && std::abs(r[j]) > 0.5 * isolated_outlier_robust_sd * scale) sibling_agrees = true;
+    }
+    if (!siblings || sibling_agrees) continue;
+    use[i] = 0;
+    notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                                "robust SDs from the calibrated simulation, its repetitions are not)",
+                                v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
+                                v.ratio[i], std::abs(r[i]) / scale));
+  }
+}
+
 FitSummary summary(const VisitColumns& v, const ModelFit& f, const std::vector<char>& use) {
   FitSummary s;
   double ss = 0, mean = 0;
@@ -226,9 +264,13 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   baseline.check_coverage(v);
   const Model model(v, baseline);
   std::vector<std::string> notes = input.visits.warnings;
-  const std::vector<char> use = screen_outliers(v, notes);
+  std::vector<char> use = screen_outliers(v, notes);
   FitOptions options;
   options.seed = input.seed;
+  {
+    const ModelFit first = fit_model(model, {}, use, options);
+    screen_isolated_outliers(v, first.gls, use, notes);
+  }
 
   Diagnosis d;
   const auto folds = heldout_folds(v, use);
@@ -425,7 +467,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
                       d.fit_before.r_squared);
   text += d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
   if (d.verdict == "none") {
-    text += "No candidate effect earns its parameters (ΔBIC ≤ −10 and a better held-out error): the calibrated "
+    text += "No candidate effect earns its parameters (ΔBIC ≤ −14, a better held-out error and a footprint above the rig's repeatability): the calibrated "
             "simulation explains these recordings.";
   } else {
     std::vector<std::string> described;
