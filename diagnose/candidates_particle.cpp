@@ -42,7 +42,10 @@ CandidatePtr capillary_cohesion() {
                 {"static", {{"cohesion_Pa", "Pa", 1, 5000, true}}},
                 {"lost above a rate",
                  {{"cohesion_Pa", "Pa", 1, 5000, true},
-                  {"gamma_star_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
+                  {"gamma_star_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}},
+                {"lost gradually with rate",
+                 {{"cohesion_Pa", "Pa", 1, 5000, true},
+                  {"gamma_star_per_s", "1/s", r.low_per_s * 0.3, r.high_per_s * 3, true}}}};
           },
       .cannot_constrain = {},
       .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"rate_dependent_friction","cohesive_rheology"} : std::vector<std::string>{}; },
@@ -51,8 +54,10 @@ CandidatePtr capillary_cohesion() {
             for (std::size_t i = 0; i < v.size(); ++i) {
               // Mohr–Coulomb with cohesion: Δ(τ/σ) = c/σ (catalogue A1, B8); rate-limited formation
               // loses it sigmoidally above γ̇* (catalogue A1, "our model").
+              // Sharp (exponent 4) or gradual (exponent 1: bridges that need a time ∝ 1/γ̇ to form).
               double loss = 1.0;
               if (variant == 1) loss = 1.0 / (1.0 + std::pow(v.gamma_dot_per_s[i] / th[1], 4.0));
+              if (variant == 2) loss = 1.0 / (1.0 + v.gamma_dot_per_s[i] / th[1]);
               p.delta[i] += th[0] * moisture_weight(v, i) / v.sigma_Pa[i] * loss;
             }
           },
@@ -60,6 +65,7 @@ CandidatePtr capillary_cohesion() {
           [](std::size_t variant, std::span<const double> th, std::span<const double> hw) {
             std::string s = "cohesion " + with_error(th[0], hw[0], "Pa");
             if (variant == 1) s += ", lost above γ̇* = " + with_error(th[1], hw[1], "1/s");
+            if (variant == 2) s += ", halved at γ̇* = " + with_error(th[1], hw[1], "1/s");
             return s;
           },
   });
