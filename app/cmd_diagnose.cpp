@@ -199,7 +199,7 @@ void run_diagnose(const DiagnoseArgs& args) {
   j["software_version"] = software_version();
 
   const bool stdout_taken = args.json_path == "-";
-  if (!args.quiet || !stdout_taken) print_summary(d, stdout_taken ? std::cerr : std::cout);
+  if (!args.quiet) print_summary(d, stdout_taken ? std::cerr : std::cout);
   if (!args.json_path.empty()) write_text(args.json_path, j.dump(2) + "\n");
   if (!args.report_dir.empty()) {
     const std::filesystem::path dir(args.report_dir);

@@ -7,9 +7,21 @@
 
 namespace rheo::report {
 
+namespace {
+// gnuplot's enhanced text reads "_" as a subscript: effect ids are written with spaces.
+std::string words(std::string id) {
+  std::replace(id.begin(), id.end(), '_', ' ');
+  return id;
+}
+std::string stem(const std::string& file) {
+  const auto dot = file.rfind('.');
+  return words(dot == std::string::npos ? file : file.substr(0, dot));
+}
+}  // namespace
+
 Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names) {
   Figure f;
-  const std::string named = d.effects.empty() ? "nothing named" : fmt::format("{}: {}", d.verdict, d.effects.front());
+  const std::string named = d.effects.empty() ? "nothing named" : fmt::format("{}: {}", d.verdict, words(d.effects.front()));
   f.title = "Diagnosis (" + named + ")";
   Panel curve{"τ/σ against the simulation", "shear rate γ̇ (1/s)", "τ / σ_n (–)", true, {}};
   Panel residual{"residuals", d.axis_label, "measured − model, τ/σ (–)", false, {}};
@@ -21,10 +33,10 @@ Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::str
       if (d.visit_log[i] == log) idx.push_back(i);
     std::sort(idx.begin(), idx.end(),
               [&](std::size_t a, std::size_t b) { return d.visit_gamma_dot_per_s[a] < d.visit_gamma_dot_per_s[b]; });
-    const std::string name = log < static_cast<int>(log_names.size()) ? log_names[log] : fmt::format("log {}", log + 1);
+    const std::string name = log < static_cast<int>(log_names.size()) ? stem(log_names[log]) : fmt::format("log {}", log + 1);
     Series measured{name + " measured", {}, {}, {}, "points"};
-    Series before{name + " calibrated simulation", {}, {}, {}, "lines"};
-    Series after{name + " with " + (d.effects.empty() ? std::string("nothing added") : d.effects.front()), {}, {}, {}, "lines"};
+    Series before{name + " simulation", {}, {}, {}, "lines"};
+    Series after{name + " + " + (d.effects.empty() ? std::string("nothing") : words(d.effects.front())), {}, {}, {}, "lines"};
     Series r_before{name + " before", {}, {}, {}, "points"}, r_after{name + " after", {}, {}, {}, "points"};
     for (std::size_t i : idx) {
       if (!d.visit_used.empty() && !d.visit_used[i]) continue;
