@@ -4,11 +4,13 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "diagnose/diagnosis.hpp"
 #include "app/visit_records.hpp"
 #include "daq/lenze/safety.hpp"
 #include "daq/transport/transport.hpp"
@@ -112,6 +114,7 @@ struct RunArgs {
   double speedup = 50;
   std::uint64_t seed = 1;
   std::optional<double> moisture_pct;
+  std::string simulated;
   std::optional<std::uint16_t> live_port;
 };
 
@@ -183,6 +186,17 @@ void dryrun_command(const RunArgs& a) {
   sim.seed = a.seed;
   if (a.moisture_pct) plan.moisture_pct = a.moisture_pct;
   if (plan.moisture_pct) sim.powder.moisture_pct = *plan.moisture_pct;
+  std::string plant = "mu(I) bed, plant/bed_model.hpp";
+  if (!a.simulated.empty()) {
+    // The bed follows a simulated curve, so that a dry run with nothing added meets it.
+    std::ifstream in(a.simulated);
+    if (!in) throw std::runtime_error(a.simulated + ": cannot open the simulated curve");
+    const auto curve = diagnose::simulated_curve_from_json(nlohmann::json::parse(in), a.simulated);
+    for (const auto& p : curve.points) sim.powder.curve_rate_ratio.emplace_back(p.gamma_dot_per_s, p.ratio);
+    std::sort(sim.powder.curve_rate_ratio.begin(), sim.powder.curve_rate_ratio.end());
+    sim.powder.curve_sigma_Pa = curve.sigma_Pa;
+    plant = "bed following the simulated curve " + a.simulated;
+  }
   rig::SimulatedRig rig(rig_profile, sim);
   std::filesystem::path db_path(a.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
@@ -193,7 +207,7 @@ void dryrun_command(const RunArgs& a) {
   run::EngineOptions options;
   options.seed = static_cast<std::int64_t>(a.seed);
   options.device_clock_scale = a.speedup;
-  options.metadata_json = nlohmann::json{{"dry_run", true}, {"speedup", a.speedup}, {"plant", "mu(I) bed, plant/bed_model.hpp"},
+  options.metadata_json = nlohmann::json{{"dry_run", true}, {"speedup", a.speedup}, {"plant", plant},
                                          {"fill_scatter", {{"packing_sd", sim.fill.packing_sd},
                                                            {"friction_per_packing", sim.fill.friction_per_packing},
                                                            {"height_sd_mm", sim.fill.height_sd_mm}}},
@@ -241,6 +255,8 @@ void add_run_commands(CLI::App& rheo) {
   dry->add_option("--report", args.report_dir, "folder for the report (points, figure)")->capture_default_str();
   dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")->capture_default_str();
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
+  dry->add_option("--simulated", args.simulated,
+                  "the simulated bed follows this curve (rheo simulate --json) instead of its own μ(I)");
   dry->add_option("--live-port", args.live_port, "serve the live page on http://127.0.0.1:PORT/ (0 = any free port)");
   dry->callback([] { dryrun_command(args); });
 

@@ -1,5 +1,6 @@
 #include "plant/bed_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -15,6 +16,19 @@ double Ft_for_tau(const profile::Geometry& g, double tau_Pa) {
 
 double cell_torque_Nm(const profile::Geometry& g, double Ft_N) {
   return Ft_N * g.moment_arm_mm * 1e-3;  // torque balance at the moment arm (Opalinski et al. 2016, Eq. 3)
+}
+
+// The simulated curve at the bed's rate and normal stress: same inertial number, so the curve's
+// rate is γ̇ √(σ_sim/σ_n) (GDR MiDi 2004); linear in log γ̇, held beyond the ends.
+double curve_ratio(const PowderModel& p, double gamma_dot_per_s, double sigma_Pa) {
+  const auto& c = p.curve_rate_ratio;
+  const double g = gamma_dot_per_s * std::sqrt(p.curve_sigma_Pa / std::max(sigma_Pa, 1.0));
+  if (g <= c.front().first) return c.front().second;
+  if (g >= c.back().first) return c.back().second;
+  std::size_t k = 1;
+  while (c[k].first < g) ++k;
+  const double w = std::log(g / c[k - 1].first) / std::log(c[k].first / c[k - 1].first);
+  return c[k - 1].second + w * (c[k].second - c[k - 1].second);
 }
 
 double static_friction(const PowderModel& p) { return p.mu_s_dry + p.mu_s_per_pct * p.moisture_pct; }
@@ -35,8 +49,12 @@ SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powd
   s.Fn_N = powder.Fn_at_rest_N + (powder.Fn_at_rest_N >= 0 ? 1 : -1) * powder.Fn_per_shear_rate_N_s * s.gamma_dot_per_s;
   s.sigma_Pa = reduction::normal_stress_Pa(rig.geometry, s.Fn_N, s.tare_Fn_N);
   const double I = s.gamma_dot_per_s * powder.particle_d_mm * 1e-3 / std::sqrt(s.sigma_Pa / powder.particle_density_kg_m3);
-  const double mu_s = static_friction(powder);
-  s.ratio = mu_s + (powder.mu_2 - mu_s) / (1 + powder.I_0 / I);  // μ(I): Jop, Forterre & Pouliquen 2006, Eq. 2
+  if (!powder.curve_rate_ratio.empty()) {
+    s.ratio = powder.curve_scale * curve_ratio(powder, s.gamma_dot_per_s, s.sigma_Pa);
+  } else {
+    const double mu_s = static_friction(powder);
+    s.ratio = mu_s + (powder.mu_2 - mu_s) / (1 + powder.I_0 / I);  // μ(I): Jop, Forterre & Pouliquen 2006, Eq. 2
+  }
   s.tau_Pa = s.ratio * s.sigma_Pa;
   s.Ft_N = Ft_for_tau(rig.geometry, s.tau_Pa) + s.tare_Ft_N;
   return s;

@@ -2,6 +2,9 @@
 // Stated models of what the rig's transducers see, shared by the simulated rig (dry runs) and the
 // example-log generator: a powder bed in the annular cell, and the seal friction measured by the
 // tare. Because their steady state is known exactly, a reduction can be checked against it.
+#include <utility>
+#include <vector>
+
 #include "profile/rig_profile.hpp"
 
 namespace rheo::plant {
@@ -21,6 +24,14 @@ struct PowderModel {
   double dilation_mm_s = 0.0006;         // δ grows by this times γ̇ (mm per s⁻¹)
   double Fn_at_rest_N = 1.5;             // normal load cell reading on a resting bed; < 0 = tension
   double Fn_per_shear_rate_N_s = 0.003;  // dilatant push on the plate, N per s⁻¹
+  // When given, τ/σ_n follows this simulated curve instead of μ(I): points (γ̇ in 1/s, τ/σ) of a
+  // curve simulated at curve_sigma_Pa (rheo simulate --json), mapped to the bed's σ_n at the same
+  // inertial number (GDR MiDi 2004) and linear in log γ̇ between points, held beyond its ends; times
+  // curve_scale (the fill's packing factor). So that a dry run with nothing added meets the
+  // simulation within its noise.
+  std::vector<std::pair<double, double>> curve_rate_ratio;
+  double curve_sigma_Pa = 0;
+  double curve_scale = 1;
 };
 
 // Seal and bearing friction seen with the plate lifted (physics catalogue C12): f_t = a + b n.

@@ -38,6 +38,7 @@ BedFill draw_fill(const PowderModel& nominal, const FillScatter& scatter, std::u
   const double factor = 1 + scatter.friction_per_packing * f.packing_deviation;
   f.powder.mu_s_dry *= factor;
   f.powder.mu_s_per_pct *= factor;
+  f.powder.curve_scale *= factor;
   f.powder.bed_height_mm += scatter.height_sd_mm * gaussian(seed, fill_height_channel, k);
   return f;
 }

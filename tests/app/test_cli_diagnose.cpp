@@ -132,3 +132,26 @@ TEST_CASE("a 10-case blind proof: every null case none, no effect misnamed", "[c
   CHECK(misnamed == 0);
   CHECK(j["acceptable_rate"].get<double>() >= 0.8);
 }
+
+TEST_CASE("a dry run whose bed follows the simulated curve is stored, and its diagnosis from the store is none",
+          "[cli][diagnose][dryrun]") {
+  // The whole chain: the real run engine and drivers against the simulated SPIDER8 and Lenze, a bed
+  // that follows the DEM curve (rheo dryrun --simulated), the store, then rheo diagnose --run.
+  const auto db = out_dir / "dryrun.sqlite";
+  const auto plan = out_dir / "short-plan.toml";
+  std::filesystem::remove(db);
+  std::ofstream(plan) << "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
+                         "[speeds]\nrpm = [5, 20, 50, 100, 200, 300]\nmin_dwell_s = 15\nrecord_s = 20\n"
+                         "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n";
+  const auto dry = run_command(rheo_binary() + " dryrun --plan " + plan.string() + " --db " + db.string() +
+                               " --simulated " + curve + " --speedup 100 --report " + (out_dir / "dryrun").string());
+  INFO(dry.err);
+  REQUIRE(dry.exit_status == 0);
+  const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --simulated " + curve +
+                             " --json - -q");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["verdict"] == "none");
+  CHECK(j["fit_before"]["rmse"].get<double>() < 0.01);
+}

@@ -102,7 +102,7 @@ TEST_CASE("capillary cohesion raises τ/σ more at low σ, as 1/σ", "[prove]") 
   CHECK(fast < 0.2 * 400 / 7600);
 }
 
-TEST_CASE("motor slip lowers the true speed more at high torque; the current follows the torque", "[prove]") {
+TEST_CASE("motor slip lowers the true speed more at high torque, and the current follows the torque", "[prove]") {
   Hidden h = hidden("motor_slip");
   h.slip_rpm_per_N = 0.8;
   auto with_current = [](double load) {
