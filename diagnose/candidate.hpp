@@ -1,6 +1,6 @@
 #pragma once
-// A candidate effect: one entry of the physics catalogue (../docs/reference/physics-catalogue
-// ids) as a small self-describing part, like the DEM's contact parts. It names itself, states its
+// A candidate effect: one entry of the physics catalogue (its ids are the effect ids of README,
+// "Diagnosis") as a small self-describing part, like the DEM's contact parts. It names itself, states its
 // parameters with physical ranges, says when the data cannot constrain it, and turns the
 // baseline into a prediction for every visit. The selector knows none of them by name.
 #include <memory>

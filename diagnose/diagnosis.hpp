@@ -1,6 +1,6 @@
 #pragma once
 // The diagnosis: where a recording and the simulation part, which left-out physics explains it,
-// the fitted model with its uncertainty, and the fit before and after (../docs/diagnosis.md).
+// the fitted model with its uncertainty, and the fit before and after (README, "Diagnosis").
 //   visits + simulated curves -> calibrated baseline -> residuals -> locate -> every candidate
 //   effect fitted -> selection by ΔBIC and held-out error -> verdict none | effect | unidentifiable
 #include <map>
