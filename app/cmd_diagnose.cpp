@@ -31,6 +31,7 @@ struct DiagnoseArgs {
   std::vector<std::int64_t> runs;
   std::string material, profile, json_path, report_dir, db_path, suggest_plan;
   std::optional<int> dem_particles, dem_threads, dem_rates;
+  std::optional<double> dem_strip_mm;
   std::uint64_t seed = 1;
   bool skip_unsteady = false, quiet = false;
 };
@@ -189,6 +190,7 @@ void run_diagnose(const DiagnoseArgs& args) {
     }
     request.particles = args.dem_particles;
     request.threads = args.dem_threads;
+    request.strip_length_mm = args.dem_strip_mm;
     if (args.dem_rates) request.rates = std::max(3, *args.dem_rates);
     input.curves.push_back(dem_curve(request, db ? &*db : nullptr, say));
   }
@@ -257,6 +259,7 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--seed", args.seed, "seed of the fits' multiple starts");
   cmd->add_option("--dem-particles", args.dem_particles, "grains of the DEM strip (with --material)");
   cmd->add_option("--dem-threads", args.dem_threads, "threads of the DEM (with --material)");
+  cmd->add_option("--dem-strip-mm", args.dem_strip_mm, "length of the DEM strip (with --material; default a tenth of the annulus)");
   cmd->add_option("--dem-rates", args.dem_rates, "how many rates the DEM simulates (with --material; default 6)");
   cmd->add_flag("--skip-unsteady", args.skip_unsteady, "leave out segments that never settle, instead of failing");
   cmd->add_flag("-q,--quiet", args.quiet, "print nothing but errors (and the JSON with --json -)");

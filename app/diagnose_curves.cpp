@@ -34,6 +34,7 @@ diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
   sim::SimulationConfig config;
   sim::apply_material_file(r.material_file, config);
   const auto rig = profile::resolve_profile(r.profile);
+  if (r.strip_length_mm) config.cell.strip_length_mm = *r.strip_length_mm;
   if (config.cell.strip_length_mm <= 0) config.cell.strip_length_mm = M_PI * rig.geometry.mean_diameter_mm / 10;
   config.cell.normal_stress_Pa = r.sigma_Pa;
   if (r.particles) config.cell.particles = *r.particles;

@@ -20,6 +20,7 @@ struct DemRequest {
   double rate_low_per_s = 0, rate_high_per_s = 0;  // the range the curve must cover (mapped)
   int rates = 6;
   std::optional<int> particles, threads;
+  std::optional<double> strip_length_mm;  // default: one tenth of the annulus
   std::optional<std::uint64_t> seed;
 };
 

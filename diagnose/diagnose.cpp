@@ -357,14 +357,24 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       ties.push_back(t);
     }
     after = best->fit;
-    if (!ties.empty()) {
+    // The best one's look-alikes under this design are named with it whether or not they fit as
+    // well: the design cannot show what would set them apart (cohesion's 1/σ at one normal stress),
+    // so a better fit among them is a matter of our curve-level shapes, not of the data.
+    std::vector<std::string> alike_ids;
+    for (const auto& id : best_alikes) {
+      if (const auto* c = find_candidate(id); c && !c->cannot_constrain(v)) alike_ids.push_back(id);
+    }
+    if (!ties.empty() || !alike_ids.empty()) {
       d.verdict = "unidentifiable";
       d.effects.push_back(best->candidate->id());
       std::vector<std::string> measures = {best->candidate->id() + ": " + best->candidate->separating_measurement()};
-      for (const Tried* t : ties) {
-        d.effects.push_back(t->candidate->id());
-        measures.push_back(t->candidate->id() + ": " + t->candidate->separating_measurement());
-      }
+      auto add = [&](const Candidate* c) {
+        if (std::find(d.effects.begin(), d.effects.end(), c->id()) != d.effects.end()) return;
+        d.effects.push_back(c->id());
+        measures.push_back(c->id() + ": " + c->separating_measurement());
+      };
+      for (const Tried* t : ties) add(t->candidate);
+      for (const auto& id : alike_ids) add(find_candidate(id));
       d.separating_measurement = join(measures, "; ");
     } else {
       d.verdict = "effect";
