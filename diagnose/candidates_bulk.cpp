@@ -89,7 +89,9 @@ CandidatePtr shear_localisation() {
             return std::vector<Variant>{{"band", {{"band_width_mm", "mm", *lo * 0.2, *hi * 1.2, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"motor_slip"} : std::vector<std::string>{}; },
+      // Slip grows as torque over speed, a band rescales every rate alike: their shapes differ by
+      // physics (the torque is recorded as F_t), so neither is the other's look-alike.
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // γ̇_true = π D n / w_eff, w_eff = min(δ, w_b) (catalogue B9).

@@ -25,7 +25,9 @@ CandidatePtr motor_slip() {
             return std::vector<Variant>{{"slip ∝ torque", {{"slip_rpm_per_N", "rpm/N", 1e-3, 3.0, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"shear_localisation"} : std::vector<std::string>{}; },
+      // Slip grows as torque over speed, a band rescales every rate alike: their shapes differ by
+      // physics (the torque is recorded as F_t), so neither is the other's look-alike.
+      .look_alikes = {},
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // n = n_set − s(T): slip roughly fixed in rpm at a given torque, T ∝ F_t (catalogue C11).
