@@ -1,3 +1,9 @@
 rheo_add_test(test_diagnose
-  SOURCES test_baseline.cpp test_model.cpp test_diagnose_visits.cpp
+  SOURCES test_baseline.cpp test_model.cpp
   LIBS rheo::diagnose)
+# Hundreds of diagnoses over seeds, noise levels and designs: seconds in a release build, but
+# minutes under the sanitizers, so they run in the release suite only.
+rheo_add_test(test_diagnose_statistics
+  SOURCES test_diagnose_visits.cpp
+  LIBS rheo::diagnose
+  LABEL slow)
