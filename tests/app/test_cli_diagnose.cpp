@@ -3,6 +3,8 @@
 // that `rheo plan check` accepts, clear errors, and a 10-case proof.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -19,7 +21,8 @@ const std::string curve = std::string(RHEO_SOURCE_DIR) + "/examples/dem-opalinsk
 // a frictional step at one bed height (which a seal's load part can also make).
 const std::filesystem::path& cases() {
   static const auto dir = [] {
-    const auto d = out_dir / "cases";
+    // One folder per process: ctest runs each test case as its own process, in parallel.
+    const auto d = out_dir / ("cases-" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     const auto r = run_command(rheo_binary() + " prove make --cases 8 --seed 1 --out " + d.string());
     REQUIRE(r.exit_status == 0);
