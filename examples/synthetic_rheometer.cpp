@@ -1,3 +1,4 @@
+#include "forcelog/write.hpp"
 #include "examples/synthetic_rheometer.hpp"
 
 #include <charconv>
@@ -35,22 +36,6 @@ class Noise {
   bool has_spare_ = false;
 };
 
-std::string text_of(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
-// A value as an acquisition records it: to a fixed number of decimals (the nearest double to
-// that decimal, so that it prints back as written).
-double recorded(double v, int decimals) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  double out = 0;
-  std::from_chars(buf, end, out);
-  return out;
-}
-
 // Inverse of Eq. 3: the tangential force whose torque gives τ.
 }  // namespace
 
@@ -66,9 +51,9 @@ forcelog::ForceLog generate_log(const profile::RigProfile& rig, const PowderMode
   log.moisture_pct = powder.moisture_pct;
   log.metadata = {{"format", "rheo-forcelog/1"},
                   {"rig", rig.id},
-                  {"sample_rate_hz", text_of(plan.sample_rate_hz)},
+                  {"sample_rate_hz", forcelog::number_text(plan.sample_rate_hz)},
                   {"material", material},
-                  {"moisture_pct", text_of(powder.moisture_pct)},
+                  {"moisture_pct", forcelog::number_text(powder.moisture_pct)},
                   {"speed_source", "setpoint"},
                   {"operator", "examples/generate_forcelog"},
                   {"notes", "synthetic: mu(I) bed model, seal friction, first-order transients, seed " +
@@ -94,16 +79,16 @@ forcelog::ForceLog generate_log(const profile::RigProfile& rig, const PowderMode
       Ft += (Ft_target - Ft) * relax;
       delta += (delta_target - delta) * relax;
       t = static_cast<double>(row) * dt;
-      log.t_s.push_back(recorded(t, 3));
-      log.Fn_N.push_back(recorded(Fn + plan.force_noise_N * noise.normal(), 4));
-      log.Ft_N.push_back(recorded(Ft + plan.force_noise_N * noise.normal(), 4));
-      log.delta_mm.push_back(recorded(delta + plan.height_noise_mm * noise.normal(), 4));
-      log.n_rpm.push_back(recorded(speed, 2));
+      log.t_s.push_back(forcelog::recorded_value(t, 3));
+      log.Fn_N.push_back(forcelog::recorded_value(Fn + plan.force_noise_N * noise.normal(), 4));
+      log.Ft_N.push_back(forcelog::recorded_value(Ft + plan.force_noise_N * noise.normal(), 4));
+      log.delta_mm.push_back(forcelog::recorded_value(delta + plan.height_noise_mm * noise.normal(), 4));
+      log.n_rpm.push_back(forcelog::recorded_value(speed, 2));
       log.phase.push_back(phase);
       log.setpoint_rpm.push_back(target_rpm);
       log.rep.push_back(rep);
       // Inverter frequency for the motor speed, ignoring slip: f = p n_motor / 60 (lecom §5).
-      drive_freq.push_back(text_of(std::round(rig.drive.motor_pole_pairs * speed * rig.drive.gear_ratio / 60.0 * 100) / 100));
+      drive_freq.push_back(forcelog::number_text(std::round(rig.drive.motor_pole_pairs * speed * rig.drive.gear_ratio / 60.0 * 100) / 100));
     }
   };
 

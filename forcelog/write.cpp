@@ -1,5 +1,6 @@
 #include "forcelog/write.hpp"
 
+#include <charconv>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -254,6 +255,20 @@ void write_forcelog(const ForceLog& log, const std::filesystem::path& file) {
   if (!out) {
     throw std::runtime_error(file.string() + ": write failed");
   }
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
+}
+
+double recorded_value(double v, int decimals) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  double out = 0;
+  std::from_chars(buf, end, out);
+  return out;
 }
 
 }  // namespace rheo::forcelog

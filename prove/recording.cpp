@@ -1,3 +1,4 @@
+#include "forcelog/write.hpp"
 #include "prove/recording.hpp"
 
 #include <algorithm>
@@ -13,21 +14,6 @@
 
 namespace rheo::prove {
 namespace {
-
-std::string text_of(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
-// A value as an acquisition records it, to a fixed number of decimals.
-double recorded(double v, int decimals) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  double out = 0;
-  std::from_chars(buf, end, out);
-  return out;
-}
 
 std::string recorded_text(double v, int decimals) {
   char buf[64];
@@ -116,14 +102,14 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   log.moisture_pct = design.moisture_pct;
   log.metadata = {{"format", "rheo-forcelog/1"},
                   {"rig", rig.id},
-                  {"sample_rate_hz", text_of(opt.sample_rate_hz)},
+                  {"sample_rate_hz", forcelog::number_text(opt.sample_rate_hz)},
                   {"material", opt.material},
-                  {"moisture_pct", text_of(design.moisture_pct)},
-                  {"particle_d50_um", text_of(m.d_mm * 1000)},
+                  {"moisture_pct", forcelog::number_text(design.moisture_pct)},
+                  {"particle_d50_um", forcelog::number_text(m.d_mm * 1000)},
                   {"speed_source", "setpoint"},
                   {"operator", "prove/make_case"},
-                  {"notes", "added load " + text_of(design.added_load_N) + " N on the plate; bed height " +
-                                text_of(design.bed_height_mm) + " mm"}};
+                  {"notes", "added load " + forcelog::number_text(design.added_load_N) + " N on the plate; bed height " +
+                                forcelog::number_text(design.bed_height_mm) + " mm"}};
   log.columns = {"t_s", "Fn_N", "Ft_N", "delta_mm", "n_rpm", "phase", "setpoint_rpm", "rep", "drive_freq_hz"};
   std::vector<std::string> freq, current, temp;
 
@@ -263,11 +249,11 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
         delta_read = std::round(delta_read / q_height) * q_height;
       }
       t = static_cast<double>(row) * dt;
-      log.t_s.push_back(recorded(t, 3));
-      log.Fn_N.push_back(recorded(Fn_read, 4));
-      log.Ft_N.push_back(recorded(Ft_read, 4));
-      log.delta_mm.push_back(recorded(delta_read, 4));
-      log.n_rpm.push_back(recorded(n_drive, 2));
+      log.t_s.push_back(forcelog::recorded_value(t, 3));
+      log.Fn_N.push_back(forcelog::recorded_value(Fn_read, 4));
+      log.Ft_N.push_back(forcelog::recorded_value(Ft_read, 4));
+      log.delta_mm.push_back(forcelog::recorded_value(delta_read, 4));
+      log.n_rpm.push_back(forcelog::recorded_value(n_drive, 2));
       log.phase.push_back(phase);
       log.setpoint_rpm.push_back(setpoint);
       log.rep.push_back(rep);
@@ -298,7 +284,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
       double lump = 1;
       if (rng.uniform() < opt.outlier_probability) {
         lump = 1 + 0.04 + 0.04 * rng.uniform();  // a lump or a clogged patch for one visit
-        out.outlier_visits.push_back("rep " + std::to_string(rep) + " " + text_of(rpm) + " rpm");
+        out.outlier_visits.push_back("rep " + std::to_string(rep) + " " + forcelog::number_text(rpm) + " rpm");
       }
       emit(Phase::idle, 3, rpm, true, rep, lump);
       emit(Phase::work, design.work_dwell_s, rpm, true, rep, lump);
