@@ -193,7 +193,6 @@ void dryrun_command(const RunArgs& a) {
     if (!in) throw std::runtime_error(a.simulated + ": cannot open the simulated curve");
     const auto curve = diagnose::simulated_curve_from_json(nlohmann::json::parse(in), a.simulated);
     for (const auto& p : curve.points) sim.powder.curve_rate_ratio.emplace_back(p.gamma_dot_per_s, p.ratio);
-    std::sort(sim.powder.curve_rate_ratio.begin(), sim.powder.curve_rate_ratio.end());
     sim.powder.curve_sigma_Pa = curve.sigma_Pa;
     plant = "bed following the simulated curve " + a.simulated;
   }

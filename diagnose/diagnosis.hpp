@@ -93,7 +93,7 @@ Diagnosis diagnose(const DiagnosisInput& input);
 
 nlohmann::json to_json(const Diagnosis& d);
 
-// Parses `rheo simulate --json` output; `source` names the file in errors.
+// Parses `rheo simulate --json` output, points sorted by rate; `source` names the file in errors.
 SimulatedCurve simulated_curve_from_json(const nlohmann::json& j, const std::string& source);
 
 }  // namespace rheo::diagnose

@@ -1,4 +1,5 @@
 // The diagnosis as JSON, and simulated curves read from `rheo simulate --json`.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -89,6 +90,9 @@ SimulatedCurve simulated_curve_from_json(const nlohmann::json& j, const std::str
     c.points.push_back(s);
   }
   if (c.points.size() < 2) throw std::runtime_error(fmt::format("{}: a simulated curve needs at least two points", source));
+  // rheo simulate writes its rates in the order it ran them (often downwards): sorted here, once.
+  std::sort(c.points.begin(), c.points.end(),
+            [](const SimulatedPoint& a, const SimulatedPoint& b) { return a.gamma_dot_per_s < b.gamma_dot_per_s; });
   if (j.is_object() && j.contains("parameters")) {
     const auto& par = j["parameters"];
     if (par.contains("cell")) {
