@@ -15,7 +15,7 @@ add_executable(rheo
   cmd_prove.cpp)
 target_include_directories(rheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheo PRIVATE rheo_warnings rheo::core rheo::profile rheo::store rheo::forcelog
-  rheo::reduction rheo::diagnose rheo::report rheo::daq rheo::sim rheo::run rheo::rig CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  rheo::reduction rheo::diagnose rheo::report rheo::daq rheo::sim rheo::run rheo::auto_operator rheo::rig CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_link_libraries(rheo PRIVATE rheo::live rheo::prove)
 install(TARGETS rheo RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/hw-profiles/ DESTINATION share/rheo/hw-profiles)

@@ -39,7 +39,7 @@ struct Connection {
 Connection connect(const LenzeArgs& a) {
   Connection c;
   c.rig = profile::resolve_profile(a.profile);
-  DriverOptions o = DriverOptions::from_profile(c.rig.drive);
+  DriverConfig o = DriverConfig::from_profile(c.rig.drive);
   if (a.address) o.address = *a.address;
   o.host_slip_correction = a.host_slip;
   c.link = daq::open_transport(a.port, daq::serial_settings(c.rig.drive.link));

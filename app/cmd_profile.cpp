@@ -53,8 +53,8 @@ void add_profile_commands(CLI::App& rheo) {
   check->callback([] {
     auto p = profile::resolve_profile(file);
     // What the drivers make of it too: the amplifier's assumption overrides, the drive's codes.
-    daq::spider8::config_from_profile(p);
-    daq::lenze::DriverOptions::from_profile(p.drive);
+    daq::spider8::DriverConfig::from_profile(p);
+    daq::lenze::DriverConfig::from_profile(p.drive);
     fmt::print("{}: ok ({}, sha256 {})\n", p.source_path, p.id, p.sha256.substr(0, 16));
   });
   auto* show_cmd = cmd->add_subcommand("show", "print a rig profile as the program understands it");

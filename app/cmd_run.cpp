@@ -24,6 +24,7 @@
 #include "report/points.hpp"
 #include "report/reduction_figure.hpp"
 #include "rig/simulated_rig.hpp"
+#include "run/auto_operator.hpp"
 #include "run/engine.hpp"
 #include "run/plan.hpp"
 #include "store/forcelog_io.hpp"
@@ -31,28 +32,6 @@
 
 namespace rheo::app {
 namespace {
-
-// The simulated operator of a dry run: does what each prompt asks, on the simulated rig, and
-// takes a few seconds of amplifier time to do it (the plate settling shows in the log as idle).
-// At the "fill the cell" prompt (the one that shows δ) it fills the cell afresh, once: the plant
-// draws that fill's bed (plant::FillScatter), so repetitions differ as on a real rig.
-class DryRunOperator final : public run::Operator {
- public:
-  explicit DryRunOperator(rig::SimulatedRig& rig) : rig_(rig) {}
-  bool prompt_done(const run::Step& step, double elapsed_s, double /*bed_height_mm*/) override {
-    if (step.show_bed_height && step.rep != filled_rep_) {
-      filled_rep_ = step.rep;
-      rig_.fill_cell();
-    }
-    if (step.plate_lifted) rig_.lift_plate();
-    else rig_.lower_plate();
-    return elapsed_s >= 5.0;
-  }
-
- private:
-  rig::SimulatedRig& rig_;
-  int filled_rep_ = 0;
-};
 
 // The operator at the rig: the prompt and the live bed height are on the status line (and the
 // page); Enter on standard input confirms. Only the live view writes to the terminal.
@@ -202,7 +181,7 @@ void dryrun_command(const RunArgs& a) {
   auto db = store::Store::open(db_path);
   auto amp_link = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
   auto drive_link = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
-  DryRunOperator op(rig);
+  run::AutoOperator op(rig);
   run::EngineOptions options;
   options.seed = static_cast<std::int64_t>(a.seed);
   options.device_clock_scale = a.speedup;

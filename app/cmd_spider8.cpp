@@ -53,7 +53,7 @@ s8::DriverConfig read_config(const Spider8Options& o, bool rate_given, bool filt
   s8::DriverConfig config;
   if (!o.profile.empty()) {
     const auto rig = profile::resolve_profile(o.profile);
-    config = s8::config_from_profile(rig);
+    config = s8::DriverConfig::from_profile(rig);
     if (rate_given) config.sample_rate_hz = o.rate_hz;
   } else {
     for (std::size_t i = 0; i < o.channels.size(); ++i) {

@@ -44,7 +44,7 @@ std::vector<double> time_reads(rheo::daq::DeviceEndpoint& endpoint, rheo::daq::T
   ServeOptions serve;
   serve.reply_delay = std::chrono::milliseconds(0);
   std::thread server([&] { serve_simulated_drive(endpoint, drive, stop, serve); });
-  DriverOptions o;
+  DriverConfig o;
   Driver d(host, o);
   std::vector<double> us;
   for (int i = 0; i < reads; ++i) {

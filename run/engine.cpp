@@ -8,10 +8,11 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "daq/lenze/driver.hpp"
-#include "daq/lenze/safety.hpp"
-#include "daq/spider8/driver.hpp"
+#include "daq/lenze/drive.hpp"
+#include "daq/spider8/amplifier.hpp"
+#include "forcelog/columns.hpp"
 #include "reduction/steady_state.hpp"
+#include "run/recorder.hpp"
 
 namespace rheo::run {
 namespace {
@@ -24,108 +25,32 @@ struct RunStopped : std::runtime_error {
   store::ExitStatus status;
 };
 
-// The run's streams in the store, in the column order of rheo-forcelog/1 so that
-// `rheo export` turns a live run into a force log; the raw counts are kept beside them.
-class Recorder {
- public:
-  Recorder(store::Store& store, store::RunId run, const profile::RigProfile& rig) : store_(store), run_(run) {
-    const double rate = rig.amplifier.sample_rate_hz;
-    auto calibration = [](const profile::Channel& c) {
-      return json{{"transducer", c.transducer}, {"amplifier_channel", c.amplifier_channel},
-                  {"range_mV_per_V", c.range_mV_per_V}, {"nominal_value", c.nominal_value}, {"unit", c.unit},
-                  {"sensitivity_mV_per_V", c.sensitivity_mV_per_V}, {"zero_mV_per_V", c.zero_mV_per_V},
-                  {"digits_full_scale", 25000}}
-          .dump();
-    };
-    using store::SampleType;
-    t_ = add("t_s", "s", SampleType::f64, rate, R"({"source":"amplifier sample clock: index / rate"})");
-    Fn_ = add("Fn_N", "N", SampleType::f64, rate, calibration(rig.normal_force));
-    Ft_ = add("Ft_N", "N", SampleType::f64, rate, calibration(rig.tangential_force));
-    delta_ = add("delta_mm", "mm", SampleType::f64, rate, calibration(rig.bed_height));
-    n_ = add("n_rpm", "rpm", SampleType::f64, rate,
-             R"({"source":"the setpoint while the drive holds it (speed_source: setpoint), the drive's estimate while it ramps"})");
-    phase_ = add("phase", "", SampleType::text, rate, "{}");
-    setpoint_ = add("setpoint_rpm", "rpm", SampleType::f64, rate, "{}");
-    rep_ = add("rep", "", SampleType::i32, rate, "{}");
-    Fn_raw_ = add("Fn_digits", "digits", SampleType::i32, rate, calibration(rig.normal_force));
-    Ft_raw_ = add("Ft_digits", "digits", SampleType::i32, rate, calibration(rig.tangential_force));
-    delta_raw_ = add("delta_digits", "digits", SampleType::i32, rate, calibration(rig.bed_height));
-    drive_hz_ = add("drive_freq_hz", "Hz", SampleType::f64, rate, R"({"source":"drive C0050, latest poll"})");
-    n_est_ = add("n_est_rpm", "rpm", SampleType::f64, rate,
-                 R"json({"source":"host estimate (60 C0050 / p - slip from current) / i, latest poll (physics catalogue C11)"})json");
-  }
+using forcelog::Phase;
 
-  struct Rows {
-    std::vector<double> t, Fn, Ft, delta, n, setpoint, drive_hz, n_est;
-    std::vector<std::string> phase;
-    std::vector<std::int32_t> rep, Fn_raw, Ft_raw, delta_raw;
-  };
-
-  // One block of rows, committed before the call returns: a kill after it loses nothing of it.
-  void append(const Rows& r) {
-    if (r.t.empty()) return;
-    store::Store::Transaction tx(store_);
-    store_.append_block(t_, rows_, std::span<const double>(r.t));
-    store_.append_block(Fn_, rows_, std::span<const double>(r.Fn));
-    store_.append_block(Ft_, rows_, std::span<const double>(r.Ft));
-    store_.append_block(delta_, rows_, std::span<const double>(r.delta));
-    store_.append_block(n_, rows_, std::span<const double>(r.n));
-    store_.append_block(phase_, rows_, std::span<const std::string>(r.phase));
-    store_.append_block(setpoint_, rows_, std::span<const double>(r.setpoint));
-    store_.append_block(rep_, rows_, std::span<const std::int32_t>(r.rep));
-    store_.append_block(Fn_raw_, rows_, std::span<const std::int32_t>(r.Fn_raw));
-    store_.append_block(Ft_raw_, rows_, std::span<const std::int32_t>(r.Ft_raw));
-    store_.append_block(delta_raw_, rows_, std::span<const std::int32_t>(r.delta_raw));
-    store_.append_block(drive_hz_, rows_, std::span<const double>(r.drive_hz));
-    store_.append_block(n_est_, rows_, std::span<const double>(r.n_est));
-    tx.commit();
-    rows_ += static_cast<std::int64_t>(r.t.size());
-  }
-
-  void event(const std::string& kind, const json& payload) {
-    store_.add_event(run_, store::RunEvent{.sample_index = rows_, .kind = kind, .payload_json = payload.dump()});
-  }
-  std::int64_t rows() const { return rows_; }
-
- private:
-  store::StreamId add(const char* name, const char* unit, store::SampleType type, double rate, std::string calibration) {
-    return store_.add_stream(run_, store::StreamDescriptor{name, unit, type, rate, std::move(calibration)});
-  }
-  store::Store& store_;
-  store::RunId run_;
-  std::int64_t rows_ = 0;
-  store::StreamId t_, Fn_, Ft_, delta_, n_, phase_, setpoint_, rep_, Fn_raw_, Ft_raw_, delta_raw_, drive_hz_, n_est_;
-};
-
-std::size_t position_of(const daq::spider8::SampleBlock& b, int channel) {
-  for (std::size_t i = 0; i < b.channels.size(); ++i)
-    if (b.channels[i] == channel) return i;
-  throw std::runtime_error(fmt::format("amplifier block has no channel {}", channel));
+// The plan's "work" / "tare" as the phase recorded with each row.
+Phase recorded_phase(const std::string& step_phase) {
+  const auto phase = forcelog::phase_from_string(step_phase);
+  if (!phase) throw std::invalid_argument("a dwell's phase must be work or tare, not '" + step_phase + "'");
+  return *phase;
 }
 
 class Engine {
  public:
-  // The drivers' settings come from the profile, read (and checked) once before the run opened.
-  Engine(const Plan& plan, const profile::RigProfile& rig, daq::Transport& amp_link, daq::spider8::DriverConfig amp_config,
-         daq::Transport& drive_link, const daq::lenze::DriverOptions& drive_options, store::Store& store, Operator& op,
-         RunObserver* observer, const EngineOptions& options, store::RunId run)
-      : plan_(plan),
-        rig_(rig),
-        store_(store),
-        op_(op),
-        observer_(observer),
-        options_(options),
-        recorder_(store, run, rig),
-        amp_(amp_link, with_engine_hooks(std::move(amp_config)),
-             [this](const daq::spider8::DriverEvent& e) { pending_events_.push_back(e); }),
-        drive_(drive_link, drive_options),
-        safety_(drive_) {}
+  Engine(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amp, daq::Drive& drive, store::Store& store,
+         Operator& op, RunObserver* observer, const EngineOptions& options, store::RunId run)
+      : plan_(plan), rig_(rig), op_(op), observer_(observer), options_(options), recorder_(store, run, rig), amp_(amp),
+        drive_(drive) {
+    amp_.while_waiting([this] { keep_drive_alive(); });
+  }
+  ~Engine() { amp_.while_waiting({}); }
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
 
   void run() {
     const auto identity = amp_.start_session();
     amp_.configure();
-    event("amplifier", {{"identity", identity.text}, {"rate_hz", rig_.amplifier.sample_rate_hz}});
-    safety_.enable();
+    event("amplifier", {{"identity", identity}, {"rate_hz", rig_.amplifier.sample_rate_hz}});
+    drive_.enable();
     event("drive_enabled", {{"address", rig_.drive.address}});
     amp_.start();
     const auto steps = expand_plan(plan_);
@@ -142,10 +67,10 @@ class Engine {
       }
     }
     set_speed(0);
-    phase_ = "idle";
+    phase_ = Phase::idle;
     status_.phase = "done";
     publish_status("plan complete");
-    const auto outcome = safety_.stop();
+    const auto outcome = drive_.stop();
     event("drive_stopped", {{"acknowledged", outcome.acknowledged}, {"broadcast", outcome.broadcast_sent}});
     amp_.stop();
   }
@@ -153,15 +78,10 @@ class Engine {
   // The amplifier's driver calls back while it waits on the device (a reply, a reconnect that
   // takes seconds); the drive hears from us at least every few hundred ms meanwhile, so that its
   // communication watchdog (about 1 s) does not trip the motor while the amplifier link is down.
-  daq::spider8::DriverConfig with_engine_hooks(daq::spider8::DriverConfig config) {
-    config.while_waiting = [this] { keep_drive_alive(); };
-    config.device_clock_scale = options_.device_clock_scale;
-    return config;
-  }
   void keep_drive_alive() noexcept {
     if (std::chrono::steady_clock::now() - last_drive_contact_ < std::chrono::milliseconds(300)) return;
     try {
-      drive_.status();
+      drive_.keep_alive();
       last_drive_contact_ = std::chrono::steady_clock::now();
     } catch (const std::exception&) {
       // The regular poll after the block reports a drive that does not answer.
@@ -169,7 +89,7 @@ class Engine {
   }
 
   // The exit path: inhibit first (safety before data), then say what happened.
-  daq::lenze::InhibitOutcome inhibit_now() noexcept { return safety_.inhibit_now(); }
+  daq::DriveStopOutcome inhibit_now() noexcept { return drive_.inhibit_now(); }
   std::int64_t rows() const { return recorder_.rows(); }
   std::uint64_t gaps() const { return gaps_; }
   void event(const std::string& kind, const json& payload) {
@@ -182,29 +102,26 @@ class Engine {
   double acquire() {
     if (options_.stop_requested && options_.stop_requested())
       throw RunStopped(store::ExitStatus::aborted, "stopped by the operator");
-    if (daq::lenze::DriveSafety::stop_requested())
-      throw RunStopped(store::ExitStatus::aborted,
-                       fmt::format("stopped by signal {}", daq::lenze::DriveSafety::stop_signal()));
-    const daq::spider8::SampleBlock block = amp_.read();
+    if (const auto why = drive_.stop_requested()) throw RunStopped(store::ExitStatus::aborted, *why);
+    const daq::AmplifierBlock block = amp_.read();
     bool link_lost = false;
-    for (const auto& e : pending_events_) {
-      using Kind = daq::spider8::DriverEvent::Kind;
+    for (const auto& e : block.incidents) {
+      using Kind = daq::AmplifierIncident::Kind;
       if (e.kind == Kind::gap || e.kind == Kind::overrun) ++gaps_;
       link_lost = link_lost || e.kind == Kind::link_lost;
-      event(std::string("amplifier_") + std::string(daq::spider8::to_string(e.kind)),
+      event(std::string("amplifier_") + std::string(daq::to_string(e.kind)),
             {{"message", e.message}, {"at_sample", e.at_sample}, {"lost_samples", e.lost_samples}});
     }
-    pending_events_.clear();
     if (link_lost && plan_.stop_on_amplifier_link_loss)
       throw RunStopped(store::ExitStatus::failed,
                        "the amplifier link was lost and restored (events amplifier_link_lost, amplifier_gap); the plan says "
                        "[faults] amplifier_link_lost = \"stop\"");
     if (pos_Fn_ == npos) {
-      pos_Fn_ = position_of(block, rig_.normal_force.amplifier_channel);
-      pos_Ft_ = position_of(block, rig_.tangential_force.amplifier_channel);
-      pos_delta_ = position_of(block, rig_.bed_height.amplifier_channel);
+      pos_Fn_ = block.position_of(rig_.normal_force.amplifier_channel);
+      pos_Ft_ = block.position_of(rig_.tangential_force.amplifier_channel);
+      pos_delta_ = block.position_of(rig_.bed_height.amplifier_channel);
     }
-    Recorder::Rows rows;
+    RecordedRows rows;
     std::vector<LiveSample> live;
     for (std::size_t r = 0; r < block.rows; ++r) {
       const double t = block.time_s(r);
@@ -217,7 +134,7 @@ class Engine {
       // A drive without an encoder knows its speed only through the slip arithmetic; while it
       // holds a setpoint the setpoint is the record (rheo-forcelog/1 speed_source: setpoint) and
       // the estimate goes beside it.
-      const bool holding = phase_ == "work" || phase_ == "tare";
+      const bool holding = phase_ != Phase::idle;
       rows.n.push_back(holding ? setpoint_rpm_ : cell_rpm_);
       rows.n_est.push_back(cell_rpm_);
       rows.phase.push_back(phase_);
@@ -228,7 +145,7 @@ class Engine {
       rows.delta_raw.push_back(block.raw[block.at(r, pos_delta_)]);
       rows.drive_hz.push_back(drive_hz_);
       live.push_back({t, Fn, Ft, delta, rows.n.back()});
-      if (phase_ == "work" || phase_ == "tare") {
+      if (holding) {
         seg_t_.push_back(t);
         seg_Fn_.push_back(Fn);
         seg_Ft_.push_back(Ft);
@@ -247,17 +164,15 @@ class Engine {
 
   void poll_drive() {
     last_drive_contact_ = std::chrono::steady_clock::now();
-    const auto reading = drive_.update_speed();
+    const daq::DrivePoll reading = drive_.poll();
     cell_rpm_ = reading.cell_rpm;
     drive_hz_ = reading.output_frequency_hz;
-    const auto status = drive_.status();
-    at_setpoint_ = status.at_setpoint;
-    if (status.controller_state == drive_.table().value("state_trip")) {
-      const int fault = drive_.current_fault();
-      const std::string meaning = drive_.describe_fault(fault);
-      event("drive_fault", {{"fault", fault}, {"meaning", meaning}});
-      throw RunStopped(store::ExitStatus::failed,
-                       "the drive tripped: " + meaning + ". Check the drive and the cell; reset the trip on the drive (the program never resets it itself)");
+    at_setpoint_ = reading.at_setpoint;
+    if (reading.fault) {
+      event("drive_fault", {{"fault", reading.fault->code}, {"meaning", reading.fault->meaning}});
+      throw RunStopped(store::ExitStatus::failed, "the drive tripped: " + reading.fault->meaning +
+                                                      ". Check the drive and the cell; reset the trip on the drive (the "
+                                                      "program never resets it itself)");
     }
   }
 
@@ -268,7 +183,7 @@ class Engine {
   }
 
   void run_prompt(const Step& step) {
-    phase_ = "idle";
+    phase_ = Phase::idle;
     status_.phase = "prompt";
     status_.time_to_steady_s.reset();
     set_speed(0);
@@ -287,7 +202,7 @@ class Engine {
   }
 
   void run_pause(const Step& step) {
-    phase_ = "idle";
+    phase_ = Phase::idle;
     status_.phase = "pause";
     const double start = now_s_;
     event("pause", {{"seconds", step.duration_s}});
@@ -295,7 +210,7 @@ class Engine {
   }
 
   void run_dwell(const Step& step) {
-    phase_ = "idle";
+    phase_ = Phase::idle;
     status_.phase = "idle";
     status_.setpoint_rpm = step.setpoint_rpm;
     status_.time_to_steady_s.reset();  // unknown until the speed is reached
@@ -316,7 +231,7 @@ class Engine {
     if (std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm)
       event("speed_estimate", {{"setpoint_rpm", step.setpoint_rpm}, {"estimate_rpm", cell_rpm_},
                                {"error_pct", 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm}});
-    phase_ = step.phase;
+    phase_ = recorded_phase(step.phase);
     status_.phase = step.phase;
     seg_t_.clear();
     seg_Fn_.clear();
@@ -374,17 +289,14 @@ class Engine {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   const Plan& plan_;
   const profile::RigProfile& rig_;
-  store::Store& store_;
   Operator& op_;
   RunObserver* observer_;
   const EngineOptions& options_;
   Recorder recorder_;
-  daq::spider8::Driver amp_;
-  daq::lenze::Driver drive_;
-  daq::lenze::DriveSafety safety_;
-  std::vector<daq::spider8::DriverEvent> pending_events_;
+  daq::Amplifier& amp_;
+  daq::Drive& drive_;
   std::size_t pos_Fn_ = npos, pos_Ft_ = npos, pos_delta_ = npos;
-  std::string phase_ = "idle";
+  Phase phase_ = Phase::idle;
   double setpoint_rpm_ = 0, cell_rpm_ = 0, drive_hz_ = 0, now_s_ = 0, last_delta_mm_ = 0;
   bool at_setpoint_ = false;
   std::chrono::steady_clock::time_point last_drive_contact_{};
@@ -408,16 +320,21 @@ std::optional<std::string> disk_space_warning(const Plan& plan, const profile::R
                      static_cast<double>(available_bytes) / 1e6, where, bytes_needed / 1e6);
 }
 
-RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::Transport& amplifier_link,
-                        daq::Transport& drive_link, store::Store& store, Operator& op, RunObserver* observer,
-                        const EngineOptions& options) {
+namespace {
+
+// A plan that does not fit the rig is refused before a run is opened (a plan without a tare only
+// gets a warning from check_plan).
+void refuse_if_unfit(const Plan& plan, const profile::RigProfile& rig) {
   const auto problems = check_plan(plan, rig);
   for (const auto& p : problems)
     if (p.find("no tare") == std::string::npos) throw std::invalid_argument("the plan does not fit the rig: " + p);
-  // The profile as the drivers read it (the amplifier's assumption overrides, the drive's codes):
-  // refused here, before a run is opened, rather than after its start record.
-  auto amp_config = daq::spider8::config_from_profile(rig);
-  const auto drive_options = daq::lenze::DriverOptions::from_profile(rig.drive);
+}
+
+}  // namespace
+
+RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amplifier, daq::Drive& drive,
+                        store::Store& store, Operator& op, RunObserver* observer, const EngineOptions& options) {
+  refuse_if_unfit(plan, rig);
 
   store.mark_unfinished_runs_aborted();
   store::RunStart start;
@@ -435,8 +352,7 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::T
 
   std::optional<Engine> engine;
   try {
-    engine.emplace(plan, rig, amplifier_link, std::move(amp_config), drive_link, drive_options, store, op, observer,
-                   options, outcome.run);
+    engine.emplace(plan, rig, amplifier, drive, store, op, observer, options, outcome.run);
     std::error_code ec;
     const auto space = std::filesystem::space(std::filesystem::absolute(store.file()).parent_path(), ec);
     if (const auto warning = ec ? std::nullopt : disk_space_warning(plan, rig, store.file().string(), space.available))
@@ -470,6 +386,20 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::T
                       " (the next open of the store marks the run aborted; every committed block is intact)";
   }
   return outcome;
+}
+
+RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::Transport& amplifier_link,
+                        daq::Transport& drive_link, store::Store& store, Operator& op, RunObserver* observer,
+                        const EngineOptions& options) {
+  refuse_if_unfit(plan, rig);
+  // The profile as the drivers read it (the amplifier's assumption overrides, the drive's codes):
+  // refused here, before a run is opened, rather than after its start record.
+  auto amp_config = daq::spider8::DriverConfig::from_profile(rig);
+  amp_config.device_clock_scale = options.device_clock_scale;
+  const auto drive_config = daq::lenze::DriverConfig::from_profile(rig.drive);
+  daq::spider8::Spider8Amplifier amplifier(amplifier_link, std::move(amp_config));
+  daq::lenze::LenzeDrive drive(drive_link, drive_config);
+  return execute_plan(plan, rig, amplifier, drive, store, op, observer, options);
 }
 
 }  // namespace rheo::run

@@ -4,12 +4,16 @@
 // sample clock as the time base, and writes the run into the store as it goes (every block
 // committed, an event for every step). One thread: the drivers are synchronous with bounded
 // timeouts, and each amplifier block is followed by a drive poll, which also keeps the drive's
-// communication watchdog fed.
+// communication watchdog fed. The engine knows the devices only through daq::Amplifier and
+// daq::Drive (daq/amplifier.hpp, daq/drive.hpp); execute_plan on two transports puts the SPIDER8
+// and Lenze drivers behind them.
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "daq/amplifier.hpp"
+#include "daq/drive.hpp"
 #include "daq/transport/transport.hpp"
 #include "profile/rig_profile.hpp"
 #include "run/plan.hpp"
@@ -19,7 +23,7 @@ namespace rheo::run {
 
 // What the engine knows at any moment, for displays.
 struct EngineStatus {
-  std::string phase;  // "work", "tare", "idle", "prompt", "pause", "done", "aborted"
+  std::string phase;  // "work", "tare", "idle", "prompt", "pause", "done"
   double setpoint_rpm = 0;
   int rep = 0;
   int reps_total = 0;
@@ -69,7 +73,8 @@ struct EngineOptions {
   // Cell speed counts as reached when the drive's estimate is within this fraction of it.
   double speed_tolerance = 0.02;
   // Device seconds per wall second of a simulated rig (its time scale); 1 on the real rig. The
-  // amplifier's driver estimates the samples lost in a gap from the time that passed.
+  // amplifier's driver estimates the samples lost in a gap from the time that passed. Used where
+  // execute_plan builds the SPIDER8 driver from the profile (the transport overload).
   double device_clock_scale = 1;
   // Called after every block; return true to stop the run (Ctrl-C, a closed window).
   std::function<bool()> stop_requested;
@@ -86,6 +91,12 @@ std::optional<std::string> disk_space_warning(const Plan& plan, const profile::R
 // Runs the plan; every way out ends with the drive inhibited and a stop record. Throws only for
 // problems before the run starts (a plan that does not fit the rig); everything after is in the
 // outcome and the store.
+RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amplifier, daq::Drive& drive,
+                        store::Store& store, Operator& op, RunObserver* observer = nullptr,
+                        const EngineOptions& options = {});
+
+// The same on the rig's own devices: a SPIDER8 on `amplifier_link` and a Lenze 8200 on
+// `drive_link`, their drivers set up from the profile (refused here, before a run is opened).
 RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::Transport& amplifier_link,
                         daq::Transport& drive_link, store::Store& store, Operator& op, RunObserver* observer = nullptr,
                         const EngineOptions& options = {});

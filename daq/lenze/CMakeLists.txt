@@ -5,4 +5,5 @@ target_sources(rheo_daq PRIVATE
   simulator.cpp
   sim_server.cpp
   driver.cpp
-  safety.cpp)
+  safety.cpp
+  drive.cpp)

@@ -6,8 +6,8 @@
 
 namespace rheo::daq::lenze {
 
-DriverOptions DriverOptions::from_profile(const profile::Drive& drive) {
-  DriverOptions o;
+DriverConfig DriverConfig::from_profile(const profile::Drive& drive) {
+  DriverConfig o;
   o.address = drive.address;
   o.reply_timeout = std::chrono::milliseconds(static_cast<long>(std::ceil(drive.comm_timeout_ms)));
   o.retries = drive.retries;
@@ -22,7 +22,7 @@ DriverOptions DriverOptions::from_profile(const profile::Drive& drive) {
   return o;
 }
 
-Driver::Driver(Transport& link, DriverOptions options, CodeTable table)
+Driver::Driver(Transport& link, DriverConfig options, CodeTable table)
     : link_(link), options_(options), table_(std::move(table)) {
   check_address(options_.address);
   if (is_group_address(options_.address))

@@ -42,7 +42,7 @@ class DriveTripped : public DriveError {
   using DriveError::DriveError;
 };
 
-struct DriverOptions {
+struct DriverConfig {
   int address = 1;
   std::chrono::milliseconds reply_timeout{100};
   unsigned retries = 2;  // repeats after the first try
@@ -56,7 +56,7 @@ struct DriverOptions {
   bool host_slip_correction = false;    // the host adds its own slip estimate to C0046
   double watchdog_s = 0;                // communication monitoring wanted; 0 = off
 
-  static DriverOptions from_profile(const profile::Drive& drive);
+  static DriverConfig from_profile(const profile::Drive& drive);
 };
 
 // Speed as far as a drive without an encoder can tell it.
@@ -79,7 +79,7 @@ struct InhibitOutcome {
 
 class Driver {
  public:
-  Driver(Transport& link, DriverOptions options, CodeTable table = {});
+  Driver(Transport& link, DriverConfig options, CodeTable table = {});
 
   // Any code. Throws NoReply, Refused, NoSuchCode, or ProtocolError for a bad code.
   Value read(const CodeRef& code);
@@ -120,7 +120,7 @@ class Driver {
   void set_comm_monitoring(bool on);
 
   const CodeTable& table() const { return table_; }
-  const DriverOptions& options() const { return options_; }
+  const DriverConfig& options() const { return options_; }
   unsigned repeats() const { return repeats_; }  // telegrams sent again after a bad or missing reply
 
  private:
@@ -131,7 +131,7 @@ class Driver {
 
   Transport& link_;
   std::timed_mutex line_;
-  DriverOptions options_;
+  DriverConfig options_;
   CodeTable table_;
   ReplyDecoder decoder_;
   double setpoint_rpm_ = 0;

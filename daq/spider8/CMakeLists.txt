@@ -5,4 +5,5 @@ target_sources(rheo_daq PRIVATE
   signal_source.cpp
   simulated_device.cpp
   simulator.cpp
-  driver.cpp)
+  driver.cpp
+  amplifier.cpp)

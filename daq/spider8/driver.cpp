@@ -25,11 +25,11 @@ bool transient(int c) { return c == code::parity || c == code::unknown_command; 
 
 }  // namespace
 
-DeviceError::DeviceError(std::string command, int c)
+Refused::Refused(std::string command, int c)
     : std::runtime_error(fmt::format("SPIDER8 refused '{}': {} (EST? {})", shown(command), describe_code(c), c)),
       command_(shown(command)), code_(c) {}
 
-DeviceError::DeviceError(std::string command, int c, const std::string& context)
+Refused::Refused(std::string command, int c, const std::string& context)
     : std::runtime_error(fmt::format("SPIDER8 refused '{}': {} (EST? {}); {}", shown(command), describe_code(c), c, context)),
       command_(shown(command)), code_(c) {}
 
@@ -46,7 +46,7 @@ std::string_view to_string(DriverEvent::Kind kind) {
   return "?";
 }
 
-DriverConfig config_from_profile(const profile::RigProfile& rig) {
+DriverConfig DriverConfig::from_profile(const profile::RigProfile& rig) {
   DriverConfig config;
   for (const auto* ch : {&rig.normal_force, &rig.tangential_force, &rig.bed_height}) {
     ChannelConfig c;
@@ -167,7 +167,7 @@ std::string Driver::transact(const std::string& command, unsigned retries) {
     }
     return *line;
   }
-  throw NoReplyError(fmt::format("no valid reply to '{}' from {} after {} tries", shown(command), link_.describe(),
+  throw NoReply(fmt::format("no valid reply to '{}' from {} after {} tries", shown(command), link_.describe(),
                                  retries + 1));
 }
 
@@ -183,7 +183,7 @@ int Driver::read_error_code(const std::string& after_command) {
       emit(DriverEvent::Kind::resync, fmt::format("EST? after '{}': {}", shown(after_command), e.what()));
     }
   }
-  throw NoReplyError(fmt::format("no readable EST? after '{}' from {}", shown(after_command), link_.describe()));
+  throw NoReply(fmt::format("no readable EST? after '{}' from {}", shown(after_command), link_.describe()));
 }
 
 void Driver::setup(const std::string& command) {
@@ -203,15 +203,15 @@ void Driver::setup(const std::string& command) {
         emit(DriverEvent::Kind::warning, fmt::format("'{}': {} ({})", shown(command), describe_code(r.code), r.code));
         return;
       }
-      throw DeviceError(command, r.code);
+      throw Refused(command, r.code);
     }
     last_code = read_error_code(command);
     // A parity error or a garbled command is line noise: send it again. So is a refusal whose
     // reason is already gone (0: the "?" belonged to something else).
-    if (!transient(last_code) && last_code != code::none) throw DeviceError(command, last_code);
+    if (!transient(last_code) && last_code != code::none) throw Refused(command, last_code);
     ++stats_.retries;
   }
-  throw DeviceError(command, last_code, fmt::format("still refused after {} tries", config_.retries + 1));
+  throw Refused(command, last_code, fmt::format("still refused after {} tries", config_.retries + 1));
 }
 
 bool Driver::establish() {
@@ -252,14 +252,14 @@ bool Driver::establish() {
       if (r.code == code::parity) continue;
       answer = r.code;
       break;
-    } catch (const NoReplyError&) {
+    } catch (const NoReply&) {
       continue;
     } catch (const ProtocolError&) {
       continue;
     }
   }
   if (!answer)
-    throw NoReplyError(fmt::format("no SPIDER8 answers EST? on {} (tried {} formats)", link_.describe(), tries.size()));
+    throw NoReply(fmt::format("no SPIDER8 answers EST? on {} (tried {} formats)", link_.describe(), tries.size()));
   bool was_reset = *answer == code::reset_state;
 
   if (link_.settings().baud != config_.operating_baud) {
@@ -279,11 +279,11 @@ bool Driver::establish() {
         const auto r = parse_setup_reply(transact(command::est()));
         clean = r.kind != SetupReply::Kind::refused && r.code != code::parity;
       } catch (const ProtocolError&) {
-      } catch (const NoReplyError&) {
+      } catch (const NoReply&) {
       }
     }
     if (!clean)
-      throw NoReplyError(fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud,
+      throw NoReply(fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud,
                                      link_.describe()));
     was_reset = true;
   }
@@ -306,7 +306,7 @@ Identity Driver::identify() {
       emit(DriverEvent::Kind::resync, std::string("IDN?: ") + e.what());
     }
   }
-  throw NoReplyError("no readable IDN? reply from " + link_.describe());
+  throw NoReply("no readable IDN? reply from " + link_.describe());
 }
 
 std::vector<std::pair<int, int>> Driver::modules() {
@@ -318,7 +318,7 @@ std::vector<std::pair<int, int>> Driver::modules() {
       emit(DriverEvent::Kind::resync, std::string("AID?: ") + e.what());
     }
   }
-  throw NoReplyError("no readable AID? reply from " + link_.describe());
+  throw NoReply("no readable AID? reply from " + link_.describe());
 }
 
 void Driver::apply_configuration() {
@@ -363,7 +363,7 @@ void Driver::restore_tare() {
 void Driver::start_acquisition() {
   try {
     setup(command::msv(0, 1, trigger_now, 1));
-  } catch (const DeviceError& e) {
+  } catch (const Refused& e) {
     // Only a repeated MSV (its first reply lost) finds the device measuring: the first one worked.
     if (e.code() != code::measuring) throw;
   }
@@ -388,7 +388,7 @@ void Driver::restart_after_loss(DriverEvent::Kind kind, const std::string& why) 
   // the time elapsed on the device's clock (rate × wall time, the best the host can know).
   try {
     setup(command::stp());
-  } catch (const DeviceError& e) {
+  } catch (const Refused& e) {
     if (e.code() == code::reset_state) throw;
   }
   const double elapsed_s = std::chrono::duration<double>(Clock::now() - segment_started_).count();
@@ -437,11 +437,11 @@ void Driver::recover_link(const std::string& why, bool device_reset) {
       last_problem = e.what();
     } catch (const ProtocolError& e) {
       last_problem = e.what();
-    } catch (const DeviceError& e) {
+    } catch (const Refused& e) {
       last_problem = e.what();
     }
   }
-  throw NoReplyError(fmt::format("lost the SPIDER8 on {} ({}) and could not get it back after {} attempts: {}",
+  throw NoReply(fmt::format("lost the SPIDER8 on {} ({}) and could not get it back after {} attempts: {}",
                                  link_.describe(), why, config_.reconnect_attempts, last_problem));
 }
 
@@ -502,7 +502,7 @@ Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
     omb_in_flight_ = false;
     const int c = read_error_code(command::omb_query(rows));
     if (transient(c) || !line) return BlockOutcome::refused;
-    throw DeviceError(command::omb_query(rows), c);
+    throw Refused(command::omb_query(rows), c);
   }
   const auto frame = take_block(pending_, values);
   if (frame.framing == Framing::complete && link_.line_errors() == errors_before) {
@@ -535,7 +535,7 @@ Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
   }
   try {
     setup(command::omb_move(-sent_rows));
-  } catch (const DeviceError& e) {
+  } catch (const Refused& e) {
     if (e.code() == code::reset_state) throw;
     last_unknown_block_ = fmt::format("OMB{} refused: {}", -sent_rows, e.what());
     return BlockOutcome::unknown;
@@ -570,7 +570,7 @@ SampleBlock Driver::read() {
           ++stats_.retries;
           continue;
         }
-        throw DeviceError(command::msv_query(), c);
+        throw Refused(command::msv_query(), c);
       }
       refused_polls_ = 0;
       MeasurementStatus st;
@@ -608,11 +608,11 @@ SampleBlock Driver::read() {
       }
       const double wait_s = static_cast<double>(target - st.rows) / config_.sample_rate_hz;
       sleep_waiting(std::chrono::duration<double>(std::clamp(wait_s, 0.001, config_.poll_period_s)));
-    } catch (const NoReplyError& e) {
+    } catch (const NoReply& e) {
       recover_link(e.what());
     } catch (const LinkError& e) {
       recover_link(e.what());
-    } catch (const DeviceError& e) {
+    } catch (const Refused& e) {
       if (e.code() != code::reset_state) throw;
       recover_link(e.what(), true);
     }

@@ -3,7 +3,7 @@
 // profile, streaming sample blocks whose time base is the amplifier's own sample clock
 // (sample index / rate = time since the start of the acquisition).
 //
-//   Driver amp(*transport, config_from_profile(profile), [](const DriverEvent& e) { ... });
+//   Driver amp(*transport, DriverConfig::from_profile(profile), [](const DriverEvent& e) { ... });
 //   amp.start_session();   // EST?, parity fallback, BDR to the operating baud
 //   amp.configure();       // ACT/ASA/ICR/ASF, checked against what the device reports (AID?)
 //   amp.tare();            // optional: TAR, and TAV? so a reset device can get its tare back
@@ -33,10 +33,10 @@ namespace rheo::daq::spider8 {
 
 // The device refused a command; what() reads "SPIDER8 refused 'ASA4,352,700': wrong parameter
 // value (EST? 10005)".
-class DeviceError : public std::runtime_error {
+class Refused : public std::runtime_error {
  public:
-  DeviceError(std::string command, int code);
-  DeviceError(std::string command, int code, const std::string& context);
+  Refused(std::string command, int code);
+  Refused(std::string command, int code, const std::string& context);
   int code() const { return code_; }
   const std::string& command() const { return command_; }
   std::string meaning() const { return describe_code(code_); }
@@ -47,7 +47,7 @@ class DeviceError : public std::runtime_error {
 };
 
 // No usable reply after every retry, or the link could not be brought back.
-class NoReplyError : public LinkError {
+class NoReply : public LinkError {
  public:
   using LinkError::LinkError;
 };
@@ -99,10 +99,11 @@ struct DriverConfig {
   double device_clock_scale = 1;
   std::chrono::milliseconds while_waiting_interval{200};
   Assumptions assumptions;
+
+  // Channels, rate, filter and link of the rig's amplifier, with each channel's calibration.
+  static DriverConfig from_profile(const profile::RigProfile& rig);
 };
 
-// Channels, rate, filter and link of the rig's amplifier, with each channel's calibration.
-DriverConfig config_from_profile(const profile::RigProfile& rig);
 
 struct SampleBlock {
   std::uint64_t first_sample = 0;  // index of row 0 on the run's sample clock
@@ -157,7 +158,7 @@ class Driver {
   Driver(Transport& transport, DriverConfig config, EventSink on_event = {});
 
   // EST? (switching to no parity if the device answers 10001), then BDR to the operating baud.
-  // Returns the identity (IDN?). Throws NoReplyError when nothing answers, DeviceError if refused.
+  // Returns the identity (IDN?). Throws NoReply when nothing answers, Refused if refused.
   Identity start_session();
   Identity identify();
   std::vector<std::pair<int, int>> modules();  // AID?
@@ -182,7 +183,7 @@ class Driver {
 
   std::string transact(const std::string& command);  // a text reply, retried
   std::string transact(const std::string& command, unsigned retries);
-  void setup(const std::string& command);             // "0" or a warning, else DeviceError
+  void setup(const std::string& command);             // "0" or a warning, else Refused
   int read_error_code(const std::string& after_command);
   std::optional<std::string> receive_line(Clock::time_point deadline);
   void send(const std::string& command);

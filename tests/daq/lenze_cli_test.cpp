@@ -154,7 +154,7 @@ struct Sim {
   template <class F>
   void query(F&& f) {
     auto link = rheo::daq::open_transport(port, rheo::daq::SerialSettings{9600, 7, rheo::daq::Parity::even, 1});
-    DriverOptions o;
+    DriverConfig o;
     o.address = 1;
     o.retries = 3;
     o.reply_timeout = 200ms;

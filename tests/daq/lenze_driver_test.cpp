@@ -90,7 +90,7 @@ TEST_CASE("driver suite over a pty and through the loopback", "[lenze][driver]")
   SECTION("host slip correction brings the speed back within 0.5 %") {
     Bench b(kind, sim_options(false));
     b.drive.set_load(std::make_shared<ConstantLoad>(cell_torque_for(0.8)));
-    DriverOptions o = driver_options(false);
+    DriverConfig o = driver_options(false);
     o.host_slip_correction = true;
     Driver d(*b.host, o);
     DriveSafety guard(d);

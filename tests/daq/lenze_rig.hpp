@@ -32,8 +32,8 @@ inline SimulatorOptions sim_options(bool compensates) {
   return o;
 }
 
-inline DriverOptions driver_options(bool compensates) {
-  DriverOptions o;
+inline DriverConfig driver_options(bool compensates) {
+  DriverConfig o;
   o.address = 1;
   o.reply_timeout = std::chrono::milliseconds(100);
   o.retries = 2;

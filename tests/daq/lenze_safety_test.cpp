@@ -24,7 +24,7 @@ void run_until_turning(Driver& d, DriveSafety& guard, Bench& b) {
 
 TEST_CASE("safety: normal end inhibits and switches monitoring off", "[lenze][safety]") {
   Bench b(LinkKind::loopback, sim_options(true));
-  DriverOptions o = driver_options(true);
+  DriverConfig o = driver_options(true);
   o.watchdog_s = 0.4;
   Driver d(*b.host, o);
   {
@@ -97,7 +97,7 @@ TEST_CASE("safety: when the addressed drive does not answer, C0040 = 0 is broadc
 
 TEST_CASE("safety: a cut link leaves the stop to the drive's monitoring (CE0)", "[lenze][safety]") {
   Bench b(LinkKind::loopback, sim_options(true));
-  DriverOptions o = driver_options(true);
+  DriverConfig o = driver_options(true);
   o.watchdog_s = 0.4;
   Driver d(*b.host, o);
   InhibitOutcome out;
@@ -118,7 +118,7 @@ TEST_CASE("safety: a cut link leaves the stop to the drive's monitoring (CE0)", 
 
 TEST_CASE("safety: a host that falls silent (crash) is stopped by CE0", "[lenze][safety]") {
   Bench b(LinkKind::loopback, sim_options(true));
-  DriverOptions o = driver_options(true);
+  DriverConfig o = driver_options(true);
   o.watchdog_s = 0.4;
   Driver d(*b.host, o);
   DriveSafety guard(d);

@@ -187,7 +187,7 @@ TEST_CASE("a refused setup command is a typed error carrying the device's meanin
   try {
     amp.configure();
     FAIL("a refused ASA went unnoticed");
-  } catch (const DeviceError& e) {
+  } catch (const Refused& e) {
     CHECK(e.code() == 10013);
     CHECK(e.command() == "ASA0,350,700");
     CHECK(std::string(e.what()) == "SPIDER8 refused 'ASA0,350,700': measuring range error (EST? 10013)");

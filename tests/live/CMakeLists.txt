@@ -14,7 +14,7 @@ set_tests_properties(live_page_in_chromium PROPERTIES LABELS slow SKIP_RETURN_CO
 # The page of a real dry run (engine, drivers, simulated rig, RunFeed) in the same browser.
 add_executable(test_dryrun_page test_dryrun_page.cpp)
 target_include_directories(test_dryrun_page PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(test_dryrun_page PRIVATE rheo_warnings rheo::live rheo::run rheo::rig fmt::fmt)
+target_link_libraries(test_dryrun_page PRIVATE rheo_warnings rheo::live rheo::auto_operator rheo::run rheo::rig fmt::fmt)
 target_compile_definitions(test_dryrun_page PRIVATE RHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RHEO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_test(NAME dryrun_page_in_chromium COMMAND test_dryrun_page)
 set_tests_properties(dryrun_page_in_chromium PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 180)

@@ -11,7 +11,8 @@
 #include "live/web_view.hpp"
 #include "rig/simulated_rig.hpp"
 #include "run/engine.hpp"
-#include "tests/run/auto_operator.hpp"
+#include "tests/run/short_plan.hpp"
+#include "run/auto_operator.hpp"
 
 namespace fs = std::filesystem;
 using namespace rheo;
@@ -35,7 +36,7 @@ int main() {
   auto db = store::Store::open(db_path);
   auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
   auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
-  testing::AutoOperator op(rig);
+  run::AutoOperator op(rig, testing::test_prompt_s);
   const auto plan = run::parse_plan(testing::short_plan_toml(2), "page.toml");
 
   live::LiveFeed feed;

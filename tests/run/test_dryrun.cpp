@@ -7,7 +7,8 @@
 
 #include "plant/bed_model.hpp"
 #include "reduction/reduce.hpp"
-#include "auto_operator.hpp"
+#include "short_plan.hpp"
+#include "run/auto_operator.hpp"
 #include "rig/simulated_rig.hpp"
 #include "run/engine.hpp"
 #include "store/forcelog_io.hpp"
@@ -15,7 +16,7 @@
 using namespace rheo;
 
 namespace {
-using testing::AutoOperator;
+using run::AutoOperator;
 
 }  // namespace
 
@@ -31,13 +32,13 @@ TEST_CASE("a dry run of a short plan completes and its reduction returns the pla
   auto db = store::Store::open(db_path);
   auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
   auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
-  AutoOperator op(rig);
+  AutoOperator op(rig, testing::test_prompt_s);
   const auto plan = run::parse_plan(testing::short_plan_toml(2), "short.toml");
   const auto outcome = run::execute_plan(plan, rig.profile(), *amp, *drive, db, op);
   INFO(outcome.reason);
   REQUIRE(outcome.status == store::ExitStatus::success);
   CHECK(outcome.gaps == 0);
-  CHECK(op.prompts > 0);
+  CHECK(op.prompts_seen() > 0);
   CHECK_FALSE(rig.drive().state().controller_enable);  // inhibited at the end
 
   // Every stream holds every row, and the rows are the amplifier's samples in order.

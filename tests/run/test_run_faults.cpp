@@ -8,7 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "auto_operator.hpp"
+#include "short_plan.hpp"
+#include "run/auto_operator.hpp"
 #include "rig/simulated_rig.hpp"
 #include "run/engine.hpp"
 #include "store/forcelog_io.hpp"
@@ -18,7 +19,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-using testing::AutoOperator;
+using run::AutoOperator;
 
 // Injects a fault once, when the run has been working at a speed for `after_s` of amplifier time.
 class FaultDuringWork final : public run::RunObserver {
@@ -57,7 +58,7 @@ struct Bench {
         db(store::Store::open(db_path, store_options)),
         amp(daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link))),
         drive(daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link))),
-        op(rig) {}
+        op(rig, testing::test_prompt_s) {}
 
   static std::filesystem::path prepare(const std::string& name) {
     const auto path = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "run-faults" / (name + ".sqlite");
