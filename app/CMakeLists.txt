@@ -6,8 +6,8 @@ add_executable(rheo
   cmd_run.cpp
   cmd_spider8.cpp
   cmd_lenze.cpp
-  cmd_sim_spider8.cpp
-  cmd_sim_lenze.cpp
+  cmd_serve_spider8.cpp
+  cmd_serve_lenze.cpp
   cmd_simulate.cpp
   cmd_live_demo.cpp
   cmd_diagnose.cpp

@@ -9,9 +9,9 @@ void add_store_commands(CLI::App& rheo);  // `rheo import`, `rheo export`, `rheo
 void add_run_commands(CLI::App& rheo);    // `rheo plan check`, `rheo dryrun`, `rheo acquire`
 void add_spider8_commands(CLI::App& rheo);
 void add_lenze_commands(CLI::App& rheo);
-// `rheo sim ...`: simulated devices served on a pty or TCP port.
-void add_sim_spider8_command(CLI::App& sim);
-void add_sim_lenze_command(CLI::App& sim);
+// `rheo serve spider8|lenze`: simulated devices served on a pty or TCP port.
+void add_serve_spider8_command(CLI::App& serve);
+void add_serve_lenze_command(CLI::App& serve);
 void add_simulate_commands(CLI::App& rheo);  // `rheo simulate`, `rheo compare`
 void add_live_demo_command(CLI::App& rheo);  // `rheo live-demo`
 void add_diagnose_command(CLI::App& rheo);   // `rheo diagnose`

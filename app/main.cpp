@@ -20,10 +20,11 @@ int main(int argc, char** argv) {
   rheo::app::add_run_commands(rheo);
   rheo::app::add_spider8_commands(rheo);
   rheo::app::add_lenze_commands(rheo);
-  auto* sim = rheo.add_subcommand("sim", "serve a simulated device on a pty or TCP port");
-  sim->require_subcommand(1);
-  rheo::app::add_sim_spider8_command(*sim);
-  rheo::app::add_sim_lenze_command(*sim);
+  // `serve`, not `sim`: `rheo simulate` is the DEM; these serve a simulated device.
+  auto* serve = rheo.add_subcommand("serve", "serve a simulated device (SPIDER8, Lenze) on a pty or TCP port");
+  serve->require_subcommand(1);
+  rheo::app::add_serve_spider8_command(*serve);
+  rheo::app::add_serve_lenze_command(*serve);
   rheo::app::add_simulate_commands(rheo);
   rheo::app::add_live_demo_command(rheo);
   rheo::app::add_diagnose_command(rheo);

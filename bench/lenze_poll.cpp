@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "daq/lenze/driver.hpp"
-#include "daq/lenze/sim_server.hpp"
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/device_server.hpp"
+#include "daq/lenze/simulated_device.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
 
@@ -41,9 +41,9 @@ void report(const char* what, std::vector<double> us) {
 std::vector<double> time_reads(rheo::daq::DeviceEndpoint& endpoint, rheo::daq::Transport& host, int reads) {
   SimulatedDrive drive(SimulatorOptions{}, CodeTable{});
   std::atomic<bool> stop{false};
-  ServeOptions serve;
+  ServerOptions serve;
   serve.reply_delay = std::chrono::milliseconds(0);
-  std::thread server([&] { serve_simulated_drive(endpoint, drive, stop, serve); });
+  std::thread server([&] { DeviceServer(drive, serve).run(endpoint, stop); });
   DriverConfig o;
   Driver d(host, o);
   std::vector<double> us;

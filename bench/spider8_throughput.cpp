@@ -16,7 +16,7 @@
 
 #include "daq/spider8/capabilities.hpp"
 #include "daq/spider8/driver.hpp"
-#include "daq/spider8/simulator.hpp"
+#include "daq/spider8/device_server.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/serial_transport.hpp"
 
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   s8::SimulatorOptions options;
   // Channels beyond the motherboard's four CF channels must be bridge modules for the check.
   options.modules = {5051, 5051, 5052, 5052, 5053, 5053, 5053, 5053, 5055, 5056};
-  s8::Simulator simulator(options, std::make_shared<s8::SequenceSignal>(ranges), true);
+  s8::DeviceServer simulator(options, std::make_shared<s8::SequenceSignal>(ranges), true);
   auto endpoint = rheo::daq::open_device_endpoint("pty");
   std::atomic<bool> stop{false};
   std::thread device([&] { simulator.run(*endpoint, stop); });

@@ -18,5 +18,5 @@ rheo_fuzz_target(lenze_codec_fuzz
   LIBS fmt::fmt)
 rheo_fuzz_target(lenze_sim_fuzz
   SOURCES lenze_sim_fuzz.cpp ${PROJECT_SOURCE_DIR}/daq/lenze/protocol.cpp ${PROJECT_SOURCE_DIR}/daq/lenze/codes.cpp
-          ${PROJECT_SOURCE_DIR}/daq/lenze/motor_model.cpp ${PROJECT_SOURCE_DIR}/daq/lenze/simulator.cpp
+          ${PROJECT_SOURCE_DIR}/daq/lenze/motor_model.cpp ${PROJECT_SOURCE_DIR}/daq/lenze/simulated_device.cpp
   LIBS rheo::core fmt::fmt)

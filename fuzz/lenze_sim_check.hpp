@@ -8,7 +8,7 @@
 #include <span>
 #include <stdexcept>
 
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/simulated_device.hpp"
 
 namespace rheo::fuzz {
 

@@ -1,6 +1,6 @@
 #include "rig/simulated_rig.hpp"
 
-#include "daq/lenze/sim_server.hpp"
+#include "daq/lenze/device_server.hpp"
 #include "daq/transport/device_endpoint.hpp"
 
 namespace rheo::rig {
@@ -49,7 +49,7 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
   daq::spider8::SimulatorOptions amp;
   amp.time_scale = options.time_scale;
   amp.seed = options.seed;
-  amplifier_ = std::make_unique<daq::spider8::Simulator>(amp, coupling_, /*pace_to_baud=*/false);
+  amplifier_ = std::make_unique<daq::spider8::DeviceServer>(amp, coupling_, /*pace_to_baud=*/false);
 
   auto drive_options = daq::lenze::SimulatorOptions::from_profile(rig.drive);
   drive_options.watchdog_ms = rig.drive.watchdog_s * 1000.0 * options.time_scale;
@@ -68,9 +68,9 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
 
   amplifier_thread_ = std::thread([this] { amplifier_->run(*amplifier_endpoint_, stop_); });
   drive_thread_ = std::thread([this] {
-    daq::lenze::ServeOptions serve;
+    daq::lenze::ServerOptions serve;
     serve.time_scale = options_.time_scale;
-    daq::lenze::serve_simulated_drive(*drive_endpoint_, *drive_, stop_, serve);
+    daq::lenze::DeviceServer(*drive_, serve).run(*drive_endpoint_, stop_);
   });
 }
 

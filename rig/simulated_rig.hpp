@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "daq/lenze/simulator.hpp"
-#include "daq/spider8/simulator.hpp"
+#include "daq/lenze/simulated_device.hpp"
+#include "daq/spider8/device_server.hpp"
 #include "plant/rig_plant.hpp"
 #include "profile/rig_profile.hpp"
 
@@ -50,7 +50,7 @@ class SimulatedRig {
   bool plate_lifted() const;
   plant::PlantReadings plant_state() const;
 
-  daq::spider8::Simulator& amplifier() { return *amplifier_; }
+  daq::spider8::DeviceServer& amplifier() { return *amplifier_; }
   daq::lenze::SimulatedDrive& drive() { return *drive_; }
 
   struct Coupling;  // the plant shared by both simulators
@@ -59,7 +59,7 @@ class SimulatedRig {
   profile::RigProfile profile_;
   SimulatedRigOptions options_;
   std::shared_ptr<Coupling> coupling_;
-  std::unique_ptr<daq::spider8::Simulator> amplifier_;
+  std::unique_ptr<daq::spider8::DeviceServer> amplifier_;
   std::unique_ptr<daq::lenze::SimulatedDrive> drive_;
   std::unique_ptr<daq::DeviceEndpoint> amplifier_endpoint_, drive_endpoint_;
   std::atomic<bool> stop_{false};

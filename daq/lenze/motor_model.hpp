@@ -8,7 +8,7 @@
 
 namespace rheo::daq::lenze {
 
-// Torque the cell asks of the gearbox output shaft: ConstantLoad below (`rheo sim lenze --load-Nm`),
+// Torque the cell asks of the gearbox output shaft: ConstantLoad below (`rheo serve lenze --load-Nm`),
 // or the simulated rig's plant (rig/simulated_rig.cpp: the powder bed and the seal, plant/).
 class LoadTorque {
  public:

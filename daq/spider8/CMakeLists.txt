@@ -4,6 +4,6 @@ target_sources(rheo_daq PRIVATE
   capabilities.cpp
   signal_source.cpp
   simulated_device.cpp
-  simulator.cpp
+  device_server.cpp
   driver.cpp
   amplifier.cpp)

@@ -1,5 +1,5 @@
 #pragma once
-// What a simulator serves on. `rheo sim <device> --link pty` allocates a pty and prints the slave
+// What a simulator serves on. `rheo serve <device> --link pty` allocates a pty and prints the slave
 // path; `--link tcp:PORT` listens on 127.0.0.1:PORT (0 = any free port) and prints "tcp:HOST:PORT".
 // Either string is what the host passes to open_transport() / `--port`.
 //

@@ -4,7 +4,7 @@
 // line editing, no CR/LF translation) and applies baud, parity, data and stop bits. Baud rates
 // that have no termios constant (the SPIDER8's 76800) are set through termios2/BOTHER.
 //
-// A pty slave (a simulator's end, e.g. `rheo sim lenze`) is recognised by its device number and
+// A pty slave (a simulator's end, e.g. `rheo serve lenze`) is recognised by its device number and
 // accepts any character format: a pty carries bytes, not a format. Baud and parity are kept in
 // its termios, where the simulator reads them (PtyMaster::peer_settings); the data bits stay 8
 // (Linux refuses anything else on a pty; 7-bit characters travel unchanged in 8-bit bytes). Each

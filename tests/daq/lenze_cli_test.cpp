@@ -1,4 +1,4 @@
-// The real binary: `rheo lenze set-speed` against `rheo sim lenze --link tcp:0`, ended normally,
+// The real binary: `rheo lenze set-speed` against `rheo serve lenze --link tcp:0`, ended normally,
 // by SIGINT, by SIGTERM and by kill -9; afterwards the simulated drive is asked over LECOM whether
 // it is inhibited. Also the speed the program reports, with and without slip compensation.
 #include <catch2/catch.hpp>
@@ -141,7 +141,7 @@ struct Sim {
   std::string port;
   explicit Sim(std::vector<std::string> extra, const std::string& link = "tcp:0")
       : process([&] {
-          std::vector<std::string> a{rheo_binary, "sim", "lenze", "--link", link};
+          std::vector<std::string> a{rheo_binary, "serve", "lenze", "--link", link};
           a.insert(a.end(), extra.begin(), extra.end());
           return a;
         }()) {
@@ -276,10 +276,10 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }
 }  // namespace
 
-// What a new user does first: `rheo sim lenze` (a pty by default) and `rheo lenze status` on it,
+// What a new user does first: `rheo serve lenze` (a pty by default) and `rheo lenze status` on it,
 // with the rig's own profile (9600-7E1). A pty carries bytes, not a character format: the
 // transport accepts 7E1 there and says so once. The same over TCP, where there is no UART at all.
-TEST_CASE("lenze cli: rheo lenze status and set-speed on rheo sim lenze with the rig's 7E1 profile, on a pty and on TCP",
+TEST_CASE("lenze cli: rheo lenze status and set-speed on rheo serve lenze with the rig's 7E1 profile, on a pty and on TCP",
           "[lenze][cli]") {
   const std::string link = GENERATE(std::string("pty"), std::string("tcp:0"));
   INFO("link " << link);

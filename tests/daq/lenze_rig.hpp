@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "daq/lenze/driver.hpp"
-#include "daq/lenze/sim_server.hpp"
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/device_server.hpp"
+#include "daq/lenze/simulated_device.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
 
@@ -70,9 +70,9 @@ struct Bench {
       endpoint = &loop->device_endpoint();
       host = &loop->host();
     }
-    ServeOptions serve;
+    ServerOptions serve;
     serve.reply_delay = std::chrono::milliseconds(1);
-    server = std::thread([this, endpoint, serve] { serve_simulated_drive(*endpoint, drive, stop, serve); });
+    server = std::thread([this, endpoint, serve] { DeviceServer(drive, serve).run(*endpoint, stop); });
   }
   ~Bench() {
     stop = true;

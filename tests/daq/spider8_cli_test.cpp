@@ -1,4 +1,4 @@
-// End to end: the built `rheo sim spider8` serves a pty, `rheo spider8 read` reads rows from it.
+// End to end: the built `rheo serve spider8` serves a pty, `rheo spider8 read` reads rows from it.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -19,7 +19,7 @@ namespace {
 
 const std::string rheo = std::string(RHEO_BINARY_DIR) + "/app/rheo";
 
-// `rheo sim spider8 ...` in the background; its first line of standard output is the address.
+// `rheo serve spider8 ...` in the background; its first line of standard output is the address.
 class SimProcess {
  public:
   explicit SimProcess(std::vector<std::string> args) {
@@ -30,7 +30,7 @@ class SimProcess {
     posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
     posix_spawn_file_actions_addclose(&actions, out[0]);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-    args.insert(args.begin(), {rheo, "sim", "spider8"});
+    args.insert(args.begin(), {rheo, "serve", "spider8"});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -90,7 +90,7 @@ std::vector<std::vector<double>> csv_rows(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("rheo spider8 read streams rows from rheo sim spider8 over a pty") {
+TEST_CASE("rheo spider8 read streams rows from rheo serve spider8 over a pty") {
   SimProcess sim({"--link", "pty", "--seed", "3", "--noise", "0", "--constant", "0=0.15,1=-0.48,2=40"});
   REQUIRE(sim.address.starts_with("/dev/pts/"));
 
@@ -135,7 +135,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }
 }  // namespace
 
-TEST_CASE("spider8 cli: rheo spider8 probe on the pty of rheo sim spider8 at the rig's 8E1, then at 76800 baud") {
+TEST_CASE("spider8 cli: rheo spider8 probe on the pty of rheo serve spider8 at the rig's 8E1, then at 76800 baud") {
   SimProcess sim({"--link", "pty"});
   REQUIRE(sim.address.starts_with("/dev/pts/"));
   const auto probe = run(rheo + " spider8 probe --port " + sim.address + " --baud 76800");
@@ -148,7 +148,7 @@ TEST_CASE("spider8 cli: rheo spider8 probe on the pty of rheo sim spider8 at the
   CHECK_THAT(probe.out, Catch::Contains("9600-8E1 is accepted as asked"));
 }
 
-TEST_CASE("rheo sim spider8 serves on TCP too") {
+TEST_CASE("rheo serve spider8 serves on TCP too") {
   SimProcess sim({"--link", "tcp:0", "--noise", "0", "--constant", "0=1.5"});
   REQUIRE(sim.address.starts_with("tcp:127.0.0.1:"));
   const auto read = run(rheo + " spider8 read --port " + sim.address + " --channels 0 --rate 100 --count 5 --csv");

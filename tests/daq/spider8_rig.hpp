@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "daq/spider8/driver.hpp"
-#include "daq/spider8/simulator.hpp"
+#include "daq/spider8/device_server.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
 #include "daq/transport/serial_transport.hpp"
@@ -41,13 +41,13 @@ class SimulatedRig {
   SimulatedRig& operator=(const SimulatedRig&) = delete;
 
   Transport& host() { return loopback_ ? loopback_->host() : *host_; }
-  Simulator& simulator() { return simulator_; }
+  DeviceServer& simulator() { return simulator_; }
   LoopbackLink* loopback() { return loopback_.get(); }
   LinkKind kind() const { return kind_; }
 
  private:
   LinkKind kind_;
-  Simulator simulator_;
+  DeviceServer simulator_;
   std::unique_ptr<DeviceEndpoint> endpoint_;
   std::unique_ptr<Transport> host_;
   std::unique_ptr<LoopbackLink> loopback_;

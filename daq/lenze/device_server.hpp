@@ -5,13 +5,14 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <utility>
 
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/simulated_device.hpp"
 #include "daq/transport/device_endpoint.hpp"
 
 namespace rheo::daq::lenze {
 
-struct ServeOptions {
+struct ServerOptions {
   // Reply turnaround of the drive (lecom-protocol.md §7 assumes 5-20 ms).
   std::chrono::milliseconds reply_delay{5};
   // Simulated seconds per wall-clock second for the motor model and the watchdog (a dry run of a
@@ -22,8 +23,16 @@ struct ServeOptions {
   std::function<void(const std::string&)> on_status;
 };
 
-// Serves until `stop` becomes true.
-void serve_simulated_drive(DeviceEndpoint& endpoint, SimulatedDrive& drive, const std::atomic<bool>& stop,
-                           const ServeOptions& options = {});
+class DeviceServer {
+ public:
+  // `drive` outlives the server.
+  explicit DeviceServer(SimulatedDrive& drive, ServerOptions options = {}) : drive_(drive), options_(std::move(options)) {}
+  // Accepts hosts on the endpoint and serves them one after another until `stop` becomes true.
+  void run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop);
+
+ private:
+  SimulatedDrive& drive_;
+  ServerOptions options_;
+};
 
 }  // namespace rheo::daq::lenze

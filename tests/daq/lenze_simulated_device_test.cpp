@@ -7,7 +7,7 @@
 
 #include "daq/lenze/codes.hpp"
 #include "daq/lenze/motor_model.hpp"
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/simulated_device.hpp"
 
 using namespace rheo::daq::lenze;
 

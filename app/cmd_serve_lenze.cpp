@@ -1,4 +1,4 @@
-// `rheo sim lenze`: a simulated Lenze 8200 vector on a pty or a TCP port. The first line of
+// `rheo serve lenze`: a simulated Lenze 8200 vector on a pty or a TCP port. The first line of
 // standard output is the address to pass to --port; then one status line per change of state.
 #include <fmt/format.h>
 
@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "app/commands.hpp"
-#include "daq/lenze/sim_server.hpp"
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/device_server.hpp"
+#include "daq/lenze/simulated_device.hpp"
 #include "profile/rig_profile.hpp"
 
 namespace rheo::app {
@@ -50,20 +50,20 @@ void run_sim_lenze(const SimLenzeArgs& a) {
   std::signal(SIGINT, on_sim_signal);
   std::signal(SIGTERM, on_sim_signal);
   std::signal(SIGPIPE, SIG_IGN);
-  daq::lenze::ServeOptions serve;
+  daq::lenze::ServerOptions serve;
   serve.reply_delay = std::chrono::milliseconds(static_cast<long>(a.reply_delay_ms));
   serve.on_status = [](const std::string& line) {
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   };
-  daq::lenze::serve_simulated_drive(*endpoint, drive, sim_stop, serve);
+  daq::lenze::DeviceServer(drive, serve).run(*endpoint, sim_stop);
 }
 
 }  // namespace
 
-void add_sim_lenze_command(CLI::App& sim) {
+void add_serve_lenze_command(CLI::App& serve) {
   auto args = std::make_shared<SimLenzeArgs>();
-  CLI::App* cmd = sim.add_subcommand("lenze", "serve a simulated Lenze 8200 vector (LECOM-A/B) with a motor model");
+  CLI::App* cmd = serve.add_subcommand("lenze", "serve a simulated Lenze 8200 vector (LECOM-A/B) with a motor model");
   cmd->add_option("--link", args->link, "pty, or tcp:PORT (0 = any free port)")->capture_default_str();
   cmd->add_option("--address", args->address, "drive address C0009 (default: the profile's)")->check(CLI::Range(1, 99));
   cmd->add_option("--profile", args->profile, "rig profile file or id")->capture_default_str();

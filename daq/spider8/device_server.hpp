@@ -3,7 +3,7 @@
 // optionally paced to the configured baud rate (11 bits per byte at 8E1), and injects faults on
 // request from any thread.
 //
-//   Simulator sim(options, std::make_shared<ConstantSignal>(...));
+//   DeviceServer sim(options, std::make_shared<ConstantSignal>(...));
 //   auto endpoint = open_device_endpoint("pty");     // or "tcp:4001"
 //   std::jthread t([&] { sim.run(*endpoint, stop); });  // driver opens endpoint->address()
 //   sim.faults().disconnect_for(500ms);
@@ -19,8 +19,8 @@
 
 namespace rheo::daq::spider8 {
 
-// Faults a test (or `rheo sim spider8 --fault ...`) injects. Thread-safe.
-class SimulatorFaults {
+// Faults a test (or `rheo serve spider8 --fault ...`) injects. Thread-safe.
+class ServerFaults {
  public:
   using ms = std::chrono::milliseconds;
   // The next n command lines arrive with a parity error: "?" and EST? 10001.
@@ -38,7 +38,7 @@ class SimulatorFaults {
   void garbage_before_next_reply(unsigned n) { garbage_bytes_ = n; }
 
  private:
-  friend class Simulator;
+  friend class DeviceServer;
   std::atomic<unsigned> parity_errors_{0};
   std::atomic<unsigned> unknown_commands_{0};
   std::atomic<bool> overrun_{false};
@@ -50,7 +50,7 @@ class SimulatorFaults {
   bool disconnect_pending_ = false;
 };
 
-struct SimulatorStats {
+struct ServerStats {
   std::uint64_t commands = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t rows_produced = 0;
@@ -58,17 +58,17 @@ struct SimulatorStats {
   std::uint64_t connections = 0;
 };
 
-class Simulator {
+class DeviceServer {
  public:
-  Simulator(SimulatorOptions options, std::shared_ptr<SignalSource> signals, bool pace_to_baud = true);
+  DeviceServer(SimulatorOptions options, std::shared_ptr<SignalSource> signals, bool pace_to_baud = true);
 
   // Serves one connection until `stop` or until the link is lost (then returns).
   void serve(Transport& link, const std::atomic<bool>& stop);
   // Accepts connections on the endpoint and serves them one after another until `stop`.
   void run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop);
 
-  SimulatorFaults& faults() { return faults_; }
-  SimulatorStats stats() const;
+  ServerFaults& faults() { return faults_; }
+  ServerStats stats() const;
 
  private:
   void handle_line(Transport& out, std::string_view line, bool line_error);
@@ -76,8 +76,8 @@ class Simulator {
   mutable std::mutex mutex_;  // guards device_ and stats_ against stats() from other threads
   SimulatedDevice device_;
   bool pace_;
-  SimulatorFaults faults_;
-  SimulatorStats stats_;
+  ServerFaults faults_;
+  ServerStats stats_;
   std::uint64_t seed_;
   std::chrono::milliseconds bdr_reset_;
 };

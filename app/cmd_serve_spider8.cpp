@@ -1,4 +1,4 @@
-// `rheo sim spider8`: a simulated SPIDER8 served on a pty or a TCP port until stopped.
+// `rheo serve spider8`: a simulated SPIDER8 served on a pty or a TCP port until stopped.
 #include <fmt/format.h>
 
 #include <atomic>
@@ -11,7 +11,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "daq/spider8/simulator.hpp"
+#include "daq/spider8/device_server.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "forcelog/read.hpp"
 #include "profile/rig_profile.hpp"
@@ -83,21 +83,21 @@ void run() {
     throw InputError({"", 0, "--parity"}, fmt::format("expected even or none, got '{}'", o.parity));
   sim.stored_parity = o.parity == "even" ? daq::Parity::even : daq::Parity::none;
   auto signals = o.replay.empty() ? constant_source(o.constants) : replay_source(o.replay, o.profile);
-  s8::Simulator simulator(sim, std::move(signals), !o.no_pace);
+  s8::DeviceServer simulator(sim, std::move(signals), !o.no_pace);
   auto endpoint = daq::open_device_endpoint(o.link);
   std::cout << endpoint->address() << std::endl;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   simulator.run(*endpoint, stop_requested);
   const auto stats = simulator.stats();
-  std::cerr << fmt::format("sim spider8: {} commands, {} bytes sent, {} rows produced, {} overruns\n", stats.commands,
+  std::cerr << fmt::format("serve spider8: {} commands, {} bytes sent, {} rows produced, {} overruns\n", stats.commands,
                            stats.bytes_sent, stats.rows_produced, stats.overruns);
 }
 
 }  // namespace
 
-void add_sim_spider8_command(CLI::App& sim) {
-  auto* cmd = sim.add_subcommand("spider8", "serve a simulated SPIDER8; prints the device path or port first");
+void add_serve_spider8_command(CLI::App& serve) {
+  auto* cmd = serve.add_subcommand("spider8", "serve a simulated SPIDER8; prints the device path or port first");
   auto& o = options();
   cmd->add_option("--link", o.link, "pty, tcp:PORT or tcp:HOST:PORT (PORT 0 = any free port)");
   cmd->add_option("--seed", o.seed, "seed of the noise");

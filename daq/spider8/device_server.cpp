@@ -1,4 +1,4 @@
-#include "daq/spider8/simulator.hpp"
+#include "daq/spider8/device_server.hpp"
 
 #include <random>
 #include <string>
@@ -16,18 +16,18 @@ namespace {
 constexpr std::size_t input_buffer_chars = 120;
 }  // namespace
 
-void SimulatorFaults::disconnect_for(ms duration, bool power_cycle) {
+void ServerFaults::disconnect_for(ms duration, bool power_cycle) {
   std::lock_guard lock(mutex_);
   deaf_until_ = Clock::now() + duration;
   power_cycle_ = power_cycle;
   disconnect_pending_ = true;
 }
 
-Simulator::Simulator(SimulatorOptions options, std::shared_ptr<SignalSource> signals, bool pace_to_baud)
+DeviceServer::DeviceServer(SimulatorOptions options, std::shared_ptr<SignalSource> signals, bool pace_to_baud)
     : device_(options, std::move(signals)), pace_(pace_to_baud), seed_(options.seed),
       bdr_reset_(options.assumptions.bdr_reset) {}
 
-SimulatorStats Simulator::stats() const {
+ServerStats DeviceServer::stats() const {
   std::lock_guard lock(mutex_);
   auto s = stats_;
   s.rows_produced = device_.rows_produced();
@@ -35,7 +35,7 @@ SimulatorStats Simulator::stats() const {
   return s;
 }
 
-void Simulator::run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop) {
+void DeviceServer::run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop) {
   while (!stop) {
     auto link = endpoint.accept(100ms);
     if (!link) continue;
@@ -47,7 +47,7 @@ void Simulator::run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop) {
   }
 }
 
-void Simulator::serve(Transport& link, const std::atomic<bool>& stop) {
+void DeviceServer::serve(Transport& link, const std::atomic<bool>& stop) {
   PacedTransport out(std::make_unique<detail::TransportRef>(link), pace_);
   {
     std::lock_guard lock(mutex_);
@@ -108,7 +108,7 @@ void Simulator::serve(Transport& link, const std::atomic<bool>& stop) {
   }
 }
 
-void Simulator::handle_line(Transport& out, std::string_view line, bool line_error) {
+void DeviceServer::handle_line(Transport& out, std::string_view line, bool line_error) {
   // A host at the wrong baud rate is line noise to the device: no reply it could read.
   if (const auto peer = out.peer_settings()) {
     std::lock_guard lock(mutex_);

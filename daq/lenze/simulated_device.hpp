@@ -2,7 +2,7 @@
 // A simulated Lenze 8200 vector behind LECOM: the same codec and code table as the driver, the
 // motor model underneath, and the faults a host must survive (overcurrent TRIP, CE0 when the host
 // falls silent with monitoring on, parity errors, unknown codes). No I/O and no clock of its own:
-// receive() takes the bytes and the time they arrived; sim_server.hpp puts it on a pty or TCP.
+// receive() takes the bytes and the time they arrived; device_server.hpp puts it on a pty or TCP.
 #include <cstdint>
 #include <map>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "daq/lenze/simulator.hpp"
+#include "daq/lenze/simulated_device.hpp"
 
 #include <fmt/format.h>
 

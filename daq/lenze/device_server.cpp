@@ -1,4 +1,4 @@
-#include "daq/lenze/sim_server.hpp"
+#include "daq/lenze/device_server.hpp"
 
 #include <array>
 #include <memory>
@@ -12,8 +12,9 @@ std::string state_key(const SimulatedDriveState& s) {
 }
 }  // namespace
 
-void serve_simulated_drive(DeviceEndpoint& endpoint, SimulatedDrive& drive, const std::atomic<bool>& stop,
-                           const ServeOptions& options) {
+void DeviceServer::run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop) {
+  SimulatedDrive& drive = drive_;
+  const ServerOptions& options = options_;
   auto start = std::chrono::steady_clock::now();
   auto now_s = [&] {
     return options.time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
