@@ -214,10 +214,10 @@ void Driver::setup(const std::string& command) {
   throw Refused(command, last_code, fmt::format("still refused after {} tries", config_.retries + 1));
 }
 
-bool Driver::establish() {
-  // Try the format we last talked at (a reconnect), then the power-on baud that always works
-  // (§1), each at the configured parity and then the other, then the operating baud, and last
-  // every other rate the device can have been switched to by an earlier session.
+std::vector<SerialSettings> Driver::formats_to_try() const {
+  // The format we last talked at (a reconnect), then the power-on baud that always works (§1),
+  // each at the configured parity and then the other, then the operating baud, and last every
+  // other rate the device can have been switched to by an earlier session.
   const auto base = config_.power_on;
   const auto other = base.parity == Parity::none ? Parity::even : Parity::none;
   std::vector<SerialSettings> tries;
@@ -227,8 +227,7 @@ bool Driver::establish() {
     s.parity = parity;
     if (std::find(tries.begin(), tries.end(), s) == tries.end()) tries.push_back(s);
   };
-  const unsigned current = link_.settings().baud;
-  with(current, link_.settings().parity);
+  with(link_.settings().baud, link_.settings().parity);
   with(base.baud, base.parity);
   with(base.baud, other);
   with(config_.operating_baud, base.parity);
@@ -238,9 +237,11 @@ bool Driver::establish() {
     with(it->first, base.parity);
     with(it->first, other);
   }
+  return tries;
+}
 
-  std::optional<int> answer;
-  for (const auto& settings : tries) {
+std::optional<int> Driver::first_answer_to_est(const std::vector<SerialSettings>& formats) {
+  for (const auto& settings : formats) {
     if (!(link_.settings() == settings)) {
       link_.configure(settings);
       drain(10ms);
@@ -250,44 +251,47 @@ bool Driver::establish() {
       if (r.kind == SetupReply::Kind::refused) continue;
       // 10001: the device sees our parity bits wrong; [ITOM] switches the host to the other parity.
       if (r.code == code::parity) continue;
-      answer = r.code;
-      break;
+      return r.code;
     } catch (const NoReply&) {
       continue;
     } catch (const ProtocolError&) {
       continue;
     }
   }
-  if (!answer)
-    throw NoReply(fmt::format("no SPIDER8 answers EST? on {} (tried {} formats)", link_.describe(), tries.size()));
-  bool was_reset = *answer == code::reset_state;
+  return std::nullopt;
+}
 
-  if (link_.settings().baud != config_.operating_baud) {
-    const auto it = config_.assumptions.bdr_codes.find(config_.operating_baud);
-    if (it == config_.assumptions.bdr_codes.end())
-      throw std::invalid_argument(fmt::format("operating baud {} is not one the SPIDER8 can switch to", config_.operating_baud));
-    setup(command::bdr(it->second));
-    sleep_waiting(config_.assumptions.after_baud_switch);
-    auto s = link_.settings();
-    s.baud = config_.operating_baud;
-    link_.configure(s);
-    drain(10ms);
-    // After BDR the device resets; [ITOM] saw "?", 10001, then a clean reply.
-    bool clean = false;
-    for (unsigned i = 0; i < config_.assumptions.est_attempts_after_baud_switch && !clean; ++i) {
-      try {
-        const auto r = parse_setup_reply(transact(command::est()));
-        clean = r.kind != SetupReply::Kind::refused && r.code != code::parity;
-      } catch (const ProtocolError&) {
-      } catch (const NoReply&) {
-      }
+void Driver::switch_to_operating_baud() {
+  const auto it = config_.assumptions.bdr_codes.find(config_.operating_baud);
+  if (it == config_.assumptions.bdr_codes.end())
+    throw std::invalid_argument(fmt::format("operating baud {} is not one the SPIDER8 can switch to", config_.operating_baud));
+  setup(command::bdr(it->second));
+  sleep_waiting(config_.assumptions.after_baud_switch);
+  auto s = link_.settings();
+  s.baud = config_.operating_baud;
+  link_.configure(s);
+  drain(10ms);
+  // After BDR the device resets; [ITOM] saw "?", 10001, then a clean reply.
+  for (unsigned i = 0; i < config_.assumptions.est_attempts_after_baud_switch; ++i) {
+    try {
+      const auto r = parse_setup_reply(transact(command::est()));
+      if (r.kind != SetupReply::Kind::refused && r.code != code::parity) return;
+    } catch (const ProtocolError&) {
+    } catch (const NoReply&) {
     }
-    if (!clean)
-      throw NoReply(fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud,
-                                     link_.describe()));
-    was_reset = true;
   }
-  return was_reset;
+  throw NoReply(fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud,
+                            link_.describe()));
+}
+
+bool Driver::establish() {
+  const auto formats = formats_to_try();
+  const auto answer = first_answer_to_est(formats);
+  if (!answer)
+    throw NoReply(fmt::format("no SPIDER8 answers EST? on {} (tried {} formats)", link_.describe(), formats.size()));
+  if (link_.settings().baud == config_.operating_baud) return *answer == code::reset_state;
+  switch_to_operating_baud();
+  return true;  // BDR resets the device
 }
 
 Identity Driver::start_session() {
@@ -468,14 +472,7 @@ SampleBlock Driver::make_block(const std::vector<std::int16_t>& values, std::siz
   return b;
 }
 
-Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
-  const auto n = ordered_.size();
-  const std::size_t values = static_cast<std::size_t>(rows) * n;
-  const std::size_t expected = 2 * values + 4;
-  const auto errors_before = link_.line_errors();
-  omb_in_flight_ = true;
-  send(command::omb_query(rows));
-  const auto deadline = Clock::now() + reply_time(expected);
+bool Driver::receive_block_bytes(std::size_t expected, Clock::time_point deadline) {
   std::uint8_t buffer[4096];
   bool noise = false;
   for (;;) {
@@ -492,29 +489,24 @@ Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
     stats_.bytes_received += got;
     pending_.insert(pending_.end(), buffer, buffer + got);
   }
-  if (noise) {
-    ++stats_.resyncs;
-    emit(DriverEvent::Kind::resync, "dropped line noise ahead of a measurement block");
-  }
-  if (!pending_.empty() && pending_[0] == '?') {
-    // Refused: nothing was read out. Find out why.
-    const auto line = receive_line(Clock::now() + reply_time(8));
-    omb_in_flight_ = false;
-    const int c = read_error_code(command::omb_query(rows));
-    if (transient(c) || !line) return BlockOutcome::refused;
-    throw Refused(command::omb_query(rows), c);
-  }
-  const auto frame = take_block(pending_, values);
-  if (frame.framing == Framing::complete && link_.line_errors() == errors_before) {
-    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(frame.consumed));
-    omb_in_flight_ = false;
-    block = make_block(frame.values, static_cast<std::size_t>(rows));
-    return BlockOutcome::ok;
-  }
+  return noise;
+}
+
+Driver::BlockOutcome Driver::block_refused(long rows) {
+  // Nothing was read out. Find out why.
+  const auto line = receive_line(Clock::now() + reply_time(8));
+  omb_in_flight_ = false;
+  const int c = read_error_code(command::omb_query(rows));
+  if (transient(c) || !line) return BlockOutcome::refused;
+  throw Refused(command::omb_query(rows), c);
+}
+
+Driver::BlockOutcome Driver::reread_damaged_block(long rows, const std::string& problem, bool parity_clean) {
   // Corrupted, cut short or lengthened on the way. If the device started a block it has read the
   // rows out: move its read pointer back and read them again.
+  const auto n = ordered_.size();
+  const std::size_t expected = 2 * static_cast<std::size_t>(rows) * n + 4;
   const std::vector<std::uint8_t> received = pending_;
-  const bool parity_clean = link_.line_errors() == errors_before;
   drain(30ms);
   // A reply of exactly the block's length is the block with its header hit on the way ('#' turned
   // into '+'): the device did read the rows out, so it is re-read like any damaged block.
@@ -542,11 +534,33 @@ Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
   }
   omb_in_flight_ = false;
   ++stats_.rereads;
-  const std::string why = !frame.problem.empty() ? frame.problem
-                          : !parity_clean         ? std::string("parity or overrun error on the line")
-                                                  : fmt::format("{} of {} bytes arrived", received.size(), expected);
+  const std::string why = !problem.empty() ? problem
+                          : !parity_clean  ? std::string("parity or overrun error on the line")
+                                           : fmt::format("{} of {} bytes arrived", received.size(), expected);
   emit(DriverEvent::Kind::reread, fmt::format("measurement block of {} rows arrived damaged ({}); read again", sent_rows, why));
   return BlockOutcome::reread;
+}
+
+Driver::BlockOutcome Driver::read_rows(long rows, SampleBlock& block) {
+  const std::size_t values = static_cast<std::size_t>(rows) * ordered_.size();
+  const std::size_t expected = 2 * values + 4;
+  const auto errors_before = link_.line_errors();
+  omb_in_flight_ = true;
+  send(command::omb_query(rows));
+  if (receive_block_bytes(expected, Clock::now() + reply_time(expected))) {
+    ++stats_.resyncs;
+    emit(DriverEvent::Kind::resync, "dropped line noise ahead of a measurement block");
+  }
+  if (!pending_.empty() && pending_[0] == '?') return block_refused(rows);
+  const auto frame = take_block(pending_, values);
+  const bool parity_clean = link_.line_errors() == errors_before;
+  if (frame.framing == Framing::complete && parity_clean) {
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(frame.consumed));
+    omb_in_flight_ = false;
+    block = make_block(frame.values, static_cast<std::size_t>(rows));
+    return BlockOutcome::ok;
+  }
+  return reread_damaged_block(rows, frame.problem, parity_clean);
 }
 
 SampleBlock Driver::read() {

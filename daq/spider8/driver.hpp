@@ -195,7 +195,12 @@ class Driver {
   void sleep_waiting(std::chrono::duration<double> duration);
   void call_while_waiting();
 
+  // EST? in every format the device may be talking (formats_to_try), then BDR to the operating
+  // baud; true when the device is in its reset state (settings lost).
   bool establish();
+  std::vector<SerialSettings> formats_to_try() const;
+  std::optional<int> first_answer_to_est(const std::vector<SerialSettings>& formats);  // the pending code
+  void switch_to_operating_baud();
   void apply_configuration();
   void restore_tare();
   void start_acquisition();
@@ -203,7 +208,13 @@ class Driver {
   void restart_after_loss(DriverEvent::Kind kind, const std::string& why);
 
   enum class BlockOutcome { ok, refused, reread, unknown };
+  // OMB? for `rows`: the block, or what became of it (refused, damaged and re-read, unknown).
   BlockOutcome read_rows(long rows, SampleBlock& block);
+  // Collects the reply to an OMB? into pending_ until it is complete, refused ("?") or late;
+  // true when line noise ahead of it was dropped.
+  bool receive_block_bytes(std::size_t expected, Clock::time_point deadline);
+  BlockOutcome block_refused(long rows);
+  BlockOutcome reread_damaged_block(long rows, const std::string& problem, bool parity_clean);
   SampleBlock make_block(const std::vector<std::int16_t>& values, std::size_t rows);
 
   Transport& link_;

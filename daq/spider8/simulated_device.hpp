@@ -1,7 +1,7 @@
 #pragma once
 // The state machine of a simulated SPIDER8: one command line in, the reply bytes out, with the
 // time passed in (no clock, no I/O of its own), so it can be driven byte-exactly in tests. The
-// Simulator (simulator.hpp) puts it behind a link. Same codec as the driver (protocol.hpp).
+// DeviceServer (device_server.hpp) puts it behind a link. Same codec as the driver (protocol.hpp).
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -70,7 +70,25 @@ class SimulatedDevice {
   std::vector<std::uint8_t> text(const std::string& s) const { return {s.begin(), s.end()}; }
   std::vector<std::uint8_t> refuse(int why);
   std::vector<std::uint8_t> setup_reply(int code_or_zero);
+  struct CommandHandler;
   Outcome dispatch(const Command& cmd, Clock::time_point now);
+  // One handler per command (the table in dispatch()).
+  Outcome on_idn(const Command& cmd, Clock::time_point now);
+  Outcome on_aid(const Command& cmd, Clock::time_point now);
+  Outcome on_act(const Command& cmd, Clock::time_point now);
+  Outcome on_asa(const Command& cmd, Clock::time_point now);
+  Outcome on_icr(const Command& cmd, Clock::time_point now);
+  Outcome on_asf(const Command& cmd, Clock::time_point now);
+  Outcome on_tar(const Command& cmd, Clock::time_point now);
+  Outcome on_tav(const Command& cmd, Clock::time_point now);
+  Outcome on_msv(const Command& cmd, Clock::time_point now);
+  Outcome on_omb(const Command& cmd, Clock::time_point now);
+  Outcome on_stp(const Command& cmd, Clock::time_point now);
+  Outcome on_cct(const Command& cmd, Clock::time_point now);
+  Outcome on_fmb(const Command& cmd, Clock::time_point now);
+  Outcome on_bdr(const Command& cmd, Clock::time_point now);
+  Outcome on_bdp(const Command& cmd, Clock::time_point now);
+  Outcome on_dcl(const Command& cmd, Clock::time_point now);
   std::vector<int> active_channels() const;
   std::int16_t sample(int channel, std::uint64_t index);
   double rate_hz() const;
