@@ -14,12 +14,12 @@ RunFeed::RunFeed(LiveFeed& feed, const profile::RigProfile& rig, bool with_tare)
 
 void RunFeed::on_status(const run::EngineStatus& s) {
   StatusFrame frame;
-  frame.phase = s.phase;
+  frame.phase = std::string(run::to_string(s.phase));
   frame.setpoint_rpm = s.setpoint_rpm;
   frame.rep = s.rep;
   frame.reps_total = s.reps_total;
   // The engine counts the step it is in; the view counts the steps completed.
-  const bool finished = s.phase == "done";
+  const bool finished = s.phase == run::StatusPhase::done;
   frame.step = finished ? s.steps_total : (s.step > 0 ? s.step - 1 : 0);
   frame.steps_total = s.steps_total;
   frame.time_to_steady_s = s.time_to_steady_s;
@@ -34,9 +34,9 @@ void RunFeed::on_samples(const std::vector<run::LiveSample>& samples) {
   feed_.publish_samples(frames_);
 }
 
-void RunFeed::on_event(const std::string& kind, const std::string& payload_json) {
-  const std::string text = describe_engine_event(kind, payload_json);
-  if (!text.empty()) feed_.publish_event(kind, text);
+void RunFeed::on_event(run::EventKind kind, const std::string& payload_json) {
+  const std::string text = describe_event(kind, payload_json);
+  if (!text.empty()) feed_.publish_event(std::string(run::to_string(kind)), text);
 }
 
 void RunFeed::on_segment(const std::string& phase, double setpoint_rpm, int rep, double Fn_N, double Ft_N,
@@ -75,28 +75,60 @@ void RunFeed::publish_point(double setpoint_rpm, int rep, const Work& work, doub
   ++points_published_;
 }
 
-std::string describe_engine_event(const std::string& kind, const std::string& payload_json) {
-  if (kind == "speed_set" || kind == "phase") return "";
+std::string describe_event(run::EventKind kind, const std::string& payload_json) {
+  using run::EventKind;
+  namespace event = run::event;
+  if (kind == EventKind::speed_set || kind == EventKind::phase) return "";
   const json p = json::parse(payload_json, nullptr, /*allow_exceptions=*/false);
   if (p.is_discarded() || !p.is_object()) return payload_json;
-  auto number = [&](const char* key) { return p.contains(key) && p[key].is_number() ? p[key].get<double>() : 0.0; };
-  if (kind == "steady")
-    return fmt::format("steady at {:g} rpm after {:.0f} s", number("setpoint_rpm"), number("after_s"));
-  if (kind == "not_steady")
-    return fmt::format("not steady at {:g} rpm after {:.0f} s", number("setpoint_rpm"), number("after_s"));
-  if (kind == "prompt_done")
-    return fmt::format("done: {} (δ = {:.3f} mm)", p.value("message", ""), number("bed_height_mm"));
-  if (kind == "speed_estimate")
-    return fmt::format("the drive's speed estimate is {:.1f} rpm at a setpoint of {:g} rpm ({:+.1f} %)",
-                       number("estimate_rpm"), number("setpoint_rpm"), number("error_pct"));
-  if (kind == "drive_fault") return fmt::format("drive fault {}: {}", p.value("fault", 0), p.value("meaning", ""));
-  if (kind == "drive_enabled") return fmt::format("drive enabled (address {})", p.value("address", 0));
-  if (kind == "drive_stopped")
-    return fmt::format("drive stopped and inhibited ({})", p.value("acknowledged", false) ? "acknowledged" : "broadcast, not acknowledged");
-  if (kind == "amplifier") return fmt::format("amplifier {} at {:g} Hz", p.value("identity", ""), number("rate_hz"));
+  try {
+    switch (kind) {
+      case EventKind::steady: {
+        const auto e = p.get<event::Steady>();
+        return fmt::format("steady at {:g} rpm after {:.0f} s", e.setpoint_rpm, e.after_s);
+      }
+      case EventKind::not_steady: {
+        const auto e = p.get<event::NotSteady>();
+        return fmt::format("not steady at {:g} rpm after {:.0f} s", e.setpoint_rpm, e.after_s);
+      }
+      case EventKind::prompt_done: {
+        const auto e = p.get<event::PromptDone>();
+        return fmt::format("done: {} (δ = {:.3f} mm)", e.message, e.bed_height_mm);
+      }
+      case EventKind::speed_estimate: {
+        const auto e = p.get<event::SpeedEstimate>();
+        return fmt::format("the drive's speed estimate is {:.1f} rpm at a setpoint of {:g} rpm ({:+.1f} %)", e.estimate_rpm,
+                           e.setpoint_rpm, e.error_pct);
+      }
+      case EventKind::drive_fault: {
+        const auto e = p.get<event::DriveFault>();
+        return fmt::format("drive fault {}: {}", e.fault, e.meaning);
+      }
+      case EventKind::drive_enabled: return fmt::format("drive enabled (address {})", p.get<event::DriveEnabled>().address);
+      case EventKind::drive_stopped:
+        return fmt::format("drive stopped and inhibited ({})",
+                           p.get<event::DriveStopped>().acknowledged ? "acknowledged" : "broadcast, not acknowledged");
+      case EventKind::amplifier: {
+        const auto e = p.get<event::Amplifier>();
+        return fmt::format("amplifier {} at {:g} Hz", e.identity, e.rate_hz);
+      }
+      case EventKind::drive_inhibited:
+        if (p.contains("reason") && p["reason"].is_string()) return "drive inhibited: " + p.get<event::DriveInhibited>().reason;
+        break;
+      default: break;
+    }
+  } catch (const json::exception&) {
+    // A payload of another shape (a store written by another version): shown as it is below.
+  }
   if (p.contains("message") && p["message"].is_string()) return p["message"].get<std::string>();
-  if (kind == "drive_inhibited" && p.contains("reason") && p["reason"].is_string())
-    return "drive inhibited: " + p["reason"].get<std::string>();
+  return p.dump();
+}
+
+std::string describe_engine_event(const std::string& kind, const std::string& payload_json) {
+  if (const auto known = run::event_kind_from_string(kind)) return describe_event(*known, payload_json);
+  const json p = json::parse(payload_json, nullptr, /*allow_exceptions=*/false);
+  if (p.is_discarded() || !p.is_object()) return payload_json;
+  if (p.contains("message") && p["message"].is_string()) return p["message"].get<std::string>();
   return p.dump();
 }
 

@@ -23,7 +23,7 @@ class RunFeed final : public run::RunObserver {
 
   void on_status(const run::EngineStatus& status) override;
   void on_samples(const std::vector<run::LiveSample>& samples) override;
-  void on_event(const std::string& kind, const std::string& payload_json) override;
+  void on_event(run::EventKind kind, const std::string& payload_json) override;
   void on_segment(const std::string& phase, double setpoint_rpm, int rep, double Fn_N, double Ft_N, double delta_mm,
                   double n_rpm) override;
 
@@ -45,6 +45,8 @@ class RunFeed final : public run::RunObserver {
 
 // The line a display shows for an engine event: its message, or its payload in words. Empty for
 // the events a status line already shows (speed set, phase entered).
+std::string describe_event(run::EventKind kind, const std::string& payload_json);
+// The same for a stored event, whose kind is text (an unknown kind: its message or its payload).
 std::string describe_engine_event(const std::string& kind, const std::string& payload_json);
 
 }  // namespace rheo::live

@@ -12,6 +12,7 @@
 #include "daq/spider8/amplifier.hpp"
 #include "forcelog/columns.hpp"
 #include "reduction/steady_state.hpp"
+#include "run/events.hpp"
 #include "run/recorder.hpp"
 
 namespace rheo::run {
@@ -34,6 +35,41 @@ Phase recorded_phase(const std::string& step_phase) {
   return *phase;
 }
 
+// The readings of a dwell's working (or tare) phase: what the steady check looks at and what the
+// display's point is the mean of.
+struct SegmentReadings {
+  std::vector<double> t, Fn, Ft, delta, n;
+
+  void clear() {
+    t.clear(), Fn.clear(), Ft.clear(), delta.clear(), n.clear();
+  }
+  void add(double t_s, double Fn_N, double Ft_N, double delta_mm, double n_rpm) {
+    t.push_back(t_s), Fn.push_back(Fn_N), Ft.push_back(Ft_N), delta.push_back(delta_mm), n.push_back(n_rpm);
+  }
+  // Mean of `v` over the rows at or after `from_s`; the last value when there are none.
+  double mean_since(const std::vector<double>& v, double from_s) const {
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (t[i] >= from_s) sum += v[i], ++count;
+    return count ? sum / static_cast<double>(count) : v.back();
+  }
+};
+
+EventKind incident_event_kind(daq::AmplifierIncident::Kind kind) {
+  using In = daq::AmplifierIncident::Kind;
+  switch (kind) {
+    case In::warning: return EventKind::amplifier_warning;
+    case In::resync: return EventKind::amplifier_resync;
+    case In::reread: return EventKind::amplifier_reread;
+    case In::link_lost: return EventKind::amplifier_link_lost;
+    case In::link_restored: return EventKind::amplifier_link_restored;
+    case In::gap: return EventKind::amplifier_gap;
+    case In::overrun: return EventKind::amplifier_overrun;
+  }
+  return EventKind::amplifier_warning;
+}
+
 class Engine {
  public:
   Engine(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amp, daq::Drive& drive, store::Store& store,
@@ -49,9 +85,9 @@ class Engine {
   void run() {
     const auto identity = amp_.start_session();
     amp_.configure();
-    event("amplifier", {{"identity", identity}, {"rate_hz", rig_.amplifier.sample_rate_hz}});
+    event(event::Amplifier{identity, rig_.amplifier.sample_rate_hz});
     drive_.enable();
-    event("drive_enabled", {{"address", rig_.drive.address}});
+    event(event::DriveEnabled{rig_.drive.address});
     amp_.start();
     const auto steps = expand_plan(plan_);
     status_.steps_total = steps.size();
@@ -68,10 +104,10 @@ class Engine {
     }
     set_speed(0);
     phase_ = Phase::idle;
-    status_.phase = "done";
+    status_.phase = StatusPhase::done;
     publish_status("plan complete");
     const auto outcome = drive_.stop();
-    event("drive_stopped", {{"acknowledged", outcome.acknowledged}, {"broadcast", outcome.broadcast_sent}});
+    event(event::DriveStopped{outcome.acknowledged, outcome.broadcast_sent});
     amp_.stop();
   }
 
@@ -92,9 +128,15 @@ class Engine {
   daq::DriveStopOutcome inhibit_now() noexcept { return drive_.inhibit_now(); }
   std::int64_t rows() const { return recorder_.rows(); }
   std::uint64_t gaps() const { return gaps_; }
-  void event(const std::string& kind, const json& payload) {
-    recorder_.event(kind, payload);
-    if (observer_) observer_->on_event(kind, payload.dump());
+  template <class Payload>
+  void event(const Payload& payload) {
+    emit(Payload::kind, payload);
+  }
+  template <class Payload>
+  void emit(EventKind kind, const Payload& payload) {
+    const std::string text = json(payload).dump();
+    recorder_.event(kind, text);
+    if (observer_) observer_->on_event(kind, text);
   }
 
  private:
@@ -109,8 +151,7 @@ class Engine {
       using Kind = daq::AmplifierIncident::Kind;
       if (e.kind == Kind::gap || e.kind == Kind::overrun) ++gaps_;
       link_lost = link_lost || e.kind == Kind::link_lost;
-      event(std::string("amplifier_") + std::string(daq::to_string(e.kind)),
-            {{"message", e.message}, {"at_sample", e.at_sample}, {"lost_samples", e.lost_samples}});
+      emit(incident_event_kind(e.kind), event::AmplifierIncident{e.message, e.at_sample, e.lost_samples});
     }
     if (link_lost && plan_.stop_on_amplifier_link_loss)
       throw RunStopped(store::ExitStatus::failed,
@@ -145,13 +186,7 @@ class Engine {
       rows.delta_raw.push_back(block.raw[block.at(r, pos_delta_)]);
       rows.drive_hz.push_back(drive_hz_);
       live.push_back({t, Fn, Ft, delta, rows.n.back()});
-      if (holding) {
-        seg_t_.push_back(t);
-        seg_Fn_.push_back(Fn);
-        seg_Ft_.push_back(Ft);
-        seg_delta_.push_back(delta);
-        seg_n_.push_back(setpoint_rpm_);
-      }
+      if (holding) segment_.add(t, Fn, Ft, delta, setpoint_rpm_);
       last_delta_mm_ = delta;
     }
     recorder_.append(rows);
@@ -169,7 +204,7 @@ class Engine {
     drive_hz_ = reading.output_frequency_hz;
     at_setpoint_ = reading.at_setpoint;
     if (reading.fault) {
-      event("drive_fault", {{"fault", reading.fault->code}, {"meaning", reading.fault->meaning}});
+      event(event::DriveFault{reading.fault->code, reading.fault->meaning});
       throw RunStopped(store::ExitStatus::failed, "the drive tripped: " + reading.fault->meaning +
                                                       ". Check the drive and the cell; reset the trip on the drive (the "
                                                       "program never resets it itself)");
@@ -179,15 +214,15 @@ class Engine {
   void set_speed(double rpm) {
     drive_.set_cell_speed_rpm(rpm);
     setpoint_rpm_ = rpm;
-    event("speed_set", {{"setpoint_rpm", rpm}, {"frequency_hz", drive_.frequency_for_cell_rpm(rpm)}});
+    event(event::SpeedSet{rpm, drive_.frequency_for_cell_rpm(rpm)});
   }
 
   void run_prompt(const Step& step) {
     phase_ = Phase::idle;
-    status_.phase = "prompt";
+    status_.phase = StatusPhase::prompt;
     status_.time_to_steady_s.reset();
     set_speed(0);
-    event("prompt", {{"message", step.message}, {"rep", step.rep}});
+    event(event::Prompt{step.message, step.rep});
     publish_status(step.message);
     const double opened = now_s_;
     for (;;) {
@@ -195,90 +230,94 @@ class Engine {
       if (op_.prompt_done(step, t - opened, last_delta_mm_)) break;
       publish_status(step.show_bed_height ? fmt::format("{} — δ = {:.2f} mm", step.message, last_delta_mm_) : step.message);
     }
-    event("prompt_done", {{"message", step.message}, {"bed_height_mm", last_delta_mm_}, {"plate_lifted", step.plate_lifted}});
+    event(event::PromptDone{step.message, last_delta_mm_, step.plate_lifted});
     if (step.show_bed_height && std::abs(last_delta_mm_ - plan_.bed_height_mm) > plan_.bed_tolerance_mm)
-      event("note", {{"message", fmt::format("bed height {:.3f} mm is outside {:.2f} ± {:.2f} mm", last_delta_mm_,
-                                             plan_.bed_height_mm, plan_.bed_tolerance_mm)}});
+      event(event::Note{fmt::format("bed height {:.3f} mm is outside {:.2f} ± {:.2f} mm", last_delta_mm_,
+                                    plan_.bed_height_mm, plan_.bed_tolerance_mm)});
   }
 
   void run_pause(const Step& step) {
     phase_ = Phase::idle;
-    status_.phase = "pause";
+    status_.phase = StatusPhase::pause;
     const double start = now_s_;
-    event("pause", {{"seconds", step.duration_s}});
+    event(event::Pause{step.duration_s});
     while (acquire() - start < step.duration_s) publish_status(step.message);
   }
 
+  // A dwell, in three steps: ramp to the setpoint; hold it until the forces are steady (or the
+  // longest dwell has passed) and record for the plan's record time; hand the means of what was
+  // recorded to the observer.
   void run_dwell(const Step& step) {
+    ramp_to(step);
+    const std::optional<double> steady_at = hold_and_record(step);
+    publish_segment(step, steady_at);
+  }
+
+  // Idle rows until the drive reports the setpoint (its ramp generator's status bit) or its speed
+  // estimate agrees; both are read after the new setpoint was written.
+  void ramp_to(const Step& step) {
     phase_ = Phase::idle;
-    status_.phase = "idle";
+    status_.phase = StatusPhase::idle;
     status_.setpoint_rpm = step.setpoint_rpm;
     status_.time_to_steady_s.reset();  // unknown until the speed is reached
     set_speed(step.setpoint_rpm);
     publish_status(fmt::format("ramping to {:g} rpm", step.setpoint_rpm));
     const double ramp_start = now_s_;
-    // Reached when the drive's ramp generator reports the setpoint (status word), or when the
-    // speed estimate agrees; both are read after the new setpoint was written.
+    const auto off_speed = [&] { return std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm; };
     acquire();
-    while (!at_setpoint_ && std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm) {
+    while (!at_setpoint_ && off_speed()) {
       if (acquire() - ramp_start > plan_.ramp_timeout_s) {
-        event("speed_not_reached", {{"setpoint_rpm", step.setpoint_rpm}, {"cell_rpm", cell_rpm_}});
+        event(event::SpeedNotReached{step.setpoint_rpm, cell_rpm_});
         throw RunStopped(store::ExitStatus::failed,
                          fmt::format("the cell did not reach {:g} rpm within {:g} s (drive reports {:.1f} rpm)",
                                      step.setpoint_rpm, plan_.ramp_timeout_s, cell_rpm_));
       }
     }
-    if (std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm)
-      event("speed_estimate", {{"setpoint_rpm", step.setpoint_rpm}, {"estimate_rpm", cell_rpm_},
-                               {"error_pct", 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm}});
+    if (off_speed())
+      event(event::SpeedEstimate{step.setpoint_rpm, cell_rpm_, 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm});
+  }
+
+  // The working (or tare) phase: rows of that phase until steady plus the record time, or until
+  // the longest dwell without becoming steady. Returns when it became steady (amplifier time).
+  std::optional<double> hold_and_record(const Step& step) {
     phase_ = recorded_phase(step.phase);
-    status_.phase = step.phase;
-    seg_t_.clear();
-    seg_Fn_.clear();
-    seg_Ft_.clear();
-    seg_delta_.clear();
-    seg_n_.clear();
-    event("phase", {{"phase", step.phase}, {"setpoint_rpm", step.setpoint_rpm}, {"rep", step.rep}});
+    status_.phase = phase_ == Phase::tare ? StatusPhase::tare : StatusPhase::work;
+    segment_.clear();
+    event(event::Phase{step.phase, step.setpoint_rpm, step.rep});
     const double start = now_s_;
     const double min_dwell = effective_min_dwell_s(plan_, rig_), max_dwell = effective_max_dwell_s(plan_, rig_);
-    const double record = step.phase == "tare" ? plan_.tare_record_s : plan_.record_s;
+    const double record = phase_ == Phase::tare ? plan_.tare_record_s : plan_.record_s;
     std::optional<double> steady_at;
     for (;;) {
       const double t = acquire();
       const double elapsed = t - start;
-      if (!steady_at && elapsed >= min_dwell) {
-        const auto why = reduction::trailing_window_unsteady(seg_t_, {seg_Fn_, seg_Ft_}, {"Fn_N", "Ft_N"}, rig_.steady_state);
-        if (!why) {
-          steady_at = t;
-          event("steady", {{"setpoint_rpm", step.setpoint_rpm}, {"after_s", elapsed}});
-        }
+      if (!steady_at && elapsed >= min_dwell &&
+          !reduction::trailing_window_unsteady(segment_.t, {segment_.Fn, segment_.Ft}, {"Fn_N", "Ft_N"}, rig_.steady_state)) {
+        steady_at = t;
+        event(event::Steady{step.setpoint_rpm, elapsed});
       }
       status_.time_to_steady_s = steady_at ? std::optional<double>(0.0) : std::optional<double>(std::max(0.0, min_dwell - elapsed));
       publish_status(steady_at ? fmt::format("steady; recording {:.0f} s more", std::max(0.0, record - (t - *steady_at)))
                                : fmt::format("waiting for steady state ({:.0f} s)", elapsed));
-      if (steady_at && t - *steady_at >= record) break;
+      if (steady_at && t - *steady_at >= record) return steady_at;
       if (!steady_at && elapsed >= max_dwell) {
-        event("not_steady", {{"setpoint_rpm", step.setpoint_rpm}, {"after_s", elapsed}});
+        event(event::NotSteady{step.setpoint_rpm, elapsed});
         if (plan_.stop_if_unsteady)
           throw RunStopped(store::ExitStatus::failed,
                            fmt::format("{} at {:g} rpm not steady after {:g} s", step.phase, step.setpoint_rpm, max_dwell));
-        break;
+        return std::nullopt;
       }
     }
-    if (observer_ && !seg_t_.empty()) {
-      // The recorded steady part (or, never steady, the trailing window): what the display's
-      // point stands on. The report's points come from the reduction of the stored run.
-      const double from = steady_at ? *steady_at : seg_t_.back() - rig_.steady_state.window_s;
-      auto mean = [&](const std::vector<double>& v) {
-        double s = 0;
-        std::size_t n = 0;
-        for (std::size_t i = 0; i < v.size(); ++i)
-          if (seg_t_[i] >= from) s += v[i], ++n;
-        return n ? s / static_cast<double>(n) : v.back();
-      };
-      observer_->on_segment(step.phase, step.setpoint_rpm, step.rep, mean(seg_Fn_), mean(seg_Ft_), mean(seg_delta_),
-                            mean(seg_n_));
-    }
+  }
+
+  // The recorded steady part (or, never steady, the trailing window): what the display's point
+  // stands on. The report's points come from the reduction of the stored run.
+  void publish_segment(const Step& step, std::optional<double> steady_at) {
+    if (!observer_ || segment_.t.empty()) return;
+    const double from = steady_at ? *steady_at : segment_.t.back() - rig_.steady_state.window_s;
+    observer_->on_segment(step.phase, step.setpoint_rpm, step.rep, segment_.mean_since(segment_.Fn, from),
+                          segment_.mean_since(segment_.Ft, from), segment_.mean_since(segment_.delta, from),
+                          segment_.mean_since(segment_.n, from));
   }
 
   void publish_status(const std::string& message) {
@@ -300,7 +339,7 @@ class Engine {
   double setpoint_rpm_ = 0, cell_rpm_ = 0, drive_hz_ = 0, now_s_ = 0, last_delta_mm_ = 0;
   bool at_setpoint_ = false;
   std::chrono::steady_clock::time_point last_drive_contact_{};
-  std::vector<double> seg_t_, seg_Fn_, seg_Ft_, seg_delta_, seg_n_;
+  SegmentReadings segment_;
   EngineStatus status_;
   std::uint64_t gaps_ = 0;
 };
@@ -356,7 +395,7 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::A
     std::error_code ec;
     const auto space = std::filesystem::space(std::filesystem::absolute(store.file()).parent_path(), ec);
     if (const auto warning = ec ? std::nullopt : disk_space_warning(plan, rig, store.file().string(), space.available))
-      engine->event("disk_space", {{"message", *warning}});
+      engine->event(event::DiskSpace{*warning});
     engine->run();
   } catch (const RunStopped& stop) {
     outcome.status = stop.status;
@@ -370,8 +409,7 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::A
     if (outcome.status != store::ExitStatus::success) {
       const auto inhibit = engine->inhibit_now();
       try {
-        engine->event("drive_inhibited", {{"acknowledged", inhibit.acknowledged}, {"broadcast", inhibit.broadcast_sent},
-                                          {"problem", inhibit.problem}, {"reason", outcome.reason}});
+        engine->event(event::DriveInhibited{inhibit.acknowledged, inhibit.broadcast_sent, inhibit.problem, outcome.reason});
       } catch (const std::exception&) {
         // The store itself may be what failed (a full disk): the stop record below says so if it can.
       }

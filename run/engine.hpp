@@ -16,6 +16,7 @@
 #include "daq/drive.hpp"
 #include "daq/transport/transport.hpp"
 #include "profile/rig_profile.hpp"
+#include "run/events.hpp"
 #include "run/plan.hpp"
 #include "store/store.hpp"
 
@@ -23,7 +24,7 @@ namespace rheo::run {
 
 // What the engine knows at any moment, for displays.
 struct EngineStatus {
-  std::string phase;  // "work", "tare", "idle", "prompt", "pause", "done"
+  StatusPhase phase = StatusPhase::idle;
   double setpoint_rpm = 0;
   int rep = 0;
   int reps_total = 0;
@@ -44,7 +45,8 @@ class RunObserver {
   virtual ~RunObserver() = default;
   virtual void on_status(const EngineStatus&) {}
   virtual void on_samples(const std::vector<LiveSample>&) {}
-  virtual void on_event(const std::string& /*kind*/, const std::string& /*message*/) {}
+  // Every event as it is stored: its kind and its payload (the JSON of run/events.hpp's event::*).
+  virtual void on_event(EventKind /*kind*/, const std::string& /*payload_json*/) {}
   // A segment finished steady: its mean readings (the reduced point comes after the run).
   virtual void on_segment(const std::string& /*phase*/, double /*setpoint_rpm*/, int /*rep*/, double /*Fn_N*/,
                           double /*Ft_N*/, double /*delta_mm*/, double /*n_rpm*/) {}

@@ -2,6 +2,8 @@
 
 #include <span>
 
+#include <nlohmann/json.hpp>
+
 #include "forcelog/columns.hpp"
 
 namespace rheo::run {
@@ -57,8 +59,8 @@ void Recorder::append(const RecordedRows& r) {
   rows_ += static_cast<std::int64_t>(r.t.size());
 }
 
-void Recorder::event(const std::string& kind, const json& payload) {
-  store_.add_event(run_, store::RunEvent{.sample_index = rows_, .kind = kind, .payload_json = payload.dump()});
+void Recorder::event(EventKind kind, const std::string& payload_json) {
+  store_.add_event(run_, store::RunEvent{.sample_index = rows_, .kind = std::string(to_string(kind)), .payload_json = payload_json});
 }
 
 store::StreamId Recorder::add(const char* name, const char* unit, store::SampleType type, double rate,

@@ -7,10 +7,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "forcelog/force_log.hpp"
 #include "profile/rig_profile.hpp"
+#include "run/events.hpp"
 #include "store/store.hpp"
 
 namespace rheo::run {
@@ -30,8 +29,8 @@ class Recorder {
 
   // One block of rows, committed before the call returns.
   void append(const RecordedRows& rows);
-  // An event at the current row.
-  void event(const std::string& kind, const nlohmann::json& payload);
+  // An event at the current row; the payload is the JSON of its event::* type (run/events.hpp).
+  void event(EventKind kind, const std::string& payload_json);
   std::int64_t rows() const { return rows_; }
 
  private:

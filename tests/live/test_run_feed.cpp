@@ -73,7 +73,7 @@ TEST_CASE("statuses count completed steps, samples and events pass through") {
   auto sub = feed.subscribe({.with_history = false});
   live::RunFeed run_feed(feed, rig, true);
   run::EngineStatus s;
-  s.phase = "work";
+  s.phase = run::StatusPhase::work;
   s.setpoint_rpm = 30;
   s.rep = 2;
   s.reps_total = 3;
@@ -81,12 +81,12 @@ TEST_CASE("statuses count completed steps, samples and events pass through") {
   s.steps_total = 26;
   s.time_to_steady_s = 7.0;
   run_feed.on_status(s);
-  s.phase = "done";
+  s.phase = run::StatusPhase::done;
   s.step = 26;
   run_feed.on_status(s);
   run_feed.on_samples({{0.02, 1, 2, 3, 30}, {0.04, 1.5, 2.5, 3.5, 30}});
-  run_feed.on_event("speed_set", R"({"setpoint_rpm":30})");
-  run_feed.on_event("steady", R"({"setpoint_rpm":30,"after_s":21.6})");
+  run_feed.on_event(run::EventKind::speed_set, R"({"setpoint_rpm":30})");
+  run_feed.on_event(run::EventKind::steady, R"({"setpoint_rpm":30,"after_s":21.6})");
   const auto batch = sub.take();
   REQUIRE(batch.statuses.size() == 2);
   CHECK(batch.statuses[0].step == 4);  // in step 5: four done
@@ -107,4 +107,8 @@ TEST_CASE("engine events read as words") {
   CHECK(live::describe_engine_event("speed_estimate", R"({"setpoint_rpm":5,"estimate_rpm":6.3,"error_pct":26})") ==
         "the drive's speed estimate is 6.3 rpm at a setpoint of 5 rpm (+26.0 %)");
   CHECK(live::describe_engine_event("odd", "not json") == "not json");
+  // A stored payload of another shape falls back to its text rather than throwing.
+  CHECK(live::describe_engine_event("steady", R"({"setpoint_rpm":"fast"})") == R"({"setpoint_rpm":"fast"})");
+  CHECK(live::describe_engine_event("drive_inhibited", R"({"reason":"stopped by signal 2"})") ==
+        "drive inhibited: stopped by signal 2");
 }

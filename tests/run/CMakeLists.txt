@@ -12,3 +12,4 @@ rheo_add_test(test_exit_hooks SOURCES test_exit_hooks.cpp LIBS rheo::rig rheo::p
 add_dependencies(test_exit_hooks run_exit_child)
 rheo_add_test(test_fill_scatter SOURCES test_fill_scatter.cpp LIBS rheo::plant rheo::profile)
 rheo_add_test(test_engine_fakes SOURCES test_engine_fakes.cpp LIBS rheo::run rheo::store rheo::profile)
+rheo_add_test(test_events SOURCES test_events.cpp LIBS rheo::run)

@@ -30,8 +30,8 @@ class ReadyOperator final : public run::Operator {
 class ExitWhenSteady final : public run::RunObserver {
  public:
   explicit ExitWhenSteady(std::string how) : how_(std::move(how)) {}
-  void on_event(const std::string& kind, const std::string& message) override {
-    if (kind != "steady") return;
+  void on_event(run::EventKind kind, const std::string& message) override {
+    if (kind != run::EventKind::steady) return;
     std::fprintf(stderr, "run_exit_child: steady (%s); now %s\n", message.c_str(), how_.c_str());
     std::fflush(stderr);
     if (how_ == "exit") std::exit(42);

@@ -26,7 +26,7 @@ class FaultDuringWork final : public run::RunObserver {
  public:
   FaultDuringWork(double after_s, std::function<void()> fault) : after_s_(after_s), fault_(std::move(fault)) {}
   void on_status(const run::EngineStatus& s) override {
-    if (fired || s.phase != "work") return;
+    if (fired || s.phase != run::StatusPhase::work) return;
     if (!work_started_s_) work_started_s_ = s.t_s;
     if (s.t_s - *work_started_s_ >= after_s_) {
       fired = true;
