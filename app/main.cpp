@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <stdexcept>
 
 #include "app/commands.hpp"
 #include "core/version.hpp"
@@ -25,6 +26,12 @@ int main(int argc, char** argv) {
   serve->require_subcommand(1);
   rheo::app::add_serve_spider8_command(*serve);
   rheo::app::add_serve_lenze_command(*serve);
+  // The old name, hidden: says where the command went instead of a puzzling parse error.
+  auto* renamed = rheo.add_subcommand("sim", "")->group("");
+  renamed->allow_extras();
+  renamed->callback([] {
+    throw std::runtime_error("`rheo sim` is now `rheo serve spider8|lenze` (`rheo simulate` is the DEM)");
+  });
   rheo::app::add_simulate_commands(rheo);
   rheo::app::add_live_demo_command(rheo);
   rheo::app::add_diagnose_command(rheo);
