@@ -18,6 +18,7 @@
 #include "live/run_feed.hpp"
 #include "live/terminal_view.hpp"
 #include "live/web_view.hpp"
+#include "plant/effect_registry.hpp"
 #include "profile/rig_profile.hpp"
 #include "reduction/reduce.hpp"
 #include "report/gnuplot.hpp"
@@ -115,8 +116,18 @@ struct RunArgs {
   std::uint64_t seed = 1;
   std::optional<double> moisture_pct;
   std::string simulated;
+  std::vector<std::string> effects;  // ID[:name=value,...], each a concealed effect in the simulated rig
+  bool list_effects = false;
   std::optional<std::uint16_t> live_port;
 };
+
+// The concealed effects as the run's metadata records them: every parameter's value. The
+// diagnosis never reads the run's metadata.
+nlohmann::json effects_json(const std::vector<plant::EffectSpec>& effects) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& e : effects) list.push_back({{"id", e.id}, {"parameters", e.values}});
+  return list;
+}
 
 void check_plan_command(const RunArgs& a) {
   const auto plan = run::load_plan(a.plan);
@@ -178,6 +189,13 @@ int finish(store::Store& db, const run::RunOutcome& outcome, const profile::RigP
 }
 
 void dryrun_command(const RunArgs& a) {
+  if (a.list_effects) {
+    std::cout << plant::describe_effects();
+    return;
+  }
+  if (a.plan.empty()) throw std::runtime_error("rheo dryrun: --plan is required (or --list-effects)");
+  std::vector<plant::EffectSpec> effects;
+  for (const auto& text : a.effects) effects.push_back(plant::parse_effect_spec(text, "--effect"));
   daq::lenze::DriveSafety::install_signal_handlers();
   auto plan = run::load_plan(a.plan);
   const auto rig_profile = profile::resolve_profile(a.profile);
@@ -196,6 +214,7 @@ void dryrun_command(const RunArgs& a) {
     sim.powder.curve_sigma_Pa = curve.sigma_Pa;
     plant = "bed following the simulated curve " + a.simulated;
   }
+  sim.effects = effects;
   rig::SimulatedRig rig(rig_profile, sim);
   std::filesystem::path db_path(a.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
@@ -210,9 +229,11 @@ void dryrun_command(const RunArgs& a) {
                                          {"fill_scatter", {{"packing_sd", sim.fill.packing_sd},
                                                            {"friction_per_packing", sim.fill.friction_per_packing},
                                                            {"height_sd_mm", sim.fill.height_sd_mm}}},
-                                         {"moisture_pct", sim.powder.moisture_pct}}.dump();
+                                         {"moisture_pct", sim.powder.moisture_pct},
+                                         {"concealed_effects", effects_json(effects)}}.dump();
   std::cerr << fmt::format("rheo: dry run of {} on simulated {} (SPIDER8 on {}, Lenze on {}), {}x real time\n", a.plan,
                            rig_profile.id, rig.profile().amplifier.link.port, rig.profile().drive.link.port, a.speedup);
+  for (const auto& e : effects) std::cerr << "rheo: concealed effect " << e.id << " " << nlohmann::json(e.values).dump() << "\n";
   LiveView view(rig.profile(), plan, a.live_port);
   const auto outcome = run::execute_plan(plan, rig.profile(), *amp_link, *drive_link, db, op, view.observer(), options);
   view.stop();
@@ -247,7 +268,7 @@ void add_run_commands(CLI::App& rheo) {
   check->callback([] { check_plan_command(args); });
 
   auto* dry = rheo.add_subcommand("dryrun", "run a plan on the simulated rig (real drivers and engine over ptys)");
-  dry->add_option("--plan", args.plan, "plan file")->required()->check(CLI::ExistingFile);
+  dry->add_option("--plan", args.plan, "plan file (required unless --list-effects)")->check(CLI::ExistingFile);
   dry->add_option("--profile", args.profile, "rig profile (file or id)")->capture_default_str();
   dry->add_option("--speedup", args.speedup, "simulated seconds per wall-clock second")->capture_default_str()->check(CLI::Range(1.0, 500.0));
   dry->add_option("--db", args.db, "SQLite run store")->capture_default_str();
@@ -256,6 +277,9 @@ void add_run_commands(CLI::App& rheo) {
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
   dry->add_option("--simulated", args.simulated,
                   "the simulated bed follows this curve (rheo simulate --json) instead of its own μ(I)");
+  dry->add_option("--effect", args.effects,
+                  "conceal an effect in the simulated rig: ID[:name=value,...] (repeatable; see --list-effects)");
+  dry->add_flag("--list-effects", args.list_effects, "list the effects --effect takes, with their parameters and ranges");
   dry->add_option("--live-port", args.live_port, "serve the live page on http://127.0.0.1:PORT/ (0 = any free port)");
   dry->callback([] { dryrun_command(args); });
 

@@ -33,6 +33,13 @@ double curve_ratio(const PowderModel& p, double gamma_dot_per_s, double sigma_Pa
 
 double static_friction(const PowderModel& p) { return p.mu_s_dry + p.mu_s_per_pct * p.moisture_pct; }
 
+double bed_ratio(const PowderModel& powder, double gamma_dot_per_s, double sigma_Pa) {
+  if (!powder.curve_rate_ratio.empty()) return powder.curve_scale * curve_ratio(powder, gamma_dot_per_s, sigma_Pa);
+  const double I = gamma_dot_per_s * powder.particle_d_mm * 1e-3 / std::sqrt(sigma_Pa / powder.particle_density_kg_m3);
+  const double mu_s = static_friction(powder);
+  return mu_s + (powder.mu_2 - mu_s) / (1 + powder.I_0 / I);  // μ(I): Jop, Forterre & Pouliquen 2006, Eq. 2
+}
+
 SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powder, const SealFriction& seal,
                          double speed_rpm) {
   SteadyTruth s{};
@@ -48,13 +55,7 @@ SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powd
   s.gamma_dot_per_s = reduction::shear_rate_per_s(rig.geometry, speed_rpm, s.bed_height_mm);
   s.Fn_N = powder.Fn_at_rest_N + (powder.Fn_at_rest_N >= 0 ? 1 : -1) * powder.Fn_per_shear_rate_N_s * s.gamma_dot_per_s;
   s.sigma_Pa = reduction::normal_stress_Pa(rig.geometry, s.Fn_N, s.tare_Fn_N);
-  const double I = s.gamma_dot_per_s * powder.particle_d_mm * 1e-3 / std::sqrt(s.sigma_Pa / powder.particle_density_kg_m3);
-  if (!powder.curve_rate_ratio.empty()) {
-    s.ratio = powder.curve_scale * curve_ratio(powder, s.gamma_dot_per_s, s.sigma_Pa);
-  } else {
-    const double mu_s = static_friction(powder);
-    s.ratio = mu_s + (powder.mu_2 - mu_s) / (1 + powder.I_0 / I);  // μ(I): Jop, Forterre & Pouliquen 2006, Eq. 2
-  }
+  s.ratio = bed_ratio(powder, s.gamma_dot_per_s, s.sigma_Pa);
   s.tau_Pa = s.ratio * s.sigma_Pa;
   s.Ft_N = Ft_for_tau(rig.geometry, s.tau_Pa) + s.tare_Ft_N;
   return s;

@@ -48,6 +48,9 @@ struct SteadyTruth {
 // μ_s of a powder: mu_s_dry + mu_s_per_pct * moisture_pct.
 double static_friction(const PowderModel& powder);
 
+// τ/σ of the bed at a shear rate and normal stress: the simulated curve when it has one, else μ(I).
+double bed_ratio(const PowderModel& powder, double gamma_dot_per_s, double sigma_Pa);
+
 // The model's exact steady state at one cell speed on one rig (what a perfect reduction returns).
 SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powder, const SealFriction& seal,
                          double speed_rpm);

@@ -3,8 +3,10 @@
 // with the plate lifted) answering the cell's actual speed with first-order dynamics, seen
 // through transducers with seeded noise and a slow drift.
 #include <cstdint>
+#include <vector>
 
 #include "plant/bed_model.hpp"
+#include "plant/effect.hpp"
 #include "profile/rig_profile.hpp"
 
 namespace rheo::plant {
@@ -17,6 +19,17 @@ struct TransducerNoise {
 
 struct PlantReadings {
   double Fn_N = 0, Ft_N = 0, delta_mm = 0;
+};
+
+// The bed's temperature, C dT/dt = P − h (T − T_amb) with P the shear power τ A (π D_m n/60)
+// (physics catalogue C18): the bed and the trough ring it touches warm together, and lose heat to
+// the cell and the air [E: estimates; a thermocouple in the bed would measure them]. Always
+// integrated; only effects that depend on the temperature (frictional_heating, grain_softening,
+// moisture_loss) make it matter. A fresh fill starts at the ambient.
+struct BedThermal {
+  double ambient_C = 22;
+  double heat_capacity_J_K = 250;
+  double heat_loss_W_K = 0.5;
 };
 
 // A real bed differs from fill to fill: the operator pours, levels and sets the plate by hand, so
@@ -50,7 +63,10 @@ BedFill draw_fill(const PowderModel& nominal, const FillScatter& scatter, std::u
 class RigPlant {
  public:
   RigPlant(const profile::RigProfile& rig, PowderModel powder, SealFriction seal, TransducerNoise noise,
-           std::uint64_t seed, double settle_time_constant_s = 4.0, FillScatter fill_scatter = {});
+           std::uint64_t seed, double settle_time_constant_s = 4.0, FillScatter fill_scatter = {},
+           const std::vector<EffectSpec>& effects = {}, BedThermal thermal = {});
+  ~RigPlant();
+  RigPlant(RigPlant&&) noexcept;
 
   // The operator fills the cell afresh (the plan's "fill the cell" prompt): the next fill is drawn
   // (draw_fill) and the bed answers with it from now on. Returns it.
@@ -72,9 +88,21 @@ class RigPlant {
   // Noise-free state, for tests.
   PlantReadings state() const { return state_; }
   double time_s() const { return t_s_; }
+  // The bed's temperature and moisture now (BedThermal; an effect's drying).
+  double temperature_C() const { return temperature_C_; }
+  double moisture_pct() const { return moisture_pct_; }
+  // The concealed effects' product of motor slip factors (1 without motor_slip): the simulated
+  // drive's true slip over its nameplate slip.
+  double motor_slip_factor() const;
 
  private:
-  PlantReadings target(double cell_speed_rpm) const;
+  struct Goal {
+    PlantReadings readings;
+    double bed_tau_Pa = 0;  // the bed's shear stress (0 with the plate lifted or at rest)
+    BedConditions conditions;
+  };
+  Goal target(double cell_speed_rpm) const;
+  BedConditions conditions(double cell_speed_rpm, const SteadyTruth& s) const;
 
   profile::RigProfile rig_;
   PowderModel powder_;  // nominal
@@ -87,6 +115,11 @@ class RigPlant {
   bool plate_lifted_ = true;
   double t_s_ = 0;
   PlantReadings state_;
+  std::vector<EffectPtr> effects_;
+  BedThermal thermal_;
+  double temperature_C_ = 22, moisture_pct_ = 0, fill_time_s_ = 0;
+  std::uint64_t steps_ = 0;
+  BedConditions now_;  // the conditions of the last advance, for read()
 };
 
 }  // namespace rheo::plant

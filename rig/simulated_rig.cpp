@@ -11,7 +11,7 @@ namespace rheo::rig {
 // are never held together (the drive calls cell_torque_Nm with its own lock held).
 struct SimulatedRig::Coupling final : daq::spider8::SignalSource, daq::lenze::LoadTorque {
   Coupling(const profile::RigProfile& rig, const SimulatedRigOptions& o)
-      : profile(rig), plant(rig, o.powder, o.seal, o.noise, o.seed, o.settle_time_constant_s, o.fill) {}
+      : profile(rig), plant(rig, o.powder, o.seal, o.noise, o.seed, o.settle_time_constant_s, o.fill, o.effects) {}
 
   double mV_per_V(int channel, std::uint64_t sample_index, double rate_hz) override {
     const double speed = drive ? drive->state().cell_rpm : 0.0;
@@ -53,6 +53,8 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
 
   auto drive_options = daq::lenze::SimulatorOptions::from_profile(rig.drive);
   drive_options.watchdog_ms = rig.drive.watchdog_s * 1000.0 * options.time_scale;
+  // A concealed motor_slip: the rotor slips more than the nameplate the drive compensates by.
+  drive_options.motor.slip_factor *= coupling_->plant.motor_slip_factor();
   drive_ = std::make_unique<daq::lenze::SimulatedDrive>(drive_options, daq::lenze::CodeTable{});
   drive_->set_load(std::shared_ptr<const daq::lenze::LoadTorque>(coupling_, coupling_.get()));
   coupling_->drive = drive_.get();

@@ -25,6 +25,9 @@ struct SimulatedRigOptions {
   plant::TransducerNoise noise;
   plant::FillScatter fill;  // the bed's scatter from fill to fill, seeded by `seed`
   double settle_time_constant_s = 4;
+  // Concealed effects (plant/effect_registry.hpp), in the plant and, for motor_slip, in the drive's
+  // motor: `rheo dryrun --effect`.
+  std::vector<plant::EffectSpec> effects;
 };
 
 class SimulatedRig {
