@@ -115,6 +115,7 @@ struct RunArgs {
   double speedup = 50;
   std::uint64_t seed = 1;
   std::optional<double> moisture_pct;
+  double added_load_N = 0;
   std::string simulated;
   std::vector<std::string> effects;  // ID[:name=value,...], each a concealed effect in the simulated rig
   bool list_effects = false;
@@ -204,6 +205,10 @@ void dryrun_command(const RunArgs& a) {
   sim.seed = a.seed;
   if (a.moisture_pct) plan.moisture_pct = a.moisture_pct;
   if (plan.moisture_pct) sim.powder.moisture_pct = *plan.moisture_pct;
+  // The simulated operator sets the plate at the plan's δ, and a dead weight on the plate presses
+  // on the normal load cell (Eq. 1: σ = (W + F_n − f_n)/A).
+  sim.powder.bed_height_mm = plan.bed_height_mm;
+  sim.powder.Fn_at_rest_N += a.added_load_N;
   std::string plant = "mu(I) bed, plant/bed_model.hpp";
   if (!a.simulated.empty()) {
     // The bed follows a simulated curve, so that a dry run with nothing added meets it.
@@ -230,6 +235,7 @@ void dryrun_command(const RunArgs& a) {
                                                            {"friction_per_packing", sim.fill.friction_per_packing},
                                                            {"height_sd_mm", sim.fill.height_sd_mm}}},
                                          {"moisture_pct", sim.powder.moisture_pct},
+                                         {"added_load_N", a.added_load_N},
                                          {"concealed_effects", effects_json(effects)}}.dump();
   std::cerr << fmt::format("rheo: dry run of {} on simulated {} (SPIDER8 on {}, Lenze on {}), {}x real time\n", a.plan,
                            rig_profile.id, rig.profile().amplifier.link.port, rig.profile().drive.link.port, a.speedup);
@@ -275,6 +281,9 @@ void add_run_commands(CLI::App& rheo) {
   dry->add_option("--report", args.report_dir, "folder for the report (points, figure)")->capture_default_str();
   dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")->capture_default_str();
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
+  dry->add_option("--added-load-N", args.added_load_N, "a dead weight on the plate, N (a σ series: one run per load)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 150.0));
   dry->add_option("--simulated", args.simulated,
                   "the simulated bed follows this curve (rheo simulate --json) instead of its own μ(I)");
   dry->add_option("--effect", args.effects,
