@@ -9,3 +9,5 @@ rheo_add_test(test_cli_diagnose SOURCES test_cli_diagnose.cpp LIBS nlohmann_json
 add_dependencies(test_cli_diagnose rheo)
 rheo_add_test(test_cli_effects SOURCES test_cli_effects.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
 add_dependencies(test_cli_effects rheo)
+rheo_add_test(test_cli_effects_long SOURCES test_cli_effects_long.cpp LIBS nlohmann_json::nlohmann_json LABEL long)
+add_dependencies(test_cli_effects_long rheo)
