@@ -1,0 +1,1 @@
+rheo_add_test(emulator_gaussian_process_test SOURCES gaussian_process_test.cpp LIBS rheo::emulator)
