@@ -10,6 +10,8 @@
 
 #include "app/commands.hpp"
 #include "app/diagnose_curves.hpp"
+#include "app/emulator_curve.hpp"
+#include "app/emulator_file.hpp"
 #include "core/version.hpp"
 #include "diagnose/candidate.hpp"
 #include "diagnose/diagnosis.hpp"
@@ -30,6 +32,7 @@ struct DiagnoseArgs {
   std::vector<std::string> logs, simulated;
   std::vector<std::int64_t> runs;
   std::string material, profile, json_path, report_dir, db_path, suggest_plan;
+  std::string emulator, calibration;  // the baseline from the DEM emulator instead of DEM runs
   std::optional<int> dem_particles, dem_threads, dem_rates;
   std::optional<double> dem_strip_mm;
   std::uint64_t seed = 1;
@@ -132,9 +135,14 @@ void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
 }
 
 void run_diagnose(const DiagnoseArgs& args) {
-  if (args.simulated.empty() && args.material.empty())
-    throw std::runtime_error("rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json) "
-                             "or --material FILE (rheo runs the DEM)");
+  if (args.simulated.empty() && args.material.empty() && args.calibration.empty())
+    throw std::runtime_error("rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json), "
+                             "--material FILE (rheo runs the DEM), or --emulator E with --material or --calibration");
+  if (!args.emulator.empty() && args.material.empty() && args.calibration.empty())
+    throw std::runtime_error("rheo diagnose: --emulator needs the parameters: --calibration C.json (rheo calibrate "
+                             "--json) or --material FILE");
+  if (!args.calibration.empty() && args.emulator.empty())
+    throw std::runtime_error("rheo diagnose: --calibration needs --emulator E");
   if (args.logs.empty() && args.runs.empty())
     throw std::runtime_error("rheo diagnose: give force logs (LOG...) or stored runs (--run ID with --db)");
   if (!args.runs.empty() && args.db_path.empty()) throw std::runtime_error("rheo diagnose: --run needs --db");
@@ -172,6 +180,32 @@ void run_diagnose(const DiagnoseArgs& args) {
     throw std::runtime_error(fmt::format("{}: no work segment with a steady window to diagnose", logs.front().source));
 
   input.curves = curves_from_files(args.simulated);
+  if (input.curves.empty() && !args.emulator.empty()) {
+    // The emulator at the calibrated (or the material file's) parameters, at the recordings' median
+    // normal stress over their rate range mapped to it: a curve like a --simulated one.
+    const auto e = read_emulator(args.emulator);
+    std::vector<double> sigma;
+    for (const auto& v : input.visits.visits) sigma.push_back(v.stresses.sigma_Pa);
+    std::nth_element(sigma.begin(), sigma.begin() + static_cast<long>(sigma.size() / 2), sigma.end());
+    EmulatorCurveRequest request;
+    request.parameters = e.fixed_parameters();
+    for (const auto& [k, v] : args.calibration.empty() ? parameters_from_material(args.material)
+                                                       : parameters_from_calibration(args.calibration))
+      request.parameters[k] = v;
+    request.sigma_Pa = sigma[sigma.size() / 2];
+    request.rate_low_per_s = 1e300;
+    request.rate_high_per_s = 0;
+    for (const auto& v : input.visits.visits) {
+      const double g = v.stresses.gamma_dot_per_s * std::sqrt(request.sigma_Pa / v.stresses.sigma_Pa);
+      request.rate_low_per_s = std::min(request.rate_low_per_s, g);
+      request.rate_high_per_s = std::max(request.rate_high_per_s, g);
+    }
+    std::string at;
+    for (const auto& [k, v] : request.parameters) at += fmt::format("{}{}={:g}", at.empty() ? "" : " ", k, v);
+    const std::string source = fmt::format("emulator {} at {}", args.emulator, at);
+    say("rheo diagnose: the baseline from the " + source);
+    input.curves.push_back(emulator_curve(e, request, source));
+  }
   if (input.curves.empty()) {
     // The DEM at the recordings' median normal stress, over their rate range mapped to it.
     std::vector<double> sigma;
@@ -197,7 +231,8 @@ void run_diagnose(const DiagnoseArgs& args) {
 
   const diagnose::Diagnosis d = diagnose::diagnose(input);
   nlohmann::json j = diagnose::to_json(d);
-  j["inputs"] = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material}};
+  j["inputs"] = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material},
+                 {"emulator", args.emulator}, {"calibration", args.calibration}};
   j["software_version"] = software_version();
 
   const bool stdout_taken = args.json_path == "-";
@@ -250,6 +285,10 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--run", args.runs, "stored runs (with --db) instead of, or beside, log files");
   cmd->add_option("--simulated", args.simulated, "simulated curves (rheo simulate --json): one, or one per log");
   cmd->add_option("--material", args.material, "material file: rheo runs the DEM itself (cached in --db)");
+  cmd->add_option("--emulator", args.emulator,
+                  "DEM emulator (rheo emulator build): the baseline from it, at --calibration's or --material's "
+                  "parameters, instead of DEM runs");
+  cmd->add_option("--calibration", args.calibration, "parameters for --emulator: the JSON of rheo calibrate --json");
   cmd->add_option("--profile", args.profile, "rig profile (file or id) instead of the logs' `rig`");
   cmd->add_option("--json", args.json_path, "write the diagnosis as JSON ('-' = standard output)");
   cmd->add_option("--report", args.report_dir, "folder for diagnosis.json, visits.csv and the figure (PNG, SVG)");

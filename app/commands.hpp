@@ -16,4 +16,6 @@ void add_simulate_commands(CLI::App& rheo);  // `rheo simulate`, `rheo compare`
 void add_live_demo_command(CLI::App& rheo);  // `rheo live-demo`
 void add_diagnose_command(CLI::App& rheo);   // `rheo diagnose`
 void add_prove_commands(CLI::App& rheo);     // `rheo prove make`
+void add_emulator_commands(CLI::App& rheo);  // `rheo emulator build|check|suggest`
+void add_calibrate_command(CLI::App& rheo);  // `rheo calibrate`
 }  // namespace rheo::app

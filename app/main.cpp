@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   rheo::app::add_live_demo_command(rheo);
   rheo::app::add_diagnose_command(rheo);
   rheo::app::add_prove_commands(rheo);
+  rheo::app::add_emulator_commands(rheo);
+  rheo::app::add_calibrate_command(rheo);
 
   try {
     rheo.parse(argc, argv);

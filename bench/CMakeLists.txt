@@ -12,3 +12,6 @@ target_link_libraries(dem_lammps_report PRIVATE rheo_warnings rheo::sim CLI11::C
 
 add_executable(spider8_throughput spider8_throughput.cpp)
 target_link_libraries(spider8_throughput PRIVATE rheo_warnings rheo::daq CLI11::CLI11 fmt::fmt)
+
+add_executable(emulator_prediction_speed emulator/prediction_speed.cpp)
+target_link_libraries(emulator_prediction_speed PRIVATE rheo_warnings rheo::emulator CLI11::CLI11 fmt::fmt)

@@ -64,6 +64,17 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
     }
     if (!result.contains("points") || !result["points"].is_array())
       throw std::runtime_error(fmt::format("{}: result: expected a \"points\" array (rheo simulate's curve)", where));
+    if (t.runs == 0) {
+      const auto& cell = par.value("cell", nlohmann::json::object());
+      const auto& num = par.value("numerics", nlohmann::json::object());
+      const auto& protocol = par.value("protocol", nlohmann::json::object());
+      for (const char* key : {"particles", "strip-length-mm"})
+        if (cell.contains(key)) t.dem[key] = cell[key];
+      for (const char* key : {"stiffness-scale", "force"})
+        if (num.contains(key)) t.dem[key] = num[key];
+      for (const char* key : {"steady-count", "max-strain"})
+        if (protocol.contains(key)) t.dem[key] = protocol[key];
+    }
     runs.push_back(run);
     ++t.runs;
   }
@@ -71,6 +82,12 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
     if (values[name].size() > 1) t.free.push_back(name);
     else if (!values[name].empty()) t.fixed[name] = *values[name].begin();
   }
+  std::set<double> rates;
+  for (const auto& run : runs)
+    for (const auto& p : (*run.result)["points"])
+      if (p.contains("gamma_dot_per_s") && p["gamma_dot_per_s"].is_number()) rates.insert(p["gamma_dot_per_s"].get<double>());
+  t.rates_per_s.assign(rates.begin(), rates.end());
+  t.normal_stresses_Pa.assign(values["normal-stress-Pa"].begin(), values["normal-stress-Pa"].end());
   // Pooled seed-to-seed SD: points of runs with identical parameters, grouped by rate.
   std::map<std::pair<std::vector<double>, double>, std::vector<std::pair<double, double>>> groups;
   for (const auto& run : runs) {

@@ -22,6 +22,9 @@ struct TrainingSet {
   std::string design;                     // the sweep's name, when the runs say
   std::map<std::string, double> seed_sd;  // pooled seed-to-seed SD of ratio and solid_fraction
   std::size_t seed_sd_groups = 0;         // parameter sets with two or more seeds
+  std::vector<double> rates_per_s;        // the simulated rates (union over runs)
+  std::vector<double> normal_stresses_Pa; // the runs' normal stresses
+  nlohmann::json dem;                     // the first run's strip and numerics (for suggested designs)
 };
 
 // Reads every DEM run of `db_path`. Throws naming the file and the run when a record is malformed
