@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -32,16 +33,23 @@ int main(int argc, char** argv) {
       x[i * d + k] = e.inputs()[k].low + u(rng) * (e.inputs()[k].high - e.inputs()[k].low);
   using clock = std::chrono::steady_clock;
   double sink = 0;
+  // Wall and CPU time (the machine is shared: the CPU time is what one core spends).
   auto t0 = clock::now();
+  std::clock_t c0 = std::clock();
   for (int i = 0; i < n; ++i) sink += e.predict_ratio_mean(&x[i * d]);
   const double mean_s = std::chrono::duration<double>(clock::now() - t0).count();
+  const double mean_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const int m = std::max(1, n / 10);
   t0 = clock::now();
+  c0 = std::clock();
   for (int i = 0; i < m; ++i) sink += e.predict_ratio(&x[i * d]).sd;
   const double sd_s = std::chrono::duration<double>(clock::now() - t0).count();
+  const double sd_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   std::cout << fmt::format("{} training points, {} inputs\n", e.ratio_process().size(), d);
-  std::cout << fmt::format("mean only: {} predictions in {:.3f} s = {:.0f} per second\n", n, mean_s, n / mean_s);
-  std::cout << fmt::format("mean + SD: {} predictions in {:.3f} s = {:.0f} per second\n", m, sd_s, m / sd_s);
+  std::cout << fmt::format("mean only: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n", n,
+                           mean_s, n / mean_s, mean_cpu, n / mean_cpu);
+  std::cout << fmt::format("mean + SD: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n", m,
+                           sd_s, m / sd_s, sd_cpu, m / sd_cpu);
   std::cerr << "(checksum " << sink << ")\n";
   return 0;
 }
