@@ -1,6 +1,7 @@
 #pragma once
 // The DEM's τ/σ and solid fraction φ as smooth functions of the free material parameters (those
-// that vary over the training runs: μ, μ_rol, local damping C, and σ_n when it varies) and log10 I:
+// that vary over the training runs: μ, μ_rol, local damping C, and σ_n when it varies) and log10 I
+// (nominal: the wall speed over the gap, the servo's σ_n):
 // one Gaussian process each (emulator/gaussian_process.hpp), read from and written to JSON with
 // the provenance of its training store.
 #include <array>

@@ -96,7 +96,11 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
       tp.run = run.id;
       tp.seed = run.seed;
       for (const auto& name : t.free) tp.inputs[name] = run.parameters.at(name);
-      const double I = finite_or_nan(p, "inertial_number");
+      // The nominal inertial number I = γ̇ d √(ρ_p/σ_n) (GDR MiDi 2004) of the wall speed over the gap
+      // and the servo's normal stress: what a measured point has (its γ̇ is v/gap too). The point's
+      // own "inertial_number" uses the band's shear rate, which a measurement does not know.
+      const double I = finite_or_nan(p, "gamma_dot_per_s") * t.particle_d_mm * 1e-3 *
+                       std::sqrt(t.particle_density_kg_m3 / run.parameters.at("normal-stress-Pa"));
       tp.ratio = finite_or_nan(p, "ratio");
       tp.ratio_se = finite_or_nan(p, "ratio_se");
       tp.solid_fraction = finite_or_nan(p, "solid_fraction");
