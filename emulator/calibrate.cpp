@@ -23,7 +23,7 @@ class Likelihood {
     sigma_ = e.input_index("normal-stress-Pa");
   }
 
-  // NLL = Σ ½[(y - m)²/v + log v], v = SE² + SD_emulator² (Gaussian likelihood; constants dropped).
+  // NLL = Σ ½ (y - m)²/v, v = SE² + SD_emulator² held fixed (Gaussian likelihood; constants dropped).
   double operator()(const std::vector<double>& raw) const {
     ++evaluations;
     std::vector<double> x = base_;
@@ -36,10 +36,24 @@ class Likelihood {
   double point_nll(std::vector<double>& x, const CalibratedPoint& p) const {
     x[log_i_] = p.log10_I;
     if (sigma_) x[*sigma_] = p.measured.sigma_Pa;
-    const auto pred = e_.predict_ratio(x.data());
-    const double v = p.measured.ratio_se * p.measured.ratio_se + pred.sd * pred.sd;
-    const double r = p.measured.ratio - pred.mean;
-    return 0.5 * (r * r / v + std::log(v));
+    const double r = p.measured.ratio - e_.predict_ratio_mean(x.data());
+    const double v = variance_[static_cast<std::size_t>(&p - points_.data())];
+    return 0.5 * r * r / v;
+  }
+
+  // Each point's variance, SE² + the emulator's SD² at `raw`: held fixed while the parameters
+  // move (plug-in weights, renewed between rounds), so that the fit is not drawn to where the
+  // emulator is least sure, which a likelihood with θ-dependent variances prefers when the
+  // measurement lies far from every emulated curve.
+  void set_variances(const std::vector<double>& raw) {
+    std::vector<double> x = full(raw);
+    variance_.clear();
+    for (const auto& p : points_) {
+      x[log_i_] = p.log10_I;
+      if (sigma_) x[*sigma_] = p.measured.sigma_Pa;
+      const double sd = e_.predict_ratio(x.data()).sd;
+      variance_.push_back(std::max(p.measured.ratio_se * p.measured.ratio_se + sd * sd, 1e-12));
+    }
   }
 
   std::vector<double> full(const std::vector<double>& raw) const {
@@ -57,6 +71,7 @@ class Likelihood {
   std::vector<double> base_;
   std::size_t log_i_;
   std::optional<std::size_t> sigma_;
+  std::vector<double> variance_;
 };
 
 double nlopt_function(const std::vector<double>& u, std::vector<double>&, void* data) {
@@ -140,7 +155,7 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
                                          "{} parameters to fit",
                                          c.points.size(), names.size()));
 
-  const Likelihood nll(e, c.points, fitted, base);
+  Likelihood nll(e, c.points, fitted, base);
   const std::size_t p = names.size();
   std::vector<double> low(p), high(p);
   for (std::size_t k = 0; k < p; ++k) {
@@ -157,10 +172,15 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
   };
   std::mt19937_64 rng(options.seed);
   std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<double> best_u;
+  std::vector<double> best_u(p, 0.5);
   double best = std::numeric_limits<double>::infinity();
+  // Three rounds: weights from the previous optimum (the first from the middle of the range).
+  for (int round = 0; round < 3; ++round) {
+  nll.set_variances(raw_of(best_u));
+  best = std::numeric_limits<double>::infinity();
+  const std::vector<double> previous = best_u;
   for (int start = 0; start < std::max(1, options.starts); ++start) {
-    std::vector<double> u(p, 0.5);
+    std::vector<double> u = previous;
     if (start > 0)
       for (auto& v : u) v = unit(rng);
     nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
@@ -180,6 +200,9 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
       best_u = u;
     }
   }
+  }
+  nll.set_variances(raw_of(best_u));
+  best = objective(best_u);
   const std::vector<double> optimum = raw_of(best_u);
   c.negative_log_likelihood = best;
 
@@ -332,7 +355,8 @@ std::vector<RateFit> calibrate_per_rate(const Emulator& e, const Calibration& wh
   std::vector<std::size_t> fitted{index};
   for (const auto& pt : whole.points) {
     const std::vector<CalibratedPoint> one{pt};
-    const Likelihood nll(e, one, fitted, base);
+    Likelihood nll(e, one, fitted, base);
+    nll.set_variances({base[index]});
     constexpr int grid = 201;
     std::vector<double> values(grid), value_nll(grid);
     int best = 0;

@@ -1,7 +1,8 @@
 #pragma once
 // Material parameters fitted to a measured τ/σ(γ̇) curve through the emulator: maximum likelihood
-// with each point's variance = its measured SE² + the emulator's predictive variance (so that the
-// fit trusts the emulator only where it is sure), 95 % intervals from the Laplace approximation
+// with each point's variance = its measured SE² + the emulator's predictive variance at the
+// optimum (plug-in weights renewed over three rounds, so that the fit neither trusts the emulator
+// where it is unsure nor is drawn there), 95 % intervals from the Laplace approximation
 // (the inverse Hessian of the negative log likelihood), or from a Metropolis chain under flat
 // priors over the design's range when the Laplace approximation is poor (the optimum on a bound,
 // or a Hessian that is not positive definite). A measured rate is put on the emulator's axis by its
