@@ -50,13 +50,12 @@ TEST_CASE("DEM curves at known parameters are recovered through the bundled emul
     o.mcmc_steps = 4000;
     noisy_trials(e, 8000, truth, rates, noise, 40, 100 + static_cast<std::uint64_t>(set++), coverage, o);
   }
-  // Nine intervals at 95 %: all nine inside has probability 0.63, at least eight 0.93.
   std::cout << "DEM truths inside their 95 % intervals: " << truths_inside << "/" << truths_total << "\n";
-  CHECK(truths_inside >= truths_total - 1);
+  CHECK(truths_inside == truths_total);
   std::cout << "DEM-truth calibration: coverage " << coverage.inside << "/" << coverage.total << " = "
             << coverage.share() << "\n";
-  // Intervals too narrow are the failure that misleads; too wide (above 99 %) is what this weakly
-  // informative DEM gives today (the chain's intervals fill much of the design's range, and a flat
-  // prior bounded by the range over-covers a central truth): measured and reported, not asserted.
+  // Measured 356/360 = 0.989 (README): near the upper end, because the chain's intervals fill much
+  // of the design's range on so few noisy points, and a flat prior bounded by the range over-covers
+  // a central truth. Intervals too narrow are the failure that misleads: the lower end is asserted.
   CHECK(coverage.share() >= 0.90);
 }
