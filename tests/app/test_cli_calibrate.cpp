@@ -1,0 +1,82 @@
+// `rheo calibrate`, `rheo emulator check|suggest` and `rheo diagnose --emulator` as a user runs
+// them, on the bundled emulator and example log.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "run_command.hpp"
+
+using namespace rheo::test;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string bundled() { return source_path("examples/emulator/opalinski-2016.json"); }
+}  // namespace
+
+TEST_CASE("rheo calibrate of the bundled log writes parameters with intervals, correlation, R2 and RMSE") {
+  const auto r = run_command(rheo_binary() + " calibrate " + source_path("examples/semolina-14pct.csv") +
+                             " --emulator " + bundled() + " --json - -q");
+  REQUIRE(r.exit_status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* name : {"mu", "mu-rol", "damping"}) {
+    const auto& p = j["parameters"][name];
+    CHECK(p["ci95_low"].get<double>() <= p["value"].get<double>());
+    CHECK(p["value"].get<double>() <= p["ci95_high"].get<double>());
+    CHECK(j["correlation"][name][name].get<double>() == Approx(1.0));
+  }
+  // The synthetic semolina (τ/σ 0.59-0.75) lies above every emulated curve: μ at the top of its
+  // range, said in a warning; 10 of 12 points inside the emulator's I range.
+  CHECK(j["parameters"]["mu"]["value"].get<double>() > 0.85);
+  CHECK(j["points_used"] == 10);
+  CHECK(j["points_outside_range"] == 2);
+  CHECK(j["r_squared"].get<double>() < 0);
+  CHECK(j["rmse"].get<double>() > 0.2);
+  CHECK_THAT(j["warnings"].dump(), Contains("edge of the emulator"));
+}
+
+TEST_CASE("rheo emulator suggest writes a points design and rheo emulator check the errors") {
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-emulator";
+  std::filesystem::create_directories(dir);
+  const auto toml = (dir / "more.toml").string();
+  const auto r = run_command(rheo_binary() + " emulator suggest " + bundled() + " --runs 3 --out " + toml);
+  REQUIRE(r.exit_status == 0);
+  const auto text = slurp(toml);
+  CHECK_THAT(text, Contains("design = \"points\""));
+  std::size_t points = 0;
+  for (auto at = text.find("[[point]]"); at != std::string::npos; at = text.find("[[point]]", at + 1)) ++points;
+  CHECK(points == 3);
+  const auto c = run_command(rheo_binary() + " emulator check " + bundled());
+  REQUIRE(c.exit_status == 0);
+  CHECK_THAT(c.out, Contains("LOO"));
+  CHECK_THAT(c.out, Contains("0.0565"));  // the pooled seed-to-seed SD of τ/σ
+}
+
+TEST_CASE("rheo diagnose --emulator takes its baseline from the emulator at the calibrated parameters") {
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-emulator-diagnose";
+  std::filesystem::create_directories(dir);
+  const auto cal = (dir / "cal.json").string();
+  const auto log = source_path("examples/semolina-14pct.csv");
+  REQUIRE(run_command(rheo_binary() + " calibrate " + log + " --emulator " + bundled() + " -q --json " + cal).exit_status == 0);
+  const auto r = run_command(rheo_binary() + " diagnose " + log + " --emulator " + bundled() + " --calibration " + cal +
+                             " --json -");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.err, Contains("the baseline from the emulator"));
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["inputs"]["emulator"] == bundled());
+  // The material file's C = 0 lies outside the bundled emulator's box: said, not extrapolated.
+  const auto m = run_command(rheo_binary() + " diagnose " + log + " --emulator " + bundled() + " --material " +
+                             source_path("sim/materials/opalinski-2016-table2.toml"));
+  CHECK(m.exit_status != 0);
+  CHECK_THAT(m.err, Contains("damping = 0 lies outside the emulator's range"));
+}
+
+TEST_CASE("rheo calibrate names the file that is not an emulator") {
+  const auto r = run_command(rheo_binary() + " calibrate " + source_path("examples/semolina-14pct.csv") +
+                             " --emulator " + source_path("examples/dem-opalinski-2016-14pct.json"));
+  CHECK(r.exit_status != 0);
+  CHECK_THAT(r.err, Contains("dem-opalinski-2016-14pct.json: not an emulator"));
+}
