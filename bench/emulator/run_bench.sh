@@ -9,7 +9,7 @@ OUT=${2:-bench/emulator/out}
 E=examples/emulator/opalinski-2016.json
 uptime
 "$BUILD/bench/emulator_prediction_speed" "$E"
-for input in "$OUT/truth-139.json" examples/semolina-14pct.csv; do
+for input in tests/emulator/data/truth-139.json examples/semolina-14pct.csv; do
   /usr/bin/time -f "calibrate $input: %e s wall, %U s user" "$BUILD/app/rheo" calibrate "$input" --emulator "$E" -q \
       --json /dev/null
 done
