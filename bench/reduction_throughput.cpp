@@ -10,13 +10,19 @@
 //                 the kernel's page zeroing costs on this machine; part of every parse)
 //   parse         forcelog::read_forcelog (validating reader, every field converted)
 //   reduce        reduction::reduce_log on the parsed log (segments, steady windows, Eqs. 1-4)
-//   end_to_end    parse + reduce, what `rheo reduce` does
+//   end_to_end    parse + reduce, the whole log in memory (what `rheo reduce` does with --visits)
+//   parse_rows    forcelog::read_forcelog_rows: the same reader, every field converted and
+//                 checked, the rows handed out a block at a time and dropped (no log in memory)
+//   stream        reduction::reduce_forcelog_file: read + reduce in one pass, the rows never
+//                 materialised (what `rheo reduce` does); its result is checked to be reduce_log's
 // then the throughput ratios to the ceiling and the load average before and after. The stages
 // run one after the other in one process, so each ratio compares runs under the same load.
-// --only parse|reduce runs that stage (and what it needs) alone, for a profiler.
+// --only parse|reduce|parse_rows|stream runs that stage (and what it needs) alone, for a profiler.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -27,6 +33,7 @@
 #include "forcelog/read.hpp"
 #include "profile/rig_profile.hpp"
 #include "reduction/reduce.hpp"
+#include "reduction/stream.hpp"
 
 namespace {
 
@@ -77,6 +84,49 @@ std::size_t log_bytes(const rheo::forcelog::ForceLog& log) {
   return bytes;
 }
 
+// Counts the rows it is given, and nothing else.
+class DropRows final : public rheo::forcelog::RowSink {
+ public:
+  void begin(const rheo::forcelog::ForceLog&) override {}
+  void rows(const rheo::forcelog::RowBlock& block) override { rows_ += block.rows; }
+  std::size_t rows_ = 0;
+};
+
+std::size_t parse_rows(const std::string& path) {
+  DropRows drop;
+  (void)rheo::forcelog::read_forcelog_rows(path, drop);
+  return drop.rows_;
+}
+
+rheo::reduction::LogReduction stream(const std::string& path) {
+  return rheo::reduction::reduce_forcelog_file(path, [](const rheo::forcelog::ForceLog& header) {
+           return rheo::profile::resolve_profile(header.rig);
+         }).reduction;
+}
+
+// The numbers of two reductions, bit for bit (every repetition's stresses and every point's τ).
+bool same_numbers(const rheo::reduction::LogReduction& a, const rheo::reduction::LogReduction& b) {
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  if (a.repetitions.size() != b.repetitions.size() || a.points.size() != b.points.size() ||
+      a.segments.size() != b.segments.size() || a.warnings != b.warnings) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.repetitions.size(); ++i) {
+    const auto &x = a.repetitions[i].stresses, &y = b.repetitions[i].stresses;
+    if (bits(x.tau_Pa) != bits(y.tau_Pa) || bits(x.sigma_Pa) != bits(y.sigma_Pa) ||
+        bits(x.gamma_dot_per_s) != bits(y.gamma_dot_per_s) || a.repetitions[i].rep != b.repetitions[i].rep) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    if (bits(a.points[i].tau_Pa.mean) != bits(b.points[i].tau_Pa.mean) ||
+        bits(a.points[i].ratio.mean) != bits(b.points[i].ratio.mean)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,13 +136,23 @@ int main(int argc, char** argv) {
   int repeat = 3;
   app.add_option("LOG", path, "a rheo-forcelog/1 file (make one with bench/run_reduction_bench.sh)")->required();
   app.add_option("--repeat", repeat, "runs per stage; the best is reported")->capture_default_str();
-  app.add_option("--only", only, "run one stage alone (for a profiler)")->check(CLI::IsMember({"parse", "reduce"}));
+  app.add_option("--only", only, "run one stage alone (for a profiler)")->check(CLI::IsMember({"parse", "reduce", "parse_rows", "stream"}));
   CLI11_PARSE(app, argc, argv);
   try {
     const std::string load_before = load_average();
     if (only == "parse") {
       const auto t = best_of(repeat, [&] { (void)rheo::forcelog::read_forcelog(path); });
       fmt::print("parse {:.3f} s (cpu {:.3f} s)\n", t.wall_s, t.cpu_s);
+      return 0;
+    }
+    if (only == "parse_rows") {
+      const auto t = best_of(repeat, [&] { (void)parse_rows(path); });
+      fmt::print("parse_rows {:.3f} s (cpu {:.3f} s)\n", t.wall_s, t.cpu_s);
+      return 0;
+    }
+    if (only == "stream") {
+      const auto t = best_of(repeat, [&] { (void)stream(path); });
+      fmt::print("stream {:.3f} s (cpu {:.3f} s)\n", t.wall_s, t.cpu_s);
       return 0;
     }
     std::size_t lines = 0;
@@ -116,9 +176,14 @@ int main(int argc, char** argv) {
       fmt::print("reduce {:.3f} s\n", reduce.wall_s);
       return 0;
     }
-    const double rows = static_cast<double>(log.rows());
+    log = {};  // the materialised log's memory back before the streaming stages
+    std::size_t streamed_rows = 0;
+    const auto rows_only = best_of(repeat, [&] { streamed_rows = parse_rows(path); });
+    rheo::reduction::LogReduction streamed;
+    const auto streaming = best_of(repeat, [&] { streamed = stream(path); });
+    const double rows = static_cast<double>(streamed_rows);
     const Timing end_to_end{parse.wall_s + reduce.wall_s, parse.cpu_s + reduce.cpu_s};
-    fmt::print("file        {} ({} lines, {} data rows, {:.0f} MB; parsed log {:.0f} MB)\n", path, lines, log.rows(),
+    fmt::print("file        {} ({} lines, {} data rows, {:.0f} MB; parsed log {:.0f} MB)\n", path, lines, streamed_rows,
                static_cast<double>(std::filesystem::file_size(path)) / 1e6, static_cast<double>(bytes) / 1e6);
     fmt::print("{:<13} {:>9} {:>9} {:>14}\n", "stage", "best_s", "cpu_s", "rows_per_s");
     const auto line = [&](const char* name, const Timing& t) {
@@ -129,9 +194,15 @@ int main(int argc, char** argv) {
     line("parse", parse);
     line("reduce", reduce);
     line("end_to_end", end_to_end);
-    fmt::print("parse / read_lines throughput ratio: {:.3f} (aim >= 0.5)\n", read.wall_s / parse.wall_s);
+    line("parse_rows", rows_only);
+    line("stream", streaming);
+    fmt::print("parse / read_lines throughput ratio: {:.3f} (whole log in memory)\n", read.wall_s / parse.wall_s);
+    fmt::print("parse_rows / read_lines throughput ratio: {:.3f} (aim >= 0.5)\n", read.wall_s / rows_only.wall_s);
     fmt::print("end_to_end / read_lines throughput ratio: {:.3f}\n", read.wall_s / end_to_end.wall_s);
-    fmt::print("end_to_end: {:.2f} M rows/s (aim >= 10)\n", rows / end_to_end.wall_s / 1e6);
+    fmt::print("stream / read_lines throughput ratio: {:.3f}\n", read.wall_s / streaming.wall_s);
+    fmt::print("end_to_end: {:.2f} M rows/s (whole log in memory)\n", rows / end_to_end.wall_s / 1e6);
+    fmt::print("stream: {:.2f} M rows/s (aim >= 10); its result is reduce_log's bit for bit: {}\n",
+               rows / streaming.wall_s / 1e6, same_numbers(streamed, reduced) ? "yes" : "NO");
     fmt::print("load average: {} before, {} after\n", load_before, load_average());
     fmt::print("points: {} setpoints, {} repetitions\n", reduced.points.size(), reduced.repetitions.size());
   } catch (const std::exception& e) {

@@ -115,6 +115,14 @@ class TextColumn {
     ends_.push_back(bytes_.size());
   }
   void emplace_back(std::string_view text) { push_back(text); }
+  // Appends every field of `other`.
+  void append(const TextColumn& other) {
+    const std::uint64_t offset = bytes_.size();
+    bytes_.append(other.bytes_);
+    for (const std::uint64_t end : other.ends_) {
+      ends_.push_back(offset + end);
+    }
+  }
   void pop_back() {
     ends_.pop_back();
     bytes_.resize(ends_.empty() ? 0 : ends_.back());

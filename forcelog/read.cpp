@@ -1,6 +1,7 @@
 #include "forcelog/read.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -25,43 +27,64 @@ namespace {
 using detail::NumberStatus;
 
 // What the reader does with each column of a data row.
-enum class Kind : std::uint8_t { t_s, Fn_N, Ft_N, delta_mm, n_rpm, phase, setpoint_rpm, rep, numeric_text, text };
+enum class Kind : std::uint8_t {
+  number,        // a typed column of doubles: t_s, Fn_N, Ft_N, delta_mm, n_rpm, setpoint_rpm
+  numeric_text,  // drive_freq_hz, drive_current_a, temp_c, rh_pct: checked to be a number, kept as text
+  phase,
+  rep,
+  text,  // any other column, kept as it stands
+};
+
+// The typed columns of doubles, in the order of RowBlock's spans.
+enum class Channel : std::uint8_t { t_s, Fn_N, Ft_N, delta_mm, n_rpm, setpoint_rpm, none };
+inline constexpr std::array<std::string_view, 6> channel_names{"t_s",   "Fn_N",  "Ft_N",
+                                                               "delta_mm", "n_rpm", "setpoint_rpm"};
 
 struct Column {
   std::string name;
   Kind kind = Kind::text;
-  std::size_t extra_index = 0;  // into ForceLog::extra for numeric_text and text
+  Channel channel = Channel::none;  // for Kind::number
+  std::size_t extra_index = 0;      // into ForceLog::extra for numeric_text and text
+  double* values = nullptr;         // for Kind::number: the block's array of this column
 };
 
-Kind kind_of(std::string_view name) {
-  if (name == "t_s") {
-    return Kind::t_s;
+Column column_of(std::string name) {
+  Column column{std::move(name)};
+  for (std::size_t k = 0; k < channel_names.size(); ++k) {
+    if (column.name == channel_names[k]) {
+      column.kind = Kind::number;
+      column.channel = static_cast<Channel>(k);
+      return column;
+    }
   }
-  if (name == "Fn_N") {
-    return Kind::Fn_N;
+  if (column.name == "phase") {
+    column.kind = Kind::phase;
+  } else if (column.name == "rep") {
+    column.kind = Kind::rep;
+  } else if (find_column_spec(column.name)) {
+    column.kind = Kind::numeric_text;  // the spec's optional columns that have no typed member
   }
-  if (name == "Ft_N") {
-    return Kind::Ft_N;
+  return column;
+}
+
+// "work", "tare" or "idle" in the four bytes at p, compared as one word.
+std::optional<Phase> phase_at(const char* p) {
+  const auto word = [](const char* text) {
+    std::uint32_t w = 0;
+    std::memcpy(&w, text, 4);
+    return w;
+  };
+  const std::uint32_t w = word(p);
+  if (w == word("work")) {
+    return Phase::work;
   }
-  if (name == "delta_mm") {
-    return Kind::delta_mm;
+  if (w == word("tare")) {
+    return Phase::tare;
   }
-  if (name == "n_rpm") {
-    return Kind::n_rpm;
+  if (w == word("idle")) {
+    return Phase::idle;
   }
-  if (name == "phase") {
-    return Kind::phase;
-  }
-  if (name == "setpoint_rpm") {
-    return Kind::setpoint_rpm;
-  }
-  if (name == "rep") {
-    return Kind::rep;
-  }
-  if (find_column_spec(name)) {
-    return Kind::numeric_text;  // drive_freq_hz, drive_current_a, temp_c, rh_pct
-  }
-  return Kind::text;
+  return std::nullopt;
 }
 
 std::string_view trim(std::string_view s) {
@@ -122,14 +145,26 @@ std::string number_problem(NumberStatus status, std::string_view what, std::stri
   return expected;
 }
 
+// The rows read but not yet handed to the sink: every column's values for up to block_rows rows,
+// in memory that is reused from block to block (so stays in the cache).
+struct Block {
+  static constexpr std::size_t block_rows = 2048;
+  std::array<std::vector<double>, channel_names.size()> numbers;  // by Channel; sized when present
+  std::vector<Phase> phase = std::vector<Phase>(block_rows);
+  std::vector<std::int32_t> rep;
+  std::vector<TextColumn> extra;  // by ForceLog::extra index
+  std::size_t rows = 0;
+};
+
 class Parser {
  public:
-  // size_hint_bytes: the size of the input when known (0 otherwise), to reserve the columns once.
-  Parser(std::string source, const ReadOptions& options, std::uint64_t size_hint_bytes = 0)
-      : source_(std::move(source)), options_(options), size_hint_bytes_(size_hint_bytes) {
+  // size_hint_bytes: the size of the input when known (0 otherwise), for RowSink::expect_rows.
+  Parser(std::string source, const ReadOptions& options, RowSink& sink, std::uint64_t size_hint_bytes = 0)
+      : source_(std::move(source)), options_(options), sink_(sink), size_hint_bytes_(size_hint_bytes) {
     log_.source = source_;
   }
 
+  // Reads the metadata and the header into the returned log, and hands the rows to the sink.
   ForceLog parse(detail::LineReader& lines) {
     std::string_view line;
     bool have_header = false;
@@ -151,8 +186,9 @@ class Parser {
                ? "expected the metadata block and a header line, got an empty file"
                : "expected a header line (column names) after the metadata block, got end of file");
     }
+    sink_.begin(log_);
     data_rows(lines);
-    prefault_.stop();
+    flush();
     return std::move(log_);
   }
 
@@ -259,10 +295,12 @@ class Parser {
         fail(number, name, "column given twice; expected each column once");
       }
       seen.emplace(name, columns_.size());
-      Column column{name, kind_of(name), 0};
+      Column column = column_of(name);
       if (column.kind == Kind::numeric_text || column.kind == Kind::text) {
         column.extra_index = log_.extra.size();
         log_.extra.emplace_back(name, TextColumn{});
+        block_.extra.emplace_back();
+        text_columns_.push_back(columns_.size());
       }
       columns_.push_back(std::move(column));
       log_.columns.push_back(name);
@@ -278,30 +316,17 @@ class Parser {
       }
     }
     fields_.resize(columns_.size());
-    numbers_.resize(columns_.size());
-    sinks_.assign(columns_.size(), nullptr);
     for (std::size_t c = 0; c < columns_.size(); ++c) {
-      switch (columns_[c].kind) {
-        case Kind::t_s:
-          sinks_[c] = &log_.t_s;
-          break;
-        case Kind::Fn_N:
-          sinks_[c] = &log_.Fn_N;
-          break;
-        case Kind::Ft_N:
-          sinks_[c] = &log_.Ft_N;
-          break;
-        case Kind::delta_mm:
-          sinks_[c] = &log_.delta_mm;
-          break;
-        case Kind::n_rpm:
-          sinks_[c] = &log_.n_rpm;
-          break;
-        case Kind::setpoint_rpm:
-          sinks_[c] = &log_.setpoint_rpm;
-          break;
-        default:
-          break;
+      auto& column = columns_[c];
+      if (column.kind == Kind::number) {
+        auto& values = block_.numbers[static_cast<std::size_t>(column.channel)];
+        values.resize(Block::block_rows);
+        column.values = values.data();
+        if (column.channel == Channel::t_s) {
+          time_column_ = c;
+        }
+      } else if (column.kind == Kind::rep) {
+        block_.rep.resize(Block::block_rows);
       }
     }
   }
@@ -311,11 +336,11 @@ class Parser {
     std::size_t first_blank = 0;
     for (;;) {
       // The usual row: straight out of the reader's buffer, line end and all.
-      if (reserved_ && first_blank == 0) {
+      if (expected_ && first_blank == 0) {
         const auto rest = lines.buffered();
         if (const char* after = fast_row<true>(rest.data(), rest.data() + rest.size())) {
           lines.skip_line(static_cast<std::size_t>(after - rest.data()));
-          last_row_line_ = lines.line_number();
+          commit_row(lines.line_number());
           continue;
         }
       }
@@ -340,64 +365,30 @@ class Parser {
         }
         first_blank = 0;
       }
-      if (!fast_row(line)) {
-        row_or_skip([&] { row(line, number); });
+      if (fast_row<false>(line.data(), line.data() + line.size()) != nullptr) {
+        commit_row(number);
       } else {
-        last_row_line_ = number;
+        row_or_skip([&] {
+          row(line, number);
+          commit_row(number);
+        });
       }
-      if (!reserved_) {
-        reserve_from(line, lines.bytes_consumed());
+      if (!expected_) {
+        expect_rows(line, lines.bytes_consumed());
       }
     }
   }
 
-  // Growing ten-million-entry vectors by doubling copies each of them several times; the first
-  // row's length and the file size give the row count closely enough to allocate once.
-  void reserve_from(std::string_view first_row, std::uint64_t consumed) {
-    reserved_ = true;
+  // The first row's length and the input's size give the row count closely enough for a sink to
+  // allocate once.
+  void expect_rows(std::string_view first_row, std::uint64_t consumed) {
+    expected_ = true;
     if (size_hint_bytes_ <= consumed) {
       return;
     }
-    const std::uint64_t estimate = (size_hint_bytes_ - consumed) / (first_row.size() + 1) * 11 / 10 + 16;
-    const auto rows = static_cast<std::size_t>(std::min<std::uint64_t>(estimate, std::uint64_t{1} << 32));
-    // Each column is written once, front to back, right after this: on huge pages that costs one
-    // page fault per 2 MiB instead of one per 4 KiB (a third of the reader's time on a 10-million-
-    // row log went to page faults).
-    const auto reserve = [this, rows](auto& v) {
-      v.reserve(rows);
-      detail::advise_huge_pages(v.data(), v.capacity() * sizeof(v[0]));
-      prefault_.add(v.data(), v.capacity() * sizeof(v[0]));
-    };
-    for (auto* v : {&log_.t_s, &log_.Fn_N, &log_.Ft_N, &log_.delta_mm, &log_.n_rpm}) {
-      reserve(*v);
-    }
-    reserve(log_.phase);
-    for (const auto& c : columns_) {
-      if (c.kind == Kind::setpoint_rpm) {
-        reserve(log_.setpoint_rpm);
-      }
-      if (c.kind == Kind::rep) {
-        reserve(log_.rep);
-      }
-      if (c.kind == Kind::numeric_text || c.kind == Kind::text) {
-        // The text's bytes: the first row's field and a few bytes more per row, never more than
-        // the rest of the file holds; a column of longer fields grows by doubling.
-        auto& text = log_.extra[c.extra_index].second;
-        const std::uint64_t bytes = std::min<std::uint64_t>(
-            static_cast<std::uint64_t>(rows) * (fields_[&c - columns_.data()].size() + 4), size_hint_bytes_ - consumed);
-        reserve(text.ends_buffer());
-        text.bytes_buffer().reserve(static_cast<std::size_t>(bytes));
-        detail::advise_huge_pages(text.bytes_buffer().data(), text.bytes_buffer().capacity());
-        // The reservation may be well above what the column needs: fault in what the first row's
-        // field length (and a byte) in every row would need.
-        prefault_.add(
-            text.bytes_buffer().data(),
-            std::min<std::size_t>(rows * (fields_[&c - columns_.data()].size() + 1), text.bytes_buffer().capacity()));
-      }
-    }
-    if (rows >= prefault_min_rows) {
-      prefault_.start();
-    }
+    const std::uint64_t bytes = size_hint_bytes_ - consumed;
+    const std::uint64_t estimate = bytes / (first_row.size() + 1) * 11 / 10 + 16;
+    sink_.expect_rows(static_cast<std::size_t>(std::min<std::uint64_t>(estimate, std::uint64_t{1} << 32)), bytes);
   }
 
   template <typename Body>
@@ -416,162 +407,150 @@ class Parser {
   }
 
   // The fast path for a well-formed row: fields are found and converted in one pass over the
-  // line, with no blanks around them, and appended to the columns. Anything it does not take
-  // as it stands (blanks, an empty or malformed number, an unknown phase, a wrong field count,
-  // time that does not increase, a number outside the fast grammar that std::from_chars also
-  // refuses) is given up on, what was appended for the row is taken back (rollback), and row()
-  // reads the line again: it accepts the row or throws the error it always threw, at the same
-  // line and column.
-  bool fast_row(std::string_view line) { return fast_row<false>(line.data(), line.data() + line.size()) != nullptr; }
-
+  // line, with no blanks around them, into the block's next row. Anything it does not take as it
+  // stands (blanks, an empty or malformed number, an unknown phase, a wrong field count, time that
+  // does not increase, a number outside the fast grammar that std::from_chars also refuses) it
+  // gives up on, leaving the row uncommitted, and row() reads the line again: it accepts the row
+  // or throws the error it always threw, at the same line and column.
+  //
   // With Raw = false, [p, end) is one line without its line end, and the row must fill it. With
   // Raw = true, [p, end) is what the input holds from the start of a line on, and the row must
   // end in '\n' or "\r\n" before `end` (LineReader's line ends); nothing runs past a '\n', so a
   // line is never searched for twice. Returns where the row ended (past its '\n' when Raw), or
-  // nullptr, with what it appended for the row taken back, for what row() has to judge.
+  // nullptr for what row() has to judge.
   template <bool Raw>
   const char* fast_row(const char* p, const char* const end) {
+    const std::size_t row = block_.rows;
     const std::size_t n = columns_.size();
     for (std::size_t c = 0; c < n; ++c) {
-      const bool last = c + 1 == n;
+      const Column& column = columns_[c];
       const char* field_end = nullptr;
-      switch (columns_[c].kind) {
-        case Kind::t_s:
-        case Kind::Fn_N:
-        case Kind::Ft_N:
-        case Kind::delta_mm:
-        case Kind::n_rpm:
-        case Kind::setpoint_rpm:
-        case Kind::numeric_text:
-          field_end = detail::scan_number(p, end, numbers_[c]);
+      switch (column.kind) {
+        case Kind::number:
+          field_end = detail::scan_number(p, end, column.values[row]);
           if (field_end == nullptr) {
-            return rollback(c);
+            return nullptr;
           }
           break;
+        case Kind::numeric_text: {
+          double unused = 0;
+          field_end = detail::scan_number(p, end, unused);
+          if (field_end == nullptr) {
+            return nullptr;
+          }
+          fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          break;
+        }
         case Kind::phase: {
-          if (end - p < 4) {
-            return rollback(c);
-          }
-          const auto phase = phase_from_string(std::string_view(p, 4));
+          const auto phase = end - p >= 4 ? phase_at(p) : std::nullopt;
           if (!phase) {
-            return rollback(c);
+            return nullptr;
           }
-          phase_ = *phase;
+          block_.phase[row] = *phase;
           field_end = p + 4;
           break;
         }
         case Kind::rep: {
-          std::int32_t rep = 0;
-          const char* q = p;
-          while (q != end && q - p < 9 && static_cast<unsigned>(*q - '0') < 10) {
-            rep = rep * 10 + (*q - '0');
-            ++q;
+          std::uint64_t rep = 0;
+          field_end = detail::read_digits(p, end, rep);
+          if (field_end - p > 9 || rep < 1) {  // also no digits at all
+            return nullptr;
           }
-          if (rep < 1) {  // also no digits at all
-            return rollback(c);
-          }
-          rep_ = rep;
-          field_end = q;
+          block_.rep[row] = static_cast<std::int32_t>(rep);
           break;
         }
-        case Kind::text: {
-          std::string_view text;
-          if constexpr (Raw) {
-            const char* q = p;
-            while (q != end && *q != ',' && *q != '\n') {
-              ++q;
-            }
-            field_end = q;
-            text = std::string_view(p, static_cast<std::size_t>(q - p));
-            if (q != end && *q == '\n' && !text.empty() && text.back() == '\r') {
-              text.remove_suffix(1);  // the '\r' of "\r\n", as LineReader drops it
-            }
-          } else {
-            const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-            field_end = comma != nullptr ? comma : end;
-            text = std::string_view(p, static_cast<std::size_t>(field_end - p));
-          }
-          if (!text.empty() &&
-              (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
-            text = trim(text);
-          }
-          fields_[c] = text;
-          break;
-        }
-      }
-      if (columns_[c].kind == Kind::numeric_text) {
-        fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
-      }
-      if (last) {
-        if constexpr (Raw) {
-          if (field_end != end && *field_end == '\r') {
-            ++field_end;
-          }
-          if (field_end == end || *field_end != '\n') {
-            return rollback(c);
-          }
-        } else if (field_end != end) {
-          return rollback(c);
-        }
-      } else if (field_end == end || *field_end != ',') {
-        return rollback(c);
-      }
-      switch (columns_[c].kind) {
-        case Kind::t_s:
-          if (!log_.t_s.empty() && !(numbers_[c] > log_.t_s.back())) {
-            return rollback(c);
-          }
-          [[fallthrough]];
-        case Kind::Fn_N:
-        case Kind::Ft_N:
-        case Kind::delta_mm:
-        case Kind::n_rpm:
-        case Kind::setpoint_rpm:
-          sinks_[c]->push_back(numbers_[c]);
-          break;
-        case Kind::phase:
-          log_.phase.push_back(phase_);
-          break;
-        case Kind::rep:
-          log_.rep.push_back(rep_);
-          break;
-        case Kind::numeric_text:
         case Kind::text:
-          log_.extra[columns_[c].extra_index].second.push_back(fields_[c]);
+          field_end = text_field<Raw>(p, end, fields_[c]);
           break;
       }
-      if (!last || Raw) {
+      if (c + 1 < n) {
+        if (field_end == end || *field_end != ',') {
+          return nullptr;
+        }
         p = field_end + 1;
+      } else if constexpr (Raw) {
+        if (field_end != end && *field_end == '\r') {
+          ++field_end;
+        }
+        if (field_end == end || *field_end != '\n') {
+          return nullptr;
+        }
+        p = field_end + 1;
+      } else if (field_end != end) {
+        return nullptr;
       }
+    }
+    if (rows_ > 0 && !(columns_[time_column_].values[row] > last_t_s_)) {
+      return nullptr;
     }
     return Raw ? p : end;
   }
 
-  // Takes back what fast_row appended for columns [0, c) of a row it then gave up on.
-  const char* rollback(std::size_t c) {
-    for (std::size_t k = 0; k < c; ++k) {
-      switch (columns_[k].kind) {
-        case Kind::t_s:
-        case Kind::Fn_N:
-        case Kind::Ft_N:
-        case Kind::delta_mm:
-        case Kind::n_rpm:
-        case Kind::setpoint_rpm:
-          sinks_[k]->pop_back();
-          break;
-        case Kind::phase:
-          log_.phase.pop_back();
-          break;
-        case Kind::rep:
-          log_.rep.pop_back();
-          break;
-        case Kind::numeric_text:
-        case Kind::text:
-          log_.extra[columns_[k].extra_index].second.pop_back();
-          break;
+  // A text field at p: up to the next ',' (or, when Raw, line end), trimmed as split() trims.
+  template <bool Raw>
+  static const char* text_field(const char* p, const char* const end, std::string_view& text) {
+    const char* field_end = nullptr;
+    if constexpr (Raw) {
+      field_end = p;
+      while (field_end != end && *field_end != ',' && *field_end != '\n') {
+        ++field_end;
       }
+      text = std::string_view(p, static_cast<std::size_t>(field_end - p));
+      if (field_end != end && *field_end == '\n' && !text.empty() && text.back() == '\r') {
+        text.remove_suffix(1);  // the '\r' of "\r\n", as LineReader drops it
+      }
+    } else {
+      const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+      field_end = comma != nullptr ? comma : end;
+      text = std::string_view(p, static_cast<std::size_t>(field_end - p));
     }
-    return nullptr;
+    if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
+      text = trim(text);
+    }
+    return field_end;
+  }
+
+  // Makes the block's next row, filled by fast_row or row(), part of the log: its text fields
+  // are copied out of the input (before the input's buffer moves on), and a full block goes to
+  // the sink.
+  void commit_row(std::size_t line_number) {
+    for (const std::size_t c : text_columns_) {
+      block_.extra[columns_[c].extra_index].push_back(fields_[c]);
+    }
+    last_t_s_ = columns_[time_column_].values[block_.rows];
+    last_row_line_ = line_number;
+    ++rows_;
+    if (++block_.rows == Block::block_rows) {
+      flush();
+    }
+  }
+
+  void flush() {
+    if (block_.rows == 0) {
+      return;
+    }
+    const std::size_t rows = block_.rows;
+    const auto numbers = [&](Channel channel) {
+      const auto& values = block_.numbers[static_cast<std::size_t>(channel)];
+      return std::span<const double>(values.data(), values.empty() ? 0 : rows);
+    };
+    RowBlock block;
+    block.first_row = rows_ - rows;
+    block.rows = rows;
+    block.t_s = numbers(Channel::t_s);
+    block.Fn_N = numbers(Channel::Fn_N);
+    block.Ft_N = numbers(Channel::Ft_N);
+    block.delta_mm = numbers(Channel::delta_mm);
+    block.n_rpm = numbers(Channel::n_rpm);
+    block.setpoint_rpm = numbers(Channel::setpoint_rpm);
+    block.phase = std::span<const Phase>(block_.phase.data(), rows);
+    block.rep = std::span<const std::int32_t>(block_.rep.data(), block_.rep.empty() ? 0 : rows);
+    block.extra = block_.extra;
+    sink_.rows(block);
+    block_.rows = 0;
+    for (auto& text : block_.extra) {
+      text.clear();
+    }
   }
 
   void split(std::string_view line, std::size_t number) {
@@ -610,30 +589,15 @@ class Parser {
     return value;
   }
 
+  // The checking path: the row's fields split and trimmed, each converted with the exact message
+  // on failure, into the block's next row (committed by the caller).
   void row(std::string_view line, std::size_t line_number) {
     split(line, line_number);
-    double t = 0, Fn = 0, Ft = 0, delta = 0, n = 0, setpoint = 0;
-    Phase phase = Phase::idle;
-    std::int32_t rep = 0;
+    const std::size_t slot = block_.rows;
     for (std::size_t c = 0; c < columns_.size(); ++c) {
       switch (columns_[c].kind) {
-        case Kind::t_s:
-          t = number(c, line_number);
-          break;
-        case Kind::Fn_N:
-          Fn = number(c, line_number);
-          break;
-        case Kind::Ft_N:
-          Ft = number(c, line_number);
-          break;
-        case Kind::delta_mm:
-          delta = number(c, line_number);
-          break;
-        case Kind::n_rpm:
-          n = number(c, line_number);
-          break;
-        case Kind::setpoint_rpm:
-          setpoint = number(c, line_number);
+        case Kind::number:
+          columns_[c].values[slot] = number(c, line_number);
           break;
         case Kind::numeric_text:
           (void)number(c, line_number);
@@ -645,73 +609,139 @@ class Parser {
           if (!p) {
             fail(line_number, "phase", "expected 'work', 'tare' or 'idle', got '" + std::string(fields_[c]) + "'");
           }
-          phase = *p;
+          block_.phase[slot] = *p;
           break;
         }
         case Kind::rep: {
           const auto f = fields_[c];
+          std::int32_t rep = 0;
           const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), rep);
           if (ec != std::errc() || ptr != f.data() + f.size() || rep < 1) {
             fail(line_number, "rep", "expected a repetition index (a whole number >= 1), got '" + std::string(f) + "'");
           }
+          block_.rep[slot] = rep;
           break;
         }
       }
     }
-    if (!log_.t_s.empty() && !(t > log_.t_s.back())) {
+    if (rows_ > 0 && !(columns_[time_column_].values[slot] > last_t_s_)) {
       fail(line_number, "t_s",
-           "expected a time greater than the previous row's " + detail::shortest(log_.t_s.back()) + " s (line " +
-               std::to_string(last_row_line_) + "), got '" + std::string(fields_[time_column()]) + "'");
+           "expected a time greater than the previous row's " + detail::shortest(last_t_s_) + " s (line " +
+               std::to_string(last_row_line_) + "), got '" + std::string(fields_[time_column_]) + "'");
     }
-    log_.t_s.push_back(t);
-    log_.Fn_N.push_back(Fn);
-    log_.Ft_N.push_back(Ft);
-    log_.delta_mm.push_back(delta);
-    log_.n_rpm.push_back(n);
-    log_.phase.push_back(phase);
-    for (std::size_t c = 0; c < columns_.size(); ++c) {
-      const auto& col = columns_[c];
-      if (col.kind == Kind::setpoint_rpm) {
-        log_.setpoint_rpm.push_back(setpoint);
-      } else if (col.kind == Kind::rep) {
-        log_.rep.push_back(rep);
-      } else if (col.kind == Kind::numeric_text || col.kind == Kind::text) {
-        log_.extra[col.extra_index].second.emplace_back(fields_[c]);
-      }
-    }
-    last_row_line_ = line_number;
-  }
-
-  std::size_t time_column() const {
-    for (std::size_t c = 0; c < columns_.size(); ++c) {
-      if (columns_[c].kind == Kind::t_s) {
-        return c;
-      }
-    }
-    return 0;
   }
 
   std::string source_;
   ReadOptions options_;
-  ForceLog log_;
+  RowSink& sink_;
+  ForceLog log_;  // metadata, columns and the skip report; the rows go to sink_
   std::map<std::string, std::size_t, std::less<>> key_lines_;
   std::vector<Column> columns_;
-  std::vector<std::string_view> fields_;
-  std::vector<double> numbers_;  // the fast path's number of each column of the row at hand
-  Phase phase_ = Phase::idle;
-  std::int32_t rep_ = 0;
-  std::vector<std::vector<double>*> sinks_;  // the typed column each numeric column goes to
+  std::vector<std::size_t> text_columns_;  // the columns kept as text, in file order
+  std::size_t time_column_ = 0;
+  std::vector<std::string_view> fields_;  // the text of each field of the row at hand
+  Block block_;
   std::uint64_t size_hint_bytes_ = 0;
-  // Declared after log_, so destroyed (stopped) before log_'s buffers are freed.
-  detail::Prefaulter prefault_;
-  static constexpr std::size_t prefault_min_rows = 200000;
-  bool reserved_ = false;
+  bool expected_ = false;
+  std::size_t rows_ = 0;  // rows committed so far
+  double last_t_s_ = 0;   // the time of the last committed row
   std::size_t last_row_line_ = 0;
 };
 
-}  // namespace
+// The sink of read_forcelog: every block appended to one ForceLog.
+class WholeLog final : public RowSink {
+ public:
+  void begin(const ForceLog& header) override { log_ = header; }
 
-ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& options) {
+  // Growing ten-million-entry vectors by doubling copies each of them several times: the columns
+  // are allocated once for the estimated rows. Each is written once, front to back, right after
+  // this: on huge pages that costs one page fault per 2 MiB instead of one per 4 KiB (a third of
+  // the reader's time on a 10-million-row log went to page faults), and a second thread faults
+  // them in ahead of the parser.
+  void expect_rows(std::size_t rows, std::uint64_t bytes) override {
+    expected_rows_ = rows;
+    expected_bytes_ = bytes;
+    for (auto* v : {&log_.t_s, &log_.Fn_N, &log_.Ft_N, &log_.delta_mm, &log_.n_rpm}) {
+      reserve(*v, rows);
+    }
+    reserve(log_.phase, rows);
+    for (const auto& name : log_.columns) {
+      if (name == "setpoint_rpm") {
+        reserve(log_.setpoint_rpm, rows);
+      } else if (name == "rep") {
+        reserve(log_.rep, rows);
+      }
+    }
+    for (auto& [name, text] : log_.extra) {
+      reserve(text.ends_buffer(), rows);
+    }
+  }
+
+  void rows(const RowBlock& block) override {
+    if (block.first_row == 0 && expected_rows_ > 0) {
+      reserve_text(block);
+    }
+    append(log_.t_s, block.t_s);
+    append(log_.Fn_N, block.Fn_N);
+    append(log_.Ft_N, block.Ft_N);
+    append(log_.delta_mm, block.delta_mm);
+    append(log_.n_rpm, block.n_rpm);
+    append(log_.phase, block.phase);
+    append(log_.setpoint_rpm, block.setpoint_rpm);
+    append(log_.rep, block.rep);
+    for (std::size_t i = 0; i < block.extra.size(); ++i) {
+      log_.extra[i].second.append(block.extra[i]);
+    }
+  }
+
+  // The log, with the skip report of `header` (what the parser returned).
+  ForceLog finish(ForceLog header) {
+    prefault_.stop();
+    log_.skipped_rows = header.skipped_rows;
+    log_.skipped_reasons = std::move(header.skipped_reasons);
+    return std::move(log_);
+  }
+
+ private:
+  template <typename T>
+  void reserve(std::vector<T>& v, std::size_t rows) {
+    v.reserve(rows);
+    detail::advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+    prefault_.add(v.data(), v.capacity() * sizeof(T));
+  }
+
+  // The text's bytes: the first block's mean field length and a few bytes more per row, never more
+  // than the rest of the input holds; a column of longer fields grows by doubling.
+  void reserve_text(const RowBlock& first) {
+    for (std::size_t i = 0; i < first.extra.size(); ++i) {
+      auto& bytes = log_.extra[i].second.bytes_buffer();
+      const std::uint64_t per_row = first.extra[i].bytes().size() / first.rows;
+      bytes.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(expected_rows_ * (per_row + 4), expected_bytes_)));
+      detail::advise_huge_pages(bytes.data(), bytes.capacity());
+      // The reservation may be well above what the column needs: fault in what the mean field
+      // length (and a byte) in every row would need.
+      prefault_.add(bytes.data(), std::min<std::size_t>(expected_rows_ * (per_row + 1), bytes.capacity()));
+    }
+    if (expected_rows_ >= prefault_min_rows) {
+      prefault_.start();
+    }
+  }
+
+  template <typename T>
+  static void append(std::vector<T>& to, std::span<const T> from) {
+    to.insert(to.end(), from.begin(), from.end());
+  }
+
+  ForceLog log_;
+  std::size_t expected_rows_ = 0;
+  std::uint64_t expected_bytes_ = 0;
+  // Declared after log_, so destroyed (stopped) before log_'s buffers are freed.
+  detail::Prefaulter prefault_;
+  static constexpr std::size_t prefault_min_rows = 200000;
+};
+
+// Reads `file`, mapped where it can be (a regular file), else in chunks.
+ForceLog parse_file(const std::filesystem::path& file, RowSink& sink, const ReadOptions& options) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(file.c_str(), "rb"), &std::fclose);
   if (!in) {
     throw InputError({file.string(), 0, ""}, "cannot open: " + std::generic_category().message(errno));
@@ -720,7 +750,7 @@ ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& opt
   // file) is read in chunks.
   if (const auto mapped = detail::MappedFile::map(fileno(in.get()))) {
     detail::LineReader lines(mapped->text());
-    return Parser(file.string(), options, mapped->text().size()).parse(lines);
+    return Parser(file.string(), options, sink, mapped->text().size()).parse(lines);
   }
   detail::LineReader lines([&](char* buffer, std::size_t size) {
     const std::size_t got = std::fread(buffer, 1, size, in.get());
@@ -731,15 +761,36 @@ ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& opt
   });
   std::error_code size_error;
   const auto size = std::filesystem::file_size(file, size_error);
-  return Parser(file.string(), options, size_error ? 0 : size).parse(lines);
+  return Parser(file.string(), options, sink, size_error ? 0 : size).parse(lines);
 }
 
-ForceLog read_forcelog(std::istream& in, const std::string& source_name, const ReadOptions& options) {
+ForceLog parse_stream(std::istream& in, const std::string& source_name, RowSink& sink, const ReadOptions& options) {
   detail::LineReader lines([&](char* buffer, std::size_t size) {
     const auto got = in.rdbuf()->sgetn(buffer, static_cast<std::streamsize>(size));
     return got > 0 ? static_cast<std::size_t>(got) : std::size_t{0};
   });
-  return Parser(source_name, options).parse(lines);
+  return Parser(source_name, options, sink).parse(lines);
+}
+
+}  // namespace
+
+ForceLog read_forcelog(const std::filesystem::path& file, const ReadOptions& options) {
+  WholeLog whole;
+  return whole.finish(parse_file(file, whole, options));
+}
+
+ForceLog read_forcelog(std::istream& in, const std::string& source_name, const ReadOptions& options) {
+  WholeLog whole;
+  return whole.finish(parse_stream(in, source_name, whole, options));
+}
+
+ForceLog read_forcelog_rows(const std::filesystem::path& file, RowSink& sink, const ReadOptions& options) {
+  return parse_file(file, sink, options);
+}
+
+ForceLog read_forcelog_rows(std::istream& in, const std::string& source_name, RowSink& sink,
+                            const ReadOptions& options) {
+  return parse_stream(in, source_name, sink, options);
 }
 
 }  // namespace rheo::forcelog

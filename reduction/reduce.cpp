@@ -11,42 +11,40 @@
 namespace rheo::reduction {
 namespace {
 
-ChannelMean mean_sd(const std::vector<double>& v, std::size_t first, std::size_t end) {
-  const Summary s = summarize(std::span<const double>(v.data() + first, end - first));
+ChannelMean mean_sd(std::span<const double> v, std::size_t first, std::size_t end) {
+  const Summary s = summarize(v.subspan(first, end - first));
   return {s.mean, s.sd};
 }
 
-std::string describe(const forcelog::ForceLog& log, const SegmentResult& s) {
-  return fmt::format("{}: {} segment at {:g} rpm (rep {}, rows {}-{}, t = {:.1f}-{:.1f} s)", log.source,
+std::string describe(const std::string& source, const SegmentResult& s) {
+  return fmt::format("{}: {} segment at {:g} rpm (rep {}, rows {}-{}, t = {:.1f}-{:.1f} s)", source,
                      to_string(s.segment.phase), s.segment.setpoint_rpm, s.segment.rep,
                      s.segment.first_row + 1, s.segment.end_row, s.t_begin_s, s.t_end_s);
 }
 
-SegmentResult analyse_segment(const forcelog::ForceLog& log, const Segment& seg, const profile::SteadyState& criteria) {
+}  // namespace
+
+SegmentResult analyse_segment(const SegmentRows& rows, const Segment& seg, const profile::SteadyState& criteria) {
   SegmentResult r;
   r.segment = seg;
-  r.t_begin_s = log.t_s[seg.first_row];
-  r.t_end_s = log.t_s[seg.end_row - 1];
   const std::size_t n = seg.rows();
-  const std::span<const double> t(log.t_s.data() + seg.first_row, n);
-  const std::vector<std::span<const double>> watched = {std::span<const double>(log.Fn_N.data() + seg.first_row, n),
-                                                        std::span<const double>(log.Ft_N.data() + seg.first_row, n)};
-  SteadyVerdict verdict = find_steady_window(t, watched, {"Fn_N", "Ft_N"}, criteria);
+  r.t_begin_s = rows.t_s[0];
+  r.t_end_s = rows.t_s[n - 1];
+  const std::vector<std::span<const double>> watched = {rows.Fn_N.first(n), rows.Ft_N.first(n)};
+  SteadyVerdict verdict = find_steady_window(rows.t_s.first(n), watched, {"Fn_N", "Ft_N"}, criteria);
   if (!verdict.window) {
     r.unsteady_reason = verdict.reason;
     return r;
   }
   r.steady = verdict.window;
-  const std::size_t a = seg.first_row + verdict.window->first, b = seg.first_row + verdict.window->end;
-  r.steady_begin_s = log.t_s[a];
-  r.Fn_N = mean_sd(log.Fn_N, a, b);
-  r.Ft_N = mean_sd(log.Ft_N, a, b);
-  r.delta_mm = mean_sd(log.delta_mm, a, b);
-  r.n_rpm = mean_sd(log.n_rpm, a, b);
+  const std::size_t a = verdict.window->first, b = verdict.window->end;
+  r.steady_begin_s = rows.t_s[a];
+  r.Fn_N = mean_sd(rows.Fn_N, a, b);
+  r.Ft_N = mean_sd(rows.Ft_N, a, b);
+  r.delta_mm = mean_sd(rows.delta_mm, a, b);
+  r.n_rpm = mean_sd(rows.n_rpm, a, b);
   return r;
 }
-
-}  // namespace
 
 const char* to_string(forcelog::Phase phase) {
   switch (phase) {
@@ -66,14 +64,22 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
 
   for (const Segment& seg : split_segments(log, rig.speed.resolution_rpm)) {
     if (seg.phase == forcelog::Phase::idle) continue;
-    out.segments.push_back(analyse_segment(log, seg, rig.steady_state));
+    const auto from = [&](const std::vector<double>& column) {
+      return std::span<const double>(column).subspan(seg.first_row, seg.rows());
+    };
+    const SegmentRows rows{from(log.t_s), from(log.Fn_N), from(log.Ft_N), from(log.delta_mm), from(log.n_rpm)};
+    out.segments.push_back(analyse_segment(rows, seg, rig.steady_state));
   }
+  reduce_segments(out, rig, options);
+  return out;
+}
 
+void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const ReduceOptions& options) {
   std::vector<std::string> unsteady;
   TareTable tares(rig.speed.resolution_rpm);
   for (const auto& s : out.segments) {
     if (!s.steady) {
-      unsteady.push_back(describe(log, s) + ": " + s.unsteady_reason);
+      unsteady.push_back(describe(out.source, s) + ": " + s.unsteady_reason);
       continue;
     }
     if (s.segment.phase == forcelog::Phase::tare)
@@ -95,8 +101,8 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
     if (s.segment.phase != forcelog::Phase::work || !s.steady) continue;
     work_by_setpoint[std::llround(s.segment.setpoint_rpm / rig.speed.resolution_rpm)].push_back(&s);
   }
-  if (work_by_setpoint.empty()) throw std::runtime_error(log.source + ": no steady work segment to reduce");
-  if (tares.points().empty()) throw std::runtime_error(log.source + ": no steady tare segment (plate lifted) to correct with");
+  if (work_by_setpoint.empty()) throw std::runtime_error(out.source + ": no steady work segment to reduce");
+  if (tares.points().empty()) throw std::runtime_error(out.source + ": no steady tare segment (plate lifted) to correct with");
 
   for (const auto& [key, segs] : work_by_setpoint) {
     const double setpoint = segs.front()->segment.setpoint_rpm;
@@ -104,15 +110,15 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
     try {
       tare = tares.match(setpoint);
     } catch (const std::domain_error& e) {
-      throw std::runtime_error(fmt::format("{}: cannot correct the work segments at {:g} rpm: {}", log.source, setpoint, e.what()));
+      throw std::runtime_error(fmt::format("{}: cannot correct the work segments at {:g} rpm: {}", out.source, setpoint, e.what()));
     }
     if (tare.interpolated)
       out.warnings.push_back(fmt::format("{}: no tare at {:g} rpm; interpolated between the tares at {:g} and {:g} rpm",
-                                         log.source, setpoint, tare.lower_rpm, tare.upper_rpm));
+                                         out.source, setpoint, tare.lower_rpm, tare.upper_rpm));
     SetpointPoint point;
-    point.source = log.source;
-    point.material = log.material;
-    point.moisture_pct = log.moisture_pct;
+    point.source = out.source;
+    point.material = out.material;
+    point.moisture_pct = out.moisture_pct;
     point.setpoint_rpm = setpoint;
     point.tare = tare;
     std::vector<double> gd, tau, sigma, ratio, delta, steady;
@@ -129,7 +135,7 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
       rp.tare = rep_tare;
       rp.segment_index = static_cast<std::size_t>(s - out.segments.data());
       if (rp.stresses.sigma_Pa <= 0)
-        out.warnings.push_back(describe(log, *s) + fmt::format(": normal stress {:.1f} Pa is not positive", rp.stresses.sigma_Pa));
+        out.warnings.push_back(describe(out.source, *s) + fmt::format(": normal stress {:.1f} Pa is not positive", rp.stresses.sigma_Pa));
       gd.push_back(rp.stresses.gamma_dot_per_s);
       tau.push_back(rp.stresses.tau_Pa);
       sigma.push_back(rp.stresses.sigma_Pa);
@@ -148,10 +154,9 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
     point.steady_min_s = *std::min_element(steady.begin(), steady.end());
     point.equation = equations.size() == 1 ? *equations.begin() : "Eq. 1/Eq. 2";
     if (segs.size() < 2)
-      out.warnings.push_back(fmt::format("{}: only one repetition at {:g} rpm: no SD or confidence interval", log.source, setpoint));
+      out.warnings.push_back(fmt::format("{}: only one repetition at {:g} rpm: no SD or confidence interval", out.source, setpoint));
     out.points.push_back(point);
   }
-  return out;
 }
 
 Reduction reduce_logs(const std::vector<forcelog::ForceLog>& logs, const std::vector<profile::RigProfile>& rigs,

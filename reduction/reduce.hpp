@@ -2,6 +2,7 @@
 // The reduction of recorded force logs: segments -> steady windows -> per-segment means ->
 // tare matching -> Eqs. 1-4 per repetition -> statistics per setpoint -> ANOVA across logs.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -93,5 +94,17 @@ Reduction reduce_logs(const std::vector<forcelog::ForceLog>& logs, const std::ve
                       const ReduceOptions& options = {});
 
 const char* to_string(forcelog::Phase phase);
+
+// reduce_log's two halves, for a reduction that sees the rows once, a block at a time
+// (reduction/stream.hpp). The rows of one segment: index 0 is the segment's first row.
+struct SegmentRows {
+  std::span<const double> t_s, Fn_N, Ft_N, delta_mm, n_rpm;
+};
+// The steady window and channel means of one work or tare segment.
+SegmentResult analyse_segment(const SegmentRows& rows, const Segment& segment, const profile::SteadyState& criteria);
+// Everything after the segments: `out` has source, rig, material, moisture and every work and tare
+// segment's analysis in file order; adds the tares, Eqs. 1-4, the statistics and the warnings.
+// Throws as reduce_log does.
+void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const ReduceOptions& options);
 
 }  // namespace rheo::reduction

@@ -20,41 +20,68 @@ bool same_setpoint(double a_rpm, double b_rpm, double speed_resolution_rpm) {
   return std::abs(a_rpm - b_rpm) < 0.5 * speed_resolution_rpm;
 }
 
+SegmentSplitter::SegmentSplitter(double speed_resolution_rpm, bool has_setpoint, bool has_rep, bool speed_is_measured)
+    : resolution_rpm_(speed_resolution_rpm),
+      has_setpoint_(has_setpoint),
+      has_rep_(has_rep),
+      speed_is_measured_(speed_is_measured) {}
+
+double SegmentSplitter::rounded(double rpm) const { return std::round(rpm / resolution_rpm_) * resolution_rpm_; }
+
+bool SegmentSplitter::add(std::size_t row, forcelog::Phase phase, double n_rpm, double setpoint_rpm, int rep,
+                          Segment& done) {
+  const int rep_or_0 = has_rep_ ? rep : 0;
+  if (!started_) {
+    started_ = true;
+    current_ = Segment{phase, has_setpoint_ ? setpoint_rpm : rounded(n_rpm), 0, row, 0};
+    current_rep_ = rep_or_0;
+    return false;
+  }
+  double sp = 0;
+  if (has_setpoint_) {
+    sp = setpoint_rpm;
+  } else if (speed_is_measured_ && std::abs(n_rpm - current_.setpoint_rpm) <= resolution_rpm_) {
+    sp = current_.setpoint_rpm;
+  } else {
+    sp = rounded(n_rpm);
+  }
+  if (phase == current_.phase && same_setpoint(sp, current_.setpoint_rpm, resolution_rpm_) && rep_or_0 == current_rep_)
+    return false;
+  current_.end_row = row;
+  current_.rep = current_rep_;
+  done = current_;
+  current_ = Segment{phase, sp, 0, row, 0};
+  current_rep_ = rep_or_0;
+  return true;
+}
+
+bool SegmentSplitter::finish(std::size_t rows, Segment& done) {
+  if (!started_) return false;
+  started_ = false;
+  current_.end_row = rows;
+  current_.rep = current_rep_;
+  done = current_;
+  return true;
+}
+
 std::vector<Segment> split_segments(const forcelog::ForceLog& log, double speed_resolution_rpm) {
   std::vector<Segment> segments;
   const std::size_t n = log.rows();
-  if (n == 0) return segments;
   const bool has_setpoint = !log.setpoint_rpm.empty();
   const bool has_rep = !log.rep.empty();
-  auto rounded = [&](double rpm) { return std::round(rpm / speed_resolution_rpm) * speed_resolution_rpm; };
-  auto setpoint_of = [&](std::size_t i, double current) {
-    if (has_setpoint) return log.setpoint_rpm[i];
-    const double r = rounded(log.n_rpm[i]);
-    if (log.speed_is_measured && std::abs(log.n_rpm[i] - current) <= speed_resolution_rpm) return current;
-    return r;
-  };
-
-  Segment current{log.phase[0], has_setpoint ? log.setpoint_rpm[0] : rounded(log.n_rpm[0]), 0, 0, 0};
-  auto rep_of = [&](std::size_t row) { return has_rep ? log.rep[row] : 0; };
-  int current_rep = rep_of(0);
-  for (std::size_t i = 1; i <= n; ++i) {
-    bool boundary = (i == n);
-    double sp = current.setpoint_rpm;
-    if (!boundary) {
-      sp = setpoint_of(i, current.setpoint_rpm);
-      boundary = log.phase[i] != current.phase || !same_setpoint(sp, current.setpoint_rpm, speed_resolution_rpm) ||
-                 rep_of(i) != current_rep;
-    }
-    if (!boundary) continue;
-    current.end_row = i;
-    current.rep = current_rep;
-    segments.push_back(current);
-    if (i < n) {
-      current = Segment{log.phase[i], sp, 0, i, 0};
-      current_rep = rep_of(i);
-    }
+  SegmentSplitter splitter(speed_resolution_rpm, has_setpoint, has_rep, log.speed_is_measured);
+  Segment done;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (splitter.add(i, log.phase[i], log.n_rpm[i], has_setpoint ? log.setpoint_rpm[i] : 0.0, has_rep ? log.rep[i] : 0,
+                     done))
+      segments.push_back(done);
   }
+  if (splitter.finish(n, done)) segments.push_back(done);
+  assign_legs(segments, speed_resolution_rpm, has_rep);
+  return segments;
+}
 
+void assign_legs(std::vector<Segment>& segments, double speed_resolution_rpm, bool has_rep) {
   auto key_of = [&](double rpm) { return static_cast<long long>(std::llround(rpm / speed_resolution_rpm)); };
   // Legs, per phase, in file order: with `rep` within each repetition; without it the legs
   // decide the repetitions (a repetition ends when a leg would go a way it has already gone).
@@ -118,7 +145,6 @@ std::vector<Segment> split_segments(const forcelog::ForceLog& log, double speed_
       s.rep = ++visits[key];
     }
   }
-  return segments;
 }
 
 }  // namespace rheo::reduction

@@ -37,6 +37,32 @@ struct Segment {
 // down in the repetition of its way up instead of counting it as the next fill of the cell.
 std::vector<Segment> split_segments(const forcelog::ForceLog& log, double speed_resolution_rpm);
 
+// The first half of split_segments, a row at a time, for a caller that sees the rows once and in
+// order (the streaming reduction): where each segment ends. Reps and legs are not known yet
+// (Segment::rep is the `rep` column's value, 0 without it); assign_legs gives them.
+class SegmentSplitter {
+ public:
+  SegmentSplitter(double speed_resolution_rpm, bool has_setpoint, bool has_rep, bool speed_is_measured);
+  // Row `row` of the log (rows 0, 1, 2 ... in turn); setpoint_rpm and rep are ignored when the log
+  // has no such column. True when the row starts a new segment: the one before it is then `done`.
+  bool add(std::size_t row, forcelog::Phase phase, double n_rpm, double setpoint_rpm, int rep, Segment& done);
+  // After the last of `rows` rows: true, with the last segment in `done`, unless there were none.
+  bool finish(std::size_t rows, Segment& done);
+  // The segment the rows given so far belong to.
+  const Segment& current() const { return current_; }
+
+ private:
+  double rounded(double rpm) const;
+  double resolution_rpm_;
+  bool has_setpoint_, has_rep_, speed_is_measured_;
+  bool started_ = false;
+  Segment current_;
+  int current_rep_ = 0;
+};
+
+// The second half: legs and, without a `rep` column, repetitions, over all segments in file order.
+void assign_legs(std::vector<Segment>& segments, double speed_resolution_rpm, bool has_rep);
+
 bool same_setpoint(double a_rpm, double b_rpm, double speed_resolution_rpm);
 
 const char* to_string(Leg leg);

@@ -1,9 +1,11 @@
 #pragma once
 // Numbers of a force log: read with std::from_chars, written with std::to_chars in the shortest
 // form that reads back to the same double.
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -48,10 +50,56 @@ inline NumberStatus parse_double(std::string_view text, double& value) {
 // are exact doubles and one IEEE multiplication or division rounds w * 10^k correctly (Clinger's
 // fast path), which is what std::from_chars returns too; every other number goes to
 // std::from_chars itself.
+// Reads the run of decimal digits at `p`, appending them to `w` (w = w * 10^k + digits; it wraps
+// past 19 digits, which the caller counts and refuses), and returns where the run ends. Eight
+// bytes at a time where eight bytes are left before `end`: the digits among them are found and
+// converted without a branch per digit (the SWAR conversion of fast_float and simdjson).
+inline const char* read_digits(const char* p, const char* const end, std::uint64_t& w) {
+  static constexpr std::uint64_t powers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+  while (end - p >= 8) {
+    std::uint64_t chunk = 0;
+    std::memcpy(&chunk, p, 8);  // the first character in the lowest byte
+    // Digits become 0x00-0x09; a byte with a high nibble set, before or after adding 6, is not a
+    // digit. A carry out of a byte only comes from a non-digit and only spoils later bytes.
+    const std::uint64_t t = chunk ^ 0x3030303030303030;
+    const std::uint64_t non_digits = (t | (t + 0x0606060606060606)) & 0xF0F0F0F0F0F0F0F0;
+    const auto k = non_digits == 0 ? 8U : static_cast<unsigned>(std::countr_zero(non_digits)) / 8;
+    if (k == 0) {
+      return p;
+    }
+    // The k digits moved to the top bytes (zeros in front), then summed pairwise: 8 digits in
+    // three multiplications.
+    std::uint64_t v = (t & 0x0F0F0F0F0F0F0F0F) << (8 * (8 - k));
+    v = v * 10 + (v >> 8);
+    v = (((v & 0x000000FF000000FF) * (100 + (1000000ULL << 32))) +
+         (((v >> 16) & 0x000000FF000000FF) * (1 + (10000ULL << 32)))) >>
+        32;
+    w = w * powers[k] + v;
+    p += k;
+    if (k < 8) {
+      return p;
+    }
+  }
+  while (p != end && static_cast<unsigned>(static_cast<unsigned char>(*p) - '0') < 10) {
+    w = w * 10 + static_cast<unsigned>(*p - '0');
+    ++p;
+  }
+  return p;
+}
+
+// The reader's fast path. Reads a number that starts at `p` and matches
+//   [+-]? digits ('.' digits)? ([eE] [+-]? digits)?
+// stopping at the first byte after it, and returns that position; returns nullptr for anything
+// else (blanks, an empty field, "1.", ".5", "nan", "0x1", a number outside the range of a
+// double...), where the caller falls back to the checking path, parse_double, which gives the
+// exact message. Whatever it accepts, parse_double accepts with the same value, bit for bit:
+// up to 19 digits with a mantissa w <= 2^53 and a power of ten 10^k with |k| <= 22, w and 10^k
+// are exact doubles and one IEEE multiplication or division rounds w * 10^k correctly (Clinger's
+// fast path), which is what std::from_chars returns too; every other number goes to
+// std::from_chars itself.
 inline const char* scan_number(const char* p, const char* const end, double& value) {
   static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  const auto digit = [](char c) { return static_cast<unsigned>(static_cast<unsigned char>(c) - '0') < 10; };
   bool negative = false;
   if (p != end && (*p == '-' || *p == '+')) {
     negative = *p == '-';
@@ -60,10 +108,7 @@ inline const char* scan_number(const char* p, const char* const end, double& val
   const char* const number = negative ? p - 1 : p;  // what std::from_chars is given: no '+'
   std::uint64_t w = 0;
   const char* const int_begin = p;
-  while (p != end && digit(*p)) {
-    w = w * 10 + static_cast<unsigned>(*p - '0');
-    ++p;
-  }
+  p = read_digits(p, end, w);
   auto digits = p - int_begin;
   if (digits == 0) {
     return nullptr;
@@ -72,10 +117,7 @@ inline const char* scan_number(const char* p, const char* const end, double& val
   if (p != end && *p == '.') {
     ++p;
     const char* const frac_begin = p;
-    while (p != end && digit(*p)) {
-      w = w * 10 + static_cast<unsigned>(*p - '0');
-      ++p;
-    }
+    p = read_digits(p, end, w);
     if (p == frac_begin) {
       return nullptr;
     }
@@ -91,7 +133,7 @@ inline const char* scan_number(const char* p, const char* const end, double& val
     }
     const char* const exp_begin = p;
     std::int64_t e = 0;
-    while (p != end && digit(*p)) {
+    while (p != end && static_cast<unsigned>(static_cast<unsigned char>(*p) - '0') < 10) {
       if (e < 100000) {
         e = e * 10 + (*p - '0');
       }

@@ -1,0 +1,92 @@
+#include "reduction/stream.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <vector>
+
+#include "reduction/segments.hpp"
+
+namespace rheo::reduction {
+namespace {
+
+// Takes the rows as they come, finds the segments (SegmentSplitter) and analyses each work and
+// tare segment as soon as it ends, from a copy of its rows only.
+class StreamReducer final : public forcelog::RowSink {
+ public:
+  explicit StreamReducer(const RigOfLog& rig_of) : rig_of_(rig_of) {}
+
+  void begin(const forcelog::ForceLog& header) override {
+    rig_ = rig_of_(header);
+    out_.source = header.source;
+    out_.rig = rig_->id;
+    out_.material = header.material;
+    out_.moisture_pct = header.moisture_pct;
+    const auto has = [&](const char* name) {
+      return std::find(header.columns.begin(), header.columns.end(), name) != header.columns.end();
+    };
+    has_rep_ = has("rep");
+    splitter_.emplace(rig_->speed.resolution_rpm, has("setpoint_rpm"), has_rep_, header.speed_is_measured);
+  }
+
+  void rows(const forcelog::RowBlock& block) override {
+    const bool has_setpoint = !block.setpoint_rpm.empty();
+    for (std::size_t i = 0; i < block.rows; ++i) {
+      Segment done;
+      if (splitter_->add(block.first_row + i, block.phase[i], block.n_rpm[i], has_setpoint ? block.setpoint_rpm[i] : 0.0,
+                         has_rep_ ? block.rep[i] : 0, done)) {
+        segment_ended(done);
+      }
+      if (splitter_->current().phase != forcelog::Phase::idle) {  // idle rows are never analysed
+        t_s_.push_back(block.t_s[i]);
+        Fn_N_.push_back(block.Fn_N[i]);
+        Ft_N_.push_back(block.Ft_N[i]);
+        delta_mm_.push_back(block.delta_mm[i]);
+        n_rpm_.push_back(block.n_rpm[i]);
+      }
+    }
+    rows_ = block.first_row + block.rows;
+  }
+
+  // After the last row: the reduction, as reduce_log makes it.
+  LogReduction finish(const ReduceOptions& options) {
+    Segment done;
+    if (splitter_ && splitter_->finish(rows_, done)) segment_ended(done);
+    assign_legs(segments_, rig_ ? rig_->speed.resolution_rpm : 1.0, has_rep_);
+    // The analyses were made before the legs and repetitions were known; they did not use them.
+    std::size_t k = 0;
+    for (const auto& seg : segments_)
+      if (seg.phase != forcelog::Phase::idle) out_.segments[k++].segment = seg;
+    if (rig_) reduce_segments(out_, *rig_, options);
+    return std::move(out_);
+  }
+
+ private:
+  void segment_ended(const Segment& seg) {
+    segments_.push_back(seg);
+    if (seg.phase != forcelog::Phase::idle)
+      out_.segments.push_back(analyse_segment({t_s_, Fn_N_, Ft_N_, delta_mm_, n_rpm_}, seg, rig_->steady_state));
+    for (auto* column : {&t_s_, &Fn_N_, &Ft_N_, &delta_mm_, &n_rpm_}) column->clear();
+  }
+
+  const RigOfLog& rig_of_;
+  std::optional<profile::RigProfile> rig_;
+  std::optional<SegmentSplitter> splitter_;
+  bool has_rep_ = false;
+  std::size_t rows_ = 0;
+  std::vector<Segment> segments_;                            // every segment, idle ones too
+  std::vector<double> t_s_, Fn_N_, Ft_N_, delta_mm_, n_rpm_;  // the rows of the segment at hand
+  LogReduction out_;
+};
+
+}  // namespace
+
+StreamedReduction reduce_forcelog_file(const std::filesystem::path& file, const RigOfLog& rig_of,
+                                       const ReduceOptions& options, const forcelog::ReadOptions& read_options) {
+  StreamReducer reducer(rig_of);
+  StreamedReduction result;
+  result.header = forcelog::read_forcelog_rows(file, reducer, read_options);
+  result.reduction = reducer.finish(options);
+  return result;
+}
+
+}  // namespace rheo::reduction
