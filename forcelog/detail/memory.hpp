@@ -108,7 +108,7 @@ class MappedFile {
       return std::nullopt;
     }
     const auto size = static_cast<std::size_t>(st.st_size);
-    void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
     if (data == MAP_FAILED) {
       return std::nullopt;
     }

@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -40,41 +41,45 @@ inline NumberStatus parse_double(std::string_view text, double& value) {
   return NumberStatus::ok;
 }
 
-// The reader's fast path. Reads a number that starts at `p` and matches
-//   [+-]? digits ('.' digits)? ([eE] [+-]? digits)?
-// stopping at the first byte after it, and returns that position; returns nullptr for anything
-// else (blanks, an empty field, "1.", ".5", "nan", "0x1", a number outside the range of a
-// double...), where the caller falls back to the checking path, parse_double, which gives the
-// exact message. Whatever it accepts, parse_double accepts with the same value, bit for bit:
-// up to 19 digits with a mantissa w <= 2^53 and a power of ten 10^k with |k| <= 22, w and 10^k
-// are exact doubles and one IEEE multiplication or division rounds w * 10^k correctly (Clinger's
-// fast path), which is what std::from_chars returns too; every other number goes to
-// std::from_chars itself.
+// How many of the eight characters in `chunk` (the first in the lowest byte) are decimal digits
+// before the first one that is not; `t` gets chunk with the digits as their values (0-9).
+// Digits become 0x00-0x09; a byte with a high nibble set, before or after adding 6, is not a
+// digit. A carry out of a byte only comes from a non-digit and only spoils later bytes.
+inline unsigned leading_digits(std::uint64_t chunk, std::uint64_t& t) {
+  t = chunk ^ 0x3030303030303030;
+  const std::uint64_t non_digits = (t | (t + 0x0606060606060606)) & 0xF0F0F0F0F0F0F0F0;
+  return non_digits == 0 ? 8U : static_cast<unsigned>(std::countr_zero(non_digits)) / 8;
+}
+
+// The value of the first k (1-8) digits of `t` (as leading_digits left it): the digits moved to
+// the top bytes (zeros in front), then summed pairwise, 8 digits in three multiplications (the
+// SWAR conversion of fast_float and simdjson).
+inline std::uint64_t digits_value(std::uint64_t t, unsigned k) {
+  std::uint64_t v = (t & 0x0F0F0F0F0F0F0F0F) << (8 * (8 - k));
+  v = v * 10 + (v >> 8);
+  return (((v & 0x000000FF000000FF) * (100 + (1000000ULL << 32))) +
+          (((v >> 16) & 0x000000FF000000FF) * (1 + (10000ULL << 32)))) >>
+         32;
+}
+
+inline std::uint64_t load8(const char* p) {
+  std::uint64_t chunk = 0;
+  std::memcpy(&chunk, p, 8);
+  return chunk;
+}
+
 // Reads the run of decimal digits at `p`, appending them to `w` (w = w * 10^k + digits; it wraps
-// past 19 digits, which the caller counts and refuses), and returns where the run ends. Eight
-// bytes at a time where eight bytes are left before `end`: the digits among them are found and
-// converted without a branch per digit (the SWAR conversion of fast_float and simdjson).
+// past 19 digits, which the caller counts and refuses), and returns where the run ends; eight
+// bytes at a time where eight bytes are left before `end`.
 inline const char* read_digits(const char* p, const char* const end, std::uint64_t& w) {
   static constexpr std::uint64_t powers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
   while (end - p >= 8) {
-    std::uint64_t chunk = 0;
-    std::memcpy(&chunk, p, 8);  // the first character in the lowest byte
-    // Digits become 0x00-0x09; a byte with a high nibble set, before or after adding 6, is not a
-    // digit. A carry out of a byte only comes from a non-digit and only spoils later bytes.
-    const std::uint64_t t = chunk ^ 0x3030303030303030;
-    const std::uint64_t non_digits = (t | (t + 0x0606060606060606)) & 0xF0F0F0F0F0F0F0F0;
-    const auto k = non_digits == 0 ? 8U : static_cast<unsigned>(std::countr_zero(non_digits)) / 8;
+    std::uint64_t t = 0;
+    const unsigned k = leading_digits(load8(p), t);
     if (k == 0) {
       return p;
     }
-    // The k digits moved to the top bytes (zeros in front), then summed pairwise: 8 digits in
-    // three multiplications.
-    std::uint64_t v = (t & 0x0F0F0F0F0F0F0F0F) << (8 * (8 - k));
-    v = v * 10 + (v >> 8);
-    v = (((v & 0x000000FF000000FF) * (100 + (1000000ULL << 32))) +
-         (((v >> 16) & 0x000000FF000000FF) * (1 + (10000ULL << 32)))) >>
-        32;
-    w = w * powers[k] + v;
+    w = w * powers[k] + digits_value(t, k);
     p += k;
     if (k < 8) {
       return p;
@@ -87,7 +92,7 @@ inline const char* read_digits(const char* p, const char* const end, std::uint64
   return p;
 }
 
-// The reader's fast path. Reads a number that starts at `p` and matches
+// The reader's number. Reads a number that starts at `p` and matches
 //   [+-]? digits ('.' digits)? ([eE] [+-]? digits)?
 // stopping at the first byte after it, and returns that position; returns nullptr for anything
 // else (blanks, an empty field, "1.", ".5", "nan", "0x1", a number outside the range of a
@@ -97,7 +102,7 @@ inline const char* read_digits(const char* p, const char* const end, std::uint64
 // are exact doubles and one IEEE multiplication or division rounds w * 10^k correctly (Clinger's
 // fast path), which is what std::from_chars returns too; every other number goes to
 // std::from_chars itself.
-inline const char* scan_number(const char* p, const char* const end, double& value) {
+inline const char* scan_any_number(const char* p, const char* const end, double& value) {
   static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   bool negative = false;
@@ -154,6 +159,43 @@ inline const char* scan_number(const char* p, const char* const end, double& val
   if (ec != std::errc() || ptr != p || !std::isfinite(value)) {
     return nullptr;
   }
+  return p;
+}
+
+// scan_any_number for what a force log mostly holds, [+-]? d{1,7} ('.' d{1,7})? without an
+// exponent, with 18 bytes of input or more left: two eight-byte loads, no loop, and at most 14
+// digits, so always Clinger's exact case, the double scan_any_number gives too. Anything else
+// goes to scan_any_number.
+[[gnu::always_inline]] inline const char* scan_number(const char* p, const char* const end, double& value) {
+  static constexpr double powers[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
+  static constexpr std::uint64_t int_powers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+  const char* const start = p;
+  if (end - p < 18) {
+    return scan_any_number(start, end, value);
+  }
+  const bool negative = *p == '-';
+  p += negative || *p == '+' ? 1 : 0;
+  std::uint64_t t = 0;
+  const unsigned int_digits = leading_digits(load8(p), t);
+  if (int_digits == 0 || int_digits == 8) {
+    return scan_any_number(start, end, value);
+  }
+  std::uint64_t w = digits_value(t, int_digits);
+  p += int_digits;
+  unsigned frac_digits = 0;
+  if (*p == '.') {
+    frac_digits = leading_digits(load8(p + 1), t);
+    if (frac_digits == 0 || frac_digits == 8) {
+      return scan_any_number(start, end, value);
+    }
+    w = w * int_powers[frac_digits] + digits_value(t, frac_digits);
+    p += 1 + frac_digits;
+  }
+  if (*p == 'e' || *p == 'E') {
+    return scan_any_number(start, end, value);
+  }
+  const double d = static_cast<double>(w) / powers[frac_digits];
+  value = negative ? -d : d;
   return p;
 }
 

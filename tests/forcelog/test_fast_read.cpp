@@ -137,6 +137,12 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
     }
     double scanned = 0;
     const char* end = detail::scan_number(text.data(), text.data() + text.size(), scanned);
+    // The same number inside a row, with input after it (where scan_number reads eight bytes at a
+    // time): it must stop at the comma with the same value.
+    const std::string in_row = text + ",98765432109876543210";
+    double scanned_in_row = 0;
+    const char* end_in_row = detail::scan_number(in_row.data(), in_row.data() + in_row.size(), scanned_in_row);
+    REQUIRE((end_in_row == nullptr) == (end == nullptr));
     double checked = 0;
     const auto status = detail::parse_double(text, checked);
     const std::string unsigned_text = text.starts_with('+') ? text.substr(1) : text;
@@ -148,6 +154,8 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
     }
     ++fast;
     REQUIRE(end == text.data() + text.size());
+    REQUIRE(end_in_row == in_row.data() + text.size());
+    REQUIRE(std::bit_cast<std::uint64_t>(scanned_in_row) == std::bit_cast<std::uint64_t>(scanned));
     REQUIRE(status == detail::NumberStatus::ok);
     INFO(text);
     REQUIRE(std::bit_cast<std::uint64_t>(scanned) == std::bit_cast<std::uint64_t>(checked));
@@ -158,9 +166,15 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
   for (const std::string text : {"9007199254740992", "9007199254740993", "9007199254740993e22", "1e22", "1e23", "1e-22",
                                  "1e-23", "1234567890123456789", "12345678901234567890", "0.1", "-0",
                                  "4.9406564584124654e-324", "2.2250738585072011e-308", "1.7976931348623157e308",
-                                 "0.000000000000000000000000000001", "123456789012345678901234567890e-10"}) {
+                                 "0.000000000000000000000000000001", "123456789012345678901234567890e-10",
+                                 "1234567.1234567", "-1234567.1234567", "12345678.1", "1.12345678", "+0.5", "7"}) {
     double scanned = 0, checked = 0;
     REQUIRE(detail::scan_number(text.data(), text.data() + text.size(), scanned) == text.data() + text.size());
+    const std::string in_row = text + "\n1111111111111111111";
+    double scanned_in_row = 0;
+    REQUIRE(detail::scan_number(in_row.data(), in_row.data() + in_row.size(), scanned_in_row) ==
+            in_row.data() + text.size());
+    CHECK(std::bit_cast<std::uint64_t>(scanned_in_row) == std::bit_cast<std::uint64_t>(scanned));
     REQUIRE(detail::parse_double(text, checked) == detail::NumberStatus::ok);
     INFO(text);
     CHECK(std::bit_cast<std::uint64_t>(scanned) == std::bit_cast<std::uint64_t>(checked));
@@ -171,6 +185,8 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
   for (const std::string text : {"", "+", "-", "1.", ".5", "1e", "1e+", "nan", "inf", "0x10", "+-1", "1e999", "1 "}) {
     INFO(text);
     CHECK(detail::scan_number(text.data(), text.data() + text.size(), v) != text.data() + text.size());
+    const std::string in_row = text + ",,,,,,,,,,,,,,,,,,,,";
+    CHECK(detail::scan_number(in_row.data(), in_row.data() + in_row.size(), v) != in_row.data() + text.size());
   }
 }
 
