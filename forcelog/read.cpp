@@ -187,6 +187,9 @@ class Parser {
                : "expected a header line (column names) after the metadata block, got end of file");
     }
     sink_.begin(log_);
+    if (!sink_.keeps_text()) {
+      text_columns_.clear();  // still checked (fast_row, row) but not copied
+    }
     data_rows(lines);
     flush();
     return std::move(log_);

@@ -36,6 +36,7 @@ struct RowBlock {
   std::span<const double> setpoint_rpm;  // empty when the log has no such column
   std::span<const std::int32_t> rep;     // empty when the log has no such column
   std::span<const TextColumn> extra;     // in the order of ForceLog::extra, `rows` fields each
+                                         // (none when the sink does not keep text)
 };
 
 // Where the streaming reader puts what it reads.
@@ -52,6 +53,9 @@ class RowSink {
   }
   // The rows, in file order, a few thousand at a time.
   virtual void rows(const RowBlock& block) = 0;
+  // False for a sink that reads no text column (RowBlock::extra then has no fields; the numeric
+  // ones among them are still checked to be numbers).
+  virtual bool keeps_text() const { return true; }
 };
 
 // Reads the input as read_forcelog does — the same checks, values and errors — but hands its rows

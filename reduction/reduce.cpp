@@ -12,7 +12,7 @@ namespace rheo::reduction {
 namespace {
 
 ChannelMean mean_sd(std::span<const double> v, std::size_t first, std::size_t end) {
-  const Summary s = summarize(v.subspan(first, end - first));
+  const Summary s = mean_and_sd(v.subspan(first, end - first));
   return {s.mean, s.sd};
 }
 

@@ -11,7 +11,7 @@ double student_t_975(double degrees_of_freedom) {
   return boost::math::quantile(boost::math::students_t(degrees_of_freedom), 0.975);
 }
 
-Summary summarize(std::span<const double> values) {
+Summary mean_and_sd(std::span<const double> values) {
   Summary s;
   s.n = values.size();
   if (s.n == 0) return s;
@@ -20,6 +20,12 @@ Summary summarize(std::span<const double> values) {
   double ss = 0;
   for (double v : values) ss += (v - s.mean) * (v - s.mean);
   s.sd = std::sqrt(ss / static_cast<double>(s.n - 1));
+  return s;
+}
+
+Summary summarize(std::span<const double> values) {
+  Summary s = mean_and_sd(values);
+  if (s.n < 2) return s;
   s.ci95_half = student_t_975(static_cast<double>(s.n - 1)) * s.sd / std::sqrt(static_cast<double>(s.n));
   return s;
 }

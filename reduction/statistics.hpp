@@ -15,6 +15,9 @@ struct Summary {
 };
 
 Summary summarize(std::span<const double> values);
+// What summarize gives without the confidence interval (whose t quantile was a tenth of the
+// reduction's time where only the mean and SD are used): n, mean, sd, bit for bit the same.
+Summary mean_and_sd(std::span<const double> values);
 
 // Two-sided 95 % Student-t quantile t_{0.975, dof}.
 double student_t_975(double degrees_of_freedom);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -16,14 +17,15 @@ class LineFitSums {
  public:
   LineFitSums(std::span<const double> t_s, std::span<const double> y) : t0_(t_s.front()), y0_(y.front()) {
     const std::size_t n = t_s.size();
-    st_.assign(n + 1, 0.0);
-    stt_.assign(n + 1, 0.0);
-    sy_.assign(n + 1, 0.0);
-    syy_.assign(n + 1, 0.0);
-    sty_.assign(n + 1, 0.0);
-    lag_yy_.assign(n, 0.0);
-    lag_ty_.assign(n, 0.0);
-    lag_tt_.assign(n, 0.0);
+    // Every entry is written below: no zero-fill first (it was a fifth of the reduction's time).
+    for (auto* sums : {&st_, &stt_, &sy_, &syy_, &sty_}) {
+      *sums = std::make_unique_for_overwrite<double[]>(n + 1);
+      (*sums)[0] = 0.0;
+    }
+    for (auto* sums : {&lag_yy_, &lag_ty_, &lag_tt_}) {
+      *sums = std::make_unique_for_overwrite<double[]>(n);
+      (*sums)[0] = 0.0;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const double t = t_s[i] - t0_, v = y[i] - y0_;
       st_[i + 1] = st_[i] + t;
@@ -86,8 +88,8 @@ class LineFitSums {
 
  private:
   double t0_, y0_;
-  std::vector<double> st_, stt_, sy_, syy_, sty_;
-  std::vector<double> lag_yy_, lag_ty_, lag_tt_;
+  std::unique_ptr<double[]> st_, stt_, sy_, syy_, sty_;  // n + 1 entries: sums of the first k samples
+  std::unique_ptr<double[]> lag_yy_, lag_ty_, lag_tt_;    // n entries: sums of the pairs starting before k
 };
 
 struct Limits {

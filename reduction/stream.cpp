@@ -30,22 +30,22 @@ class StreamReducer final : public forcelog::RowSink {
 
   void rows(const forcelog::RowBlock& block) override {
     const bool has_setpoint = !block.setpoint_rpm.empty();
+    std::size_t from = 0;  // the block's rows [from, i) belong to the splitter's current segment
     for (std::size_t i = 0; i < block.rows; ++i) {
       Segment done;
       if (splitter_->add(block.first_row + i, block.phase[i], block.n_rpm[i], has_setpoint ? block.setpoint_rpm[i] : 0.0,
                          has_rep_ ? block.rep[i] : 0, done)) {
+        keep(block, from, i, done.phase);
         segment_ended(done);
-      }
-      if (splitter_->current().phase != forcelog::Phase::idle) {  // idle rows are never analysed
-        t_s_.push_back(block.t_s[i]);
-        Fn_N_.push_back(block.Fn_N[i]);
-        Ft_N_.push_back(block.Ft_N[i]);
-        delta_mm_.push_back(block.delta_mm[i]);
-        n_rpm_.push_back(block.n_rpm[i]);
+        from = i;
       }
     }
+    if (block.rows > 0) keep(block, from, block.rows, splitter_->current().phase);
     rows_ = block.first_row + block.rows;
   }
+
+  // The reduction reads no text column.
+  bool keeps_text() const override { return false; }
 
   // After the last row: the reduction, as reduce_log makes it.
   LogReduction finish(const ReduceOptions& options) {
@@ -61,6 +61,20 @@ class StreamReducer final : public forcelog::RowSink {
   }
 
  private:
+  // Rows [from, to) of the block, of the segment at hand: kept unless it is idle (never analysed).
+  void keep(const forcelog::RowBlock& block, std::size_t from, std::size_t to, forcelog::Phase phase) {
+    if (phase == forcelog::Phase::idle || from == to) return;
+    const auto append = [&](std::vector<double>& kept, std::span<const double> column) {
+      kept.insert(kept.end(), column.begin() + static_cast<std::ptrdiff_t>(from),
+                  column.begin() + static_cast<std::ptrdiff_t>(to));
+    };
+    append(t_s_, block.t_s);
+    append(Fn_N_, block.Fn_N);
+    append(Ft_N_, block.Ft_N);
+    append(delta_mm_, block.delta_mm);
+    append(n_rpm_, block.n_rpm);
+  }
+
   void segment_ended(const Segment& seg) {
     segments_.push_back(seg);
     if (seg.phase != forcelog::Phase::idle)
