@@ -10,11 +10,11 @@
 //                 the kernel's page zeroing costs on this machine; part of every parse)
 //   parse         forcelog::read_forcelog (validating reader, every field converted)
 //   reduce        reduction::reduce_log on the parsed log (segments, steady windows, Eqs. 1-4)
-//   end_to_end    parse + reduce, the whole log in memory (what `rheo reduce` does with --visits)
+//   end_to_end    parse + reduce, the whole log in memory (what `rheo reduce` does)
 //   parse_rows    forcelog::read_forcelog_rows: the same reader, every field converted and
 //                 checked, the rows handed out a block at a time and dropped (no log in memory)
 //   stream        reduction::reduce_forcelog_file: read + reduce in one pass, the rows never
-//                 materialised (what `rheo reduce` does); its result is checked to be reduce_log's
+//                 all in memory; its result is checked to be reduce_log's
 // then the throughput ratios to the ceiling and the load average before and after. The stages
 // run one after the other in one process, so each ratio compares runs under the same load.
 // --only parse|reduce|parse_rows|stream runs that stage (and what it needs) alone, for a profiler.
