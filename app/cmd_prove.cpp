@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include <unistd.h>
+
 #include "app/commands.hpp"
 #include "diagnose/diagnosis.hpp"
 #include "reduction/visits.hpp"
@@ -108,20 +110,23 @@ void print_proof(const nlohmann::json& s, std::ostream& out) {
                      s["null_cases"].get<int>(),
                      s["null_none_rate"].is_number() ? 100 * s["null_none_rate"].get<double>() : 0.0);
   // Per effect: cases, found (right), misnamed (another effect named), missed (none), cannot tell.
-  std::map<std::string, std::array<int, 5>> rows;
+  std::map<std::string, std::array<int, 6>> rows;
   for (const auto& c : s["cases"]) {
     auto& r = rows[c["effect"].get<std::string>()];
     r[0]++;
+    if (!c.value("detectable", true)) r[5]++;
     const std::string named = c["named"].get<std::string>();
     if (c["right"].get<bool>()) r[1]++;
     else if (named == "none") r[3]++;
     else if (named == "unidentifiable") r[4]++;
     else r[2]++;
   }
-  out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12}\n", "true effect", "cases", "right", "misnamed", "missed",
-                     "cannot tell");
+  // "below limit": cases whose effect stays under the detection limit even at the top of its
+  // range on their design (λ < 25, prove/case.cpp); `none` is right for them.
+  out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12} {:>12}\n", "true effect", "cases", "right", "misnamed", "missed",
+                     "cannot tell", "below limit");
   for (const auto& [id, r] : rows)
-    out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12}\n", id, r[0], r[1], r[2], r[3], r[4]);
+    out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12} {:>12}\n", id, r[0], r[1], r[2], r[3], r[4], r[5]);
 }
 
 void run_prove(const ProveRunArgs& args) {
@@ -136,18 +141,31 @@ void run_prove(const ProveRunArgs& args) {
   std::mutex say;
   const unsigned threads = args.threads > 0 ? static_cast<unsigned>(args.threads)
                                             : std::max(1u, std::thread::hardware_concurrency());
+  const bool terminal = isatty(STDERR_FILENO) != 0;
   auto worker = [&] {
     for (std::size_t k = next++; k < specs.size(); k = next++) {
-      cases[k] = prove::make_case(specs[k], bed, rig);
-      diagnoses[k] = diagnose_blind(cases[k], curve, rig);
+      try {
+        cases[k] = prove::make_case(specs[k], bed, rig);
+        diagnoses[k] = diagnose_blind(cases[k], curve, rig);
+      } catch (const std::exception& e) {
+        // A case the generator could not make is scored as a failure, not dropped.
+        cases[k].spec = specs[k];
+        cases[k].truth.effect = specs[k].effect;
+        cases[k].truth.size = specs[k].size;
+        diagnoses[k] = {{"verdict", "error"}, {"effects", nlohmann::json::array()},
+                        {"parameters", nlohmann::json::object()}, {"error", std::string("make_case: ") + e.what()}};
+      }
       std::lock_guard lock(say);
-      std::cerr << fmt::format("\rrheo prove: {}/{} cases diagnosed", ++done, specs.size()) << std::flush;
+      ++done;
+      if (terminal) std::cerr << fmt::format("\rrheo prove: {}/{} cases diagnosed", done.load(), specs.size()) << std::flush;
+      else if (done % 10 == 0 || done == specs.size())
+        std::cerr << fmt::format("rheo prove: {}/{} cases diagnosed\n", done.load(), specs.size());
     }
   };
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  std::cerr << "\n";
+  if (terminal) std::cerr << "\n";
   nlohmann::json summary = prove::score(
       [&] {
         std::vector<prove::Truth> truths;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -49,6 +50,28 @@ double Baseline::ratio_at(std::size_t visit, double gamma_dot_per_s) const {
   const double w = (std::log(g) - std::log(lo->gamma_dot_per_s)) /
                    (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
   return lo->ratio + w * (hi->ratio - lo->ratio);
+}
+
+double Baseline::solid_fraction_at(std::size_t visit, double gamma_dot_per_s) const {
+  const auto& pts = curves_[curve_index(visit)].points;
+  for (const auto& p : pts)
+    if (!(p.solid_fraction > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double g = mapped_rate(visit, gamma_dot_per_s);
+  if (g <= pts.front().gamma_dot_per_s) return pts.front().solid_fraction;
+  if (g >= pts.back().gamma_dot_per_s) return pts.back().solid_fraction;
+  const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
+                                   [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
+  const auto lo = hi - 1;
+  const double w = (std::log(g) - std::log(lo->gamma_dot_per_s)) /
+                   (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
+  return lo->solid_fraction + w * (hi->solid_fraction - lo->solid_fraction);
+}
+
+bool Baseline::has_solid_fraction() const {
+  for (const auto& c : curves_)
+    for (const auto& p : c.points)
+      if (!(p.solid_fraction > 0)) return false;
+  return true;
 }
 
 void Baseline::check_coverage(const VisitColumns& visits) const {

@@ -26,6 +26,10 @@ class Baseline {
   double ratio_at(std::size_t visit, double gamma_dot_per_s) const;
   // The curve's rate that has the same inertial number as this visit at this rate.
   double mapped_rate(std::size_t visit, double gamma_dot_per_s) const;
+  // The curve's solid fraction φ for visit i sheared at `gamma_dot_per_s`, interpolated as τ/σ
+  // is; NaN when the curve does not give φ at every point.
+  double solid_fraction_at(std::size_t visit, double gamma_dot_per_s) const;
+  bool has_solid_fraction() const;
   double inertial_number(std::size_t visit, double gamma_dot_per_s) const;
   std::size_t curve_index(std::size_t visit) const { return curve_of_log_[log_of_visit_[visit]]; }
   std::size_t curves() const { return curves_.size(); }

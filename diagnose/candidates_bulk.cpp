@@ -110,16 +110,31 @@ CandidatePtr dilatancy() {
       .entry = "B10",
       .signature = "the bed height rising with the inertial number, with transients after each speed step",
       .separating = "the bed-height transients after speed steps, against the simulated solid fraction",
-      .plan = "none",
-      .variants = [](const VisitColumns&) { return std::vector<Variant>{}; },
+      .plan = "sigma_series",
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"φ falling with I", {{"dphi_dI", "", 0.01, 3.0, true}}}};
+          },
       .cannot_constrain =
-          [](const VisitColumns&) -> std::optional<std::string> {
-        return "dilatancy moves the bed height, and Eq. 4 already takes the measured height, so τ/σ(γ̇) does not show "
-               "it; this diagnosis does not fit the bed height against the simulated solid fraction";
+          [](const VisitColumns& v) -> std::optional<std::string> {
+        // Eq. 4 takes the measured height, so τ/σ(γ̇) does not show dilatancy; only the bed height can.
+        if (!v.curves_give_solid_fraction)
+          return "dilatancy moves the bed height, and Eq. 4 already takes the measured height, so τ/σ(γ̇) does not "
+                 "show it; the simulated curve gives no solid fraction to predict the bed height from";
+        if (v.delta_se_mm.size() != v.size()) return "the logs carry no bed height";
+        return std::nullopt;
       },
       .look_alikes = {},
-      .apply = [](const VisitColumns&, const Baseline&, std::size_t, std::span<const double>, Prediction&) {},
-      .describe = [](std::size_t, std::span<const double>, std::span<const double>) { return std::string(); },
+      .apply =
+          [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
+            // φ = φ_c − Δφ·I beyond the simulation's own, so a bed of fixed mass stands at δ ∝ 1/φ (catalogue B10).
+            for (std::size_t i = 0; i < v.size(); ++i) p.phi_shift[i] += th[0] * b.inertial_number(i, v.gamma_dot_per_s[i]);
+          },
+      .describe =
+          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+            return fmt::format("the packing loosening with the inertial number beyond the simulation's, Δφ/ΔI = {}",
+                               with_error(th[0], hw[0], ""));
+          },
   });
 }
 

@@ -16,6 +16,7 @@ struct VisitColumns {
 
   std::vector<double> ratio, ratio_se;  // measured τ/σ_n and its window standard error
   std::vector<double> gamma_dot_per_s, sigma_Pa, tau_Pa, n_rpm, delta_mm, Ft_N, Fn_N;
+  std::vector<double> delta_se_mm;      // the bed height's window standard error
   std::vector<double> moisture_pct;     // the log's moisture (NaN when unknown)
   std::vector<double> elapsed_s, strain;
   std::vector<double> tare_gap_s;       // window centre minus the matched tare's centre
@@ -27,6 +28,7 @@ struct VisitColumns {
   std::size_t fills = 0, logs = 0;
   std::vector<std::string> log_sources;
   std::vector<std::optional<double>> moisture_after_pct;  // per log
+  bool curves_give_solid_fraction = false;  // every simulated point has φ: the bed height can be fitted
 
   // Geometry and grains, for the inertial number and the mean radius.
   double particle_d_mm = 0.3, particle_density_kg_m3 = 1450;

@@ -35,6 +35,9 @@ constexpr double isolated_outlier_robust_sd = 4.5;
 // τ/σ) to be named: below it, it is smaller than the rig's repeatability from fill to fill and
 // no lab decision would change.
 constexpr double minimum_footprint = 0.002;
+// ... or the predicted bed height by this much (RMS, mm): the visit scatter floor of the height
+// (model.hpp), below which a height change is the LVDT's resolution, not the bed [E].
+constexpr double minimum_height_footprint_mm = 0.003;
 
 VisitColumns columns(const DiagnosisInput& in) {
   const auto& visits = in.visits.visits;
@@ -77,6 +80,7 @@ VisitColumns columns(const DiagnosisInput& in) {
     c.n_rpm.push_back(v.n_rpm.mean);
     c.setpoint_rpm.push_back(v.setpoint_rpm);
     c.delta_mm.push_back(v.delta_mm.mean);
+    c.delta_se_mm.push_back(v.delta_mm.se);
     c.Ft_N.push_back(v.Ft_N.mean);
     c.Fn_N.push_back(v.Fn_N.mean);
     c.moisture_pct.push_back(v.moisture_pct.value_or(std::numeric_limits<double>::quiet_NaN()));
@@ -95,6 +99,10 @@ VisitColumns columns(const DiagnosisInput& in) {
     for (const auto& name : channel_names) c.channels[name].push_back(v.extra.at(name).mean);
   }
   c.fills = fill_id.size();
+  c.curves_give_solid_fraction = !in.curves.empty();
+  for (const auto& curve : in.curves)
+    for (const auto& p : curve.points)
+      if (!(p.solid_fraction > 0)) c.curves_give_solid_fraction = false;
   c.logs = logs;
   while (c.log_sources.size() < logs) c.log_sources.push_back(fmt::format("log {}", c.log_sources.size() + 1));
   c.moisture_after_pct.resize(logs);
@@ -241,7 +249,10 @@ struct Tried {
   std::string why_not;
   double delta_bic = 0;
   double footprint = 0;  // RMS change of the calibrated prediction, τ/σ
+  double height_footprint_mm = 0;  // RMS change of the predicted bed height
+  double height_heldout_mm = 0;
   bool supported = false;
+  bool material() const { return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm; }
 };
 
 std::string join(const std::vector<std::string>& v, const std::string& sep) {
@@ -278,6 +289,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   ModelFit base = fit_model(model, {}, use, options);
   base.heldout_rmse = heldout_rmse(model, base, folds, use, options);
   const double base_visit_heldout = heldout_rmse(model, base, visit_folds, use, options);
+  // The bed height is predicted from the other visits of the same fill (its level is the fill's own).
+  const double base_height_heldout = height_heldout_rmse(model, base, visit_folds, use, options);
   d.fit_before = summary(v, base, use);
 
   const Location where = locate(v, base, use);
@@ -285,7 +298,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   std::vector<Tried> tried;
   for (const auto& c : candidates()) {
-    Tried t{c.get(), {}, true, "", 0, 0, false};
+    Tried t{c.get(), {}, true, "", 0, 0, 0, 0, false};
     if (auto why = c->cannot_constrain(v)) {
       t.constrained = false;
       t.why_not = *why;
@@ -310,8 +323,18 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       ++n_used;
     }
     t.footprint = std::sqrt(footprint / static_cast<double>(std::max<std::size_t>(n_used, 1)));
-    const bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
-                          visit_heldout < heldout_improvement * base_visit_heldout;
+    bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
+                    visit_heldout < heldout_improvement * base_visit_heldout;
+    if (model.fits_heights()) {
+      double moved = 0;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (use[i]) moved += std::pow(t.fit.gls.height_fitted[i] - base.gls.height_fitted[i], 2);
+      t.height_footprint_mm = std::sqrt(moved / static_cast<double>(std::max<std::size_t>(n_used, 1)));
+      if (t.height_footprint_mm > 1e-6) {
+        t.height_heldout_mm = height_heldout_rmse(model, t.fit, visit_folds, use, options);
+        predicts = predicts || t.height_heldout_mm < heldout_improvement * base_height_heldout;
+      }
+    }
     t.supported = t.delta_bic <= name_threshold_bic && predicts;
     tried.push_back(std::move(t));
   }
@@ -322,7 +345,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   // The best explanation sets the size of the mismatch: when it moves the prediction by less than
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
   // would only be fitting the noise harder).
-  if (!supported.empty() && supported.front()->footprint < minimum_footprint) {
+  if (!supported.empty() && !supported.front()->material()) {
     notes.push_back(fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
                                 "below the {:.3f} that a fill-to-fill repeatability allows: not named",
                                 supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
@@ -419,6 +442,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       r.delta_bic = t.delta_bic;
       r.heldout_rmse = t.fit.heldout_rmse;
       r.footprint = t.footprint;
+      r.height_footprint_mm = t.height_footprint_mm;
+      r.height_heldout_mm = t.height_heldout_mm;
       r.supported = t.supported;
       for (std::size_t j = 0; j < t.fit.theta.size(); ++j) r.parameters[t.fit.specs[j].name] = t.fit.theta[j];
     }

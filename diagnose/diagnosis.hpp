@@ -56,6 +56,8 @@ struct CandidateResult {
   double delta_bic = 0;         // candidate BIC - baseline BIC (negative: better)
   double heldout_rmse = 0;
   double footprint = 0;         // RMS change it makes to the calibrated prediction, τ/σ
+  double height_footprint_mm = 0;  // ... and to the predicted bed height, mm (0 when heights are not fitted)
+  double height_heldout_mm = 0;    // held-out RMSE of the bed height (visits left out within fills), mm
   bool supported = false;       // earned its place (ΔBIC, held-out error, footprint)
   std::map<std::string, double> parameters;
 };

@@ -256,4 +256,29 @@ double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<
   return std::sqrt(sum / static_cast<double>(count));
 }
 
+double height_heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
+                           const std::vector<char>& use, const FitOptions& options) {
+  if (!model.fits_heights()) return std::numeric_limits<double>::infinity();
+  const auto& v = model.visits();
+  double sum = 0;
+  std::size_t count = 0;
+  FitOptions local = options;
+  local.extra_starts = 0;
+  local.max_evaluations = std::min(options.max_evaluations, 300);
+  for (const auto& fold : folds) {
+    std::vector<char> train = use;
+    for (std::size_t i : fold) train[i] = 0;
+    if (count_used(train) < static_cast<std::size_t>(full.parameters) + 2) continue;
+    const ModelFit f = fit_model(model, full.terms, train, local, &full);
+    for (std::size_t i : fold) {
+      const double pred = f.gls.height_fitted[i];
+      if (!(pred > 0)) continue;  // a fill with no visit left to set its level
+      sum += (v.delta_mm[i] - pred) * (v.delta_mm[i] - pred);
+      ++count;
+    }
+  }
+  if (2 * count < count_used(use)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(sum / static_cast<double>(count));
+}
+
 }  // namespace rheo::diagnose

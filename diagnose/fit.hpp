@@ -53,6 +53,12 @@ std::vector<std::vector<std::size_t>> interleaved_folds(const VisitColumns& v, c
 double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
                     const std::vector<char>& use, const FitOptions& options);
 
+// Root-mean-square error of the bed height on the held-out visits (mm), each fold refitted from
+// `full`; the fold's fills keep their levels from their other visits. Infinity when heights are
+// not fitted or too few visits could be predicted.
+double height_heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
+                           const std::vector<char>& use, const FitOptions& options);
+
 // The prediction of a fitted model (terms applied to the baseline).
 void predict(const Model& model, const std::vector<Term>& terms, const std::vector<double>& theta, Prediction& p);
 

@@ -52,6 +52,10 @@ nlohmann::json to_json(const Diagnosis& d) {
       cj["delta_bic"] = c.delta_bic;
       cj["heldout_rmse"] = std::isfinite(c.heldout_rmse) ? nlohmann::json(c.heldout_rmse) : nlohmann::json(nullptr);
       cj["footprint"] = c.footprint;
+      if (c.height_footprint_mm > 0) {
+        cj["height_footprint_mm"] = c.height_footprint_mm;
+        cj["height_heldout_mm"] = c.height_heldout_mm;
+      }
       cj["supported"] = c.supported;
       cj["parameters"] = c.parameters;
     } else {

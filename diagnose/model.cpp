@@ -12,6 +12,7 @@ void Prediction::reset(std::size_t n) {
   rate_factor.assign(n, 1.0);
   cap.assign(n, std::numeric_limits<double>::infinity());
   delta.assign(n, 0.0);
+  phi_shift.assign(n, 0.0);
   sim.clear();
   sim_given = false;
 }
@@ -23,6 +24,58 @@ Model::Model(const VisitColumns& visits, const Baseline& baseline) : v_(visits),
     nominal_[i] = base_.ratio_at(i, v_.gamma_dot_per_s[i]);
     curve_[i] = static_cast<int>(base_.curve_index(i));
   }
+  heights_ = base_.has_solid_fraction() && v_.delta_se_mm.size() == v_.size() && v_.size() > 0;
+  if (heights_) {
+    phi_.resize(v_.size());
+    for (std::size_t i = 0; i < v_.size(); ++i) {
+      phi_[i] = base_.solid_fraction_at(i, v_.gamma_dot_per_s[i]);
+      if (!(phi_[i] > 0) || !(v_.delta_mm[i] > 0)) heights_ = false;
+    }
+  }
+  if (heights_) {
+    // σ_δ by maximum likelihood of the baseline heights (a golden-section search in log σ_δ),
+    // never below the floor; held for every candidate.
+    Prediction p;
+    p.reset(v_.size());
+    const std::vector<char> all(v_.size(), 1);
+    double lo = std::log(height_scatter_floor_mm), hi = std::log(1.0);
+    const double g = 0.5 * (3 - std::sqrt(5.0));
+    for (int k = 0; k < 60; ++k) {
+      const double a = lo + g * (hi - lo), b = hi - g * (hi - lo);
+      if (height_loglik(p, std::exp(a), all, nullptr) > height_loglik(p, std::exp(b), all, nullptr)) hi = b;
+      else lo = a;
+    }
+    height_scatter_mm_ = std::exp(0.5 * (lo + hi));
+  }
+}
+
+double Model::height_loglik(const Prediction& p, double scatter_mm, const std::vector<char>& use,
+                            std::vector<double>* fitted) const {
+  // Per fill, the level L_f by weighted least squares: L_f = Σ w δ g / Σ w g², g = 1/(φ − Δφ).
+  const std::size_t n = v_.size();
+  std::vector<double> swdg(v_.fills, 0.0), swgg(v_.fills, 0.0);
+  std::vector<double> g(n), w(n);
+  const double s2 = scatter_mm * scatter_mm;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double phi = std::max(phi_[i] - (p.phi_shift.empty() ? 0.0 : p.phi_shift[i]), 0.05);
+    g[i] = 1.0 / phi;
+    w[i] = 1.0 / (v_.delta_se_mm[i] * v_.delta_se_mm[i] + s2);
+    if (!use[i]) continue;
+    const auto f = static_cast<std::size_t>(v_.fill[i]);
+    swdg[f] += w[i] * v_.delta_mm[i] * g[i];
+    swgg[f] += w[i] * g[i] * g[i];
+  }
+  double ll = 0;
+  if (fitted) fitted->assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f = static_cast<std::size_t>(v_.fill[i]);
+    const double level = swgg[f] > 0 ? swdg[f] / swgg[f] : 0.0;
+    if (fitted) (*fitted)[i] = level * g[i];
+    if (!use[i]) continue;
+    const double r = v_.delta_mm[i] - level * g[i];
+    ll += -0.5 * (w[i] * r * r - std::log(w[i]) + std::log(2 * std::numbers::pi));
+  }
+  return ll;
 }
 
 void Model::simulated(const Prediction& p, std::vector<double>& s) const {
@@ -107,6 +160,10 @@ GlsFit Model::fit(const Prediction& p, const Noise& noise, const std::vector<cha
   }
   for (std::size_t f = 0; f < v_.fills; ++f) out.fill_offset[f] = c[f] * wr[f];
   out.used = used;
+  if (heights_) {
+    out.loglik_height = height_loglik(p, height_scatter_mm_, use, &out.height_fitted);
+    out.loglik += out.loglik_height;
+  }
   return out;
 }
 

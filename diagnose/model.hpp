@@ -7,6 +7,12 @@
 // prepared anew for each repetition and differs from fill to fill), e_i ~ N(0, se_i² + σ_r²) the
 // visit's own scatter. Generalised least squares profiles a_c and b out exactly; the fill blocks
 // are inverted by Sherman–Morrison, so a likelihood costs O(visits).
+//
+// The bed height is a second observable when the curve gives its solid fraction: a bed of fixed
+// mass has δ ∝ 1/φ (B10), so δ_i = L_f / (φ_sim,i − Δφ_i) + e_i, L_f one free level per fill
+// (the grains poured and levelled), Δφ_i what a candidate takes off the simulated packing, and
+// e_i ~ N(0, se_δ,i² + σ_δ²), σ_δ fixed by the baseline's own fit. A candidate that leaves the
+// packing alone has the baseline's height likelihood, so it changes no comparison of τ/σ terms.
 #include <cstddef>
 #include <vector>
 
@@ -21,6 +27,7 @@ struct Prediction {
   std::vector<double> cap;          // ... and at most cap_i (raw curve units)
   std::vector<double> delta;        // Δ_i, added to the calibrated prediction
   std::vector<double> sim;          // set by candidates that compute s_i themselves (sim_given)
+  std::vector<double> phi_shift;    // Δφ_i taken off the simulated solid fraction (bed height)
   bool sim_given = false;
   void reset(std::size_t n);
 };
@@ -29,6 +36,10 @@ struct Noise {
   double sigma_r = 0.01;    // visit scatter beyond the window SE, in τ/σ
   double tau_fill = 0.005;  // SD of the fill offsets, in τ/σ
 };
+
+// A visit's bed height does not repeat better than this between visits of one fill (the LVDT's
+// resolution, the lid's seating), whatever the window SE says [E].
+inline constexpr double height_scatter_floor_mm = 0.003;
 
 struct GlsFit {
   double loglik = 0;                 // including the calibration slope's prior
@@ -39,6 +50,8 @@ struct GlsFit {
   std::vector<double> fill_offset;   // best linear unbiased prediction of u_f from the used visits
   std::vector<double> sim;           // s_i as evaluated
   std::size_t used = 0;
+  double loglik_height = 0;          // the bed-height part of loglik (0 when heights are not fitted)
+  std::vector<double> height_fitted; // δ̂_i with its fill's level, mm (empty when heights are not fitted)
 };
 
 // The calibration scale b has a weak prior N(1, 0.3²): a simulation that gets the rate
@@ -57,12 +70,21 @@ class Model {
   const VisitColumns& visits() const { return v_; }
   const Baseline& baseline() const { return base_; }
   const std::vector<double>& nominal_sim() const { return nominal_; }
+  // Whether the bed height is fitted (the curve gives φ at every point and every visit has δ).
+  bool fits_heights() const { return heights_; }
+  double height_scatter_mm() const { return height_scatter_mm_; }
 
  private:
   const VisitColumns& v_;
   const Baseline& base_;
   std::vector<double> nominal_;
   std::vector<int> curve_;
+  std::vector<double> phi_;  // φ_sim at each visit's own rate
+  bool heights_ = false;
+  double height_scatter_mm_ = height_scatter_floor_mm;
+
+  double height_loglik(const Prediction& p, double scatter_mm, const std::vector<char>& use,
+                       std::vector<double>* fitted) const;
 };
 
 }  // namespace rheo::diagnose

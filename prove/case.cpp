@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <fstream>
 #include <stdexcept>
+#include <tuple>
+
+#include <Eigen/Dense>
 
 #include "forcelog/write.hpp"
 #include "prove/random.hpp"
@@ -193,20 +197,104 @@ namespace {
 
 bool never_identifiable(const std::string& id) { return id == "rolling_resistance" || id == "radial_rate_variation"; }
 
-// Below these the effect hides in the fill scatter (0.4 % of τ/σ, means of 2-3 fills) and the
-// LVDT's noise: a diagnosis cannot be asked to see it [E].
-constexpr double detectable_ratio = 0.003;
-constexpr double detectable_delta_mm = 0.01;
+// An effect is detectable when its footprint beyond calibration and fill levels, measured in
+// units of the design's own visit noise, has λ = Σ(r/σ)² ≥ 25. An ideal observer who knew the
+// effect's form would find it with 90 % power at a 1e-3 false-alarm rate from λ ≈ (3.09 + 1.28)²
+// ≈ 19; a diagnosis must also choose the form among seventeen, so we ask for a little more [E].
+// Below it, `none` is a right answer.
+constexpr double detectable_noncentrality = 25;
 
 struct Signal {
   double ratio = 0, ratio_raw = 0, delta_mm = 0;
+  double noncentrality = 0;  // λ: the footprint's squared length in units of the visit noise (below)
 };
 
-// The effect's footprint on the reduced points: each log recorded noise-free with and without it
-// (same seed, same calibration), reduced, compared point by point; the τ/σ differences after the
-// least-squares calibration e ≈ a + b n with b held to 0.8-1.3.
+// One visit of a log recorded twice (two recordings of the same design), met by setpoint,
+// repetition and occurrence so that up and down legs and repeated reference speeds stay apart as
+// a diagnosis sees them.
+struct VisitPair {
+  int fill = 0;  // log * 1000 + repetition
+  double ratio_a = 0, ratio_b = 0, delta_a_mm = 0, delta_b_mm = 0;
+};
+
+std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const Hidden& a, const Hidden& b,
+                                     const Calibration& cal, const BedCurve& curve, const profile::RigProfile& rig,
+                                     std::uint64_t seed_a, std::uint64_t seed_b, const LogRecordingOptions& recording) {
+  reduction::ReduceOptions options;
+  options.skip_unsteady = true;  // as a diagnosis reduces them; a segment that never settles is no footprint
+  using Key = std::tuple<int, long, int>;
+  auto keys = [](const reduction::LogReduction& r) {
+    std::map<Key, std::size_t> at;
+    std::map<std::pair<int, long>, int> seen;
+    for (std::size_t i = 0; i < r.repetitions.size(); ++i) {
+      const std::pair<int, long> sp{r.repetitions[i].rep, std::lround(10 * r.repetitions[i].setpoint_rpm)};
+      at[{sp.first, sp.second, seen[sp]++}] = i;
+    }
+    return at;
+  };
+  std::vector<VisitPair> pairs;
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const auto ra = reduction::reduce_log(record_log(logs[k], a, cal, curve, rig, splitmix64(seed_a + 1 + k), recording).log, rig, options);
+    const auto rb = reduction::reduce_log(record_log(logs[k], b, cal, curve, rig, splitmix64(seed_b + 1 + k), recording).log, rig, options);
+    const auto kb = keys(rb);
+    for (const auto& [key, i] : keys(ra)) {
+      const auto it = kb.find(key);
+      if (it == kb.end()) continue;
+      const auto& va = ra.repetitions[i];
+      const auto& vb = rb.repetitions[it->second];
+      pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio, ra.segments[va.segment_index].delta_mm.mean,
+                       rb.segments[vb.segment_index].delta_mm.mean});
+    }
+  }
+  return pairs;
+}
+
+// Residuals of y after least squares on one level per fill and, when given, a common slope on x:
+// what no calibration (a level per curve, a scale) and no fill offset can take up.
+std::vector<double> beyond_fills(const std::vector<VisitPair>& pairs, const std::vector<double>& y, const std::vector<double>* x) {
+  std::map<int, int> column;
+  for (const auto& p : pairs) column.emplace(p.fill, static_cast<int>(column.size()));
+  const auto n = static_cast<Eigen::Index>(pairs.size());
+  const auto m = static_cast<Eigen::Index>(column.size() + (x ? 1 : 0));
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, m);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    A(i, column.at(pairs[static_cast<std::size_t>(i)].fill)) = 1;
+    if (x) A(i, m - 1) = (*x)[static_cast<std::size_t>(i)];
+    b(i) = y[static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd r = b - A * A.colPivHouseholderQr().solve(b);
+  return {r.data(), r.data() + r.size()};
+}
+
+// The visit noise of a design: two noisy recordings without any effect (different seeds, so
+// different fills, noise and outliers), their differences beyond the fill levels; a robust SD
+// (median absolute deviation) over √2, so that the generator's occasional outlier visits do not set it.
+struct VisitNoise {
+  double ratio = 0, delta_mm = 0;
+};
+
+VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
+                       const profile::RigProfile& rig, std::uint64_t seed) {
+  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed1), splitmix64(seed ^ 0x5eed2), {});
+  std::vector<double> dr, dd;
+  for (const auto& p : pairs) dr.push_back(p.ratio_a - p.ratio_b), dd.push_back(p.delta_a_mm - p.delta_b_mm);
+  auto robust_sd = [&](const std::vector<double>& d) {
+    auto r = beyond_fills(pairs, d, nullptr);
+    for (auto& v : r) v = std::abs(v);
+    if (r.empty()) return 0.0;
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    return 1.4826 * r[r.size() / 2] / std::sqrt(2.0);
+  };
+  return {robust_sd(dr), robust_sd(dd)};
+}
+
+// The effect's footprint on the reduced visits: each log recorded noise-free with and without it
+// (same seed, same calibration), reduced, compared visit by visit; beyond what calibration and
+// the fills' own levels take up. `ratio` is the largest τ/σ difference after the least-squares
+// calibration e ≈ a + b n (b held to 0.8-1.3); `noncentrality` is Σ(r/σ_visit)² over τ/σ and δ.
 Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, const Calibration& cal,
-                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed) {
+                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed, const VisitNoise& noise) {
   LogRecordingOptions clean;
   clean.force_noise_N = 0;
   clean.height_noise_mm = 0;
@@ -214,22 +302,26 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, c
   clean.height_scatter_mm = 0;
   clean.outlier_probability = 0;
   clean.quantise = false;
-  std::vector<double> with, without;
+  const auto pairs = paired_visits(logs, hidden, Hidden{}, cal, curve, rig, seed, seed, clean);
   Signal s;
-  for (std::size_t k = 0; k < logs.size(); ++k) {
-    const auto e = reduction::reduce_log(record_log(logs[k], hidden, cal, curve, rig, splitmix64(seed + 1 + k), clean).log, rig);
-    const auto n = reduction::reduce_log(record_log(logs[k], Hidden{}, cal, curve, rig, splitmix64(seed + 1 + k), clean).log, rig);
-    // Visit by visit (each work segment with its tare), so that up and down legs and repeated
-    // reference speeds stay apart as a diagnosis sees them.
-    for (std::size_t i = 0; i < std::min(e.repetitions.size(), n.repetitions.size()); ++i) {
-      with.push_back(e.repetitions[i].ratio);
-      without.push_back(n.repetitions[i].ratio);
-      s.ratio_raw = std::max(s.ratio_raw, std::abs(e.repetitions[i].ratio - n.repetitions[i].ratio));
-      s.delta_mm = std::max(s.delta_mm, std::abs(e.segments[e.repetitions[i].segment_index].delta_mm.mean -
-                                                 n.segments[n.repetitions[i].segment_index].delta_mm.mean));
-    }
+  if (pairs.empty()) return s;
+  std::vector<double> with, without, dratio, ddelta;
+  for (const auto& p : pairs) {
+    with.push_back(p.ratio_a);
+    without.push_back(p.ratio_b);
+    dratio.push_back(p.ratio_a - p.ratio_b);
+    ddelta.push_back(p.delta_a_mm - p.delta_b_mm);
+    s.ratio_raw = std::max(s.ratio_raw, std::abs(p.ratio_a - p.ratio_b));
   }
-  if (with.empty()) return s;
+  const auto rd = beyond_fills(pairs, ddelta, nullptr);
+  for (double r : rd) s.delta_mm = std::max(s.delta_mm, std::abs(r));
+  const auto rr = beyond_fills(pairs, dratio, &without);
+  double lambda = 0;
+  for (std::size_t i = 0; i < rr.size(); ++i) {
+    if (noise.ratio > 0) lambda += (rr[i] / noise.ratio) * (rr[i] / noise.ratio);
+    if (noise.delta_mm > 0) lambda += (rd[i] / noise.delta_mm) * (rd[i] / noise.delta_mm);
+  }
+  s.noncentrality = lambda;
   const double m = static_cast<double>(with.size());
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < with.size(); ++i) mx += without[i] / m, my += with[i] / m;
@@ -269,6 +361,7 @@ std::vector<CaseSpec> draw_cases(int n, std::uint64_t seed, const std::vector<st
     order.pop_back();
     const auto& info = effect_info(s.effect);
     s.size = rng.log_uniform(info.size_min, info.size_max);
+    s.above_detection_limit = true;
     s.design = (info.blind_design.empty() || rng.uniform() < 0.8) ? info.identifying_design : info.blind_design;
     specs.push_back(s);
   }
@@ -304,94 +397,124 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   c.curve_source = curve.source;
   Truth& truth = c.truth;
   truth.effect = spec.effect;
-  truth.size = null_case ? 0 : spec.size;
   truth.design = design.name;
   truth.design_text = design.text;
   truth.calibration_offset = cal.offset;
   truth.calibration_gain = cal.gain;
   truth.seed = spec.seed;
 
-  Hidden h;
-  h.effect = spec.effect;
-  auto& p = truth.parameters;
   const double x_ref = design.logs.front().moisture_pct;
   const double sigma_ref = (rig.geometry.plate_weight_N + design.logs.front().added_load_N) / reduction::annulus_area_m2(rig.geometry);
   const std::string& e = spec.effect;
-  const double s = spec.size;
-  if (e == "capillary_cohesion") {
-    h.wet_contact_share = s / capillary_cohesion_Pa(material, x_ref, 1);
-    const bool limited = rng.uniform() < 0.5;
-    h.formation_time_s = limited ? h.contact_time_k / rng.log_uniform(30, 300) : 1e-5;
-    p = {{"cohesion_Pa", s}, {"wet_contact_share", h.wet_contact_share}, {"formation_time_s", h.formation_time_s},
-         {"contact_time_k", h.contact_time_k}, {"moisture_pct", x_ref}};
-  } else if (e == "bridge_lubrication") {
-    h.eta_Pa_s = s;
-    p = {{"eta_Pa_s", s}};
-  } else if (e == "rate_dependent_friction") {
-    h.friction_drop = s;
-    const double gd_c = rng.log_uniform(15, 250);
-    h.slip_speed_c_m_s = h.slip_speed_factor * gd_c * material.d_mm * 1e-3;
-    h.stribeck_exponent = rng.uniform(2, 4);
-    p = {{"friction_drop", s}, {"slip_speed_c_m_s", h.slip_speed_c_m_s}, {"transition_rate_per_s", gd_c},
-         {"stribeck_exponent", h.stribeck_exponent}, {"slip_speed_factor", h.slip_speed_factor}};
-  } else if (e == "rolling_resistance") {
-    h.mu_r = s;
-    p = {{"mu_r", s}};
-  } else if (e == "grain_softening") {
-    h.soft_friction_drop = s;
-    h.soft_width_K = rng.uniform(5, 12);
-    p = {{"soft_friction_drop", s}, {"soft_width_K", h.soft_width_K}};
-  } else if (e == "inertial_rheology") {
-    h.mu2_minus_mus = s;
-    h.I0 = rng.uniform(0.1, 0.3);
-    p = {{"mu2_minus_mus", s}, {"I0", h.I0}};
-  } else if (e == "cohesive_rheology") {
-    h.cohesion_Pa = s;
-    h.fade_I = rng.log_uniform(0.005, 0.04);
-    p = {{"cohesion_Pa", s}, {"fade_I", h.fade_I}};
-  } else if (e == "shear_localisation") {
-    h.band_width_mm = s;
-    p = {{"band_width_mm", s}};
-  } else if (e == "dilatancy") {
-    h.dphi_dI = s;
-    h.transient_strain = rng.uniform(0.1, 1.0);
-    p = {{"dphi_dI", s}, {"transient_strain", h.transient_strain}};
-  } else if (e == "motor_slip") {
-    h.slip_rpm_per_N = s;
-    p = {{"slip_rpm_per_N", s}};
-  } else if (e == "seal_friction") {
-    h.seal_load_N_per_kPa = s;
-    h.seal_stribeck_N = 10 * s;
-    h.seal_stribeck_rpm = rng.log_uniform(15, 80);
-    p = {{"seal_load_N_per_kPa", s}, {"seal_stribeck_N", h.seal_stribeck_N}, {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
-  } else if (e == "wall_slip") {
-    // μ_w below the bulk's highest τ/σ on this design's first log by the drawn deficit.
-    double bulk_max = 0;
-    for (double rpm : sweep_rpm) {
-      const double gd = reduction::shear_rate_per_s(rig.geometry, rpm, design.logs.front().bed_height_mm);
-      bulk_max = std::max(bulk_max, bed_ratio(Hidden{}, cal, curve, material, gd, sigma_ref, x_ref, material.ambient_C, x_ref));
+  // The hidden mechanism at size `s`; its secondary draws come from a copy of the case's stream so
+  // that every trial size of the detection-limit search sees the same ones.
+  const Rng secondary = rng;
+  auto hidden_at = [&](double s, std::map<std::string, double>& p) {
+    Rng r = secondary;
+    Hidden h;
+    h.effect = e;
+    if (e == "capillary_cohesion") {
+      h.wet_contact_share = s / capillary_cohesion_Pa(material, x_ref, 1);
+      const bool limited = r.uniform() < 0.5;
+      h.formation_time_s = limited ? h.contact_time_k / r.log_uniform(30, 300) : 1e-5;
+      p = {{"cohesion_Pa", s}, {"wet_contact_share", h.wet_contact_share}, {"formation_time_s", h.formation_time_s},
+           {"contact_time_k", h.contact_time_k}, {"moisture_pct", x_ref}};
+    } else if (e == "bridge_lubrication") {
+      h.eta_Pa_s = s;
+      p = {{"eta_Pa_s", s}};
+    } else if (e == "rate_dependent_friction") {
+      h.friction_drop = s;
+      const double gd_c = r.log_uniform(15, 250);
+      h.slip_speed_c_m_s = h.slip_speed_factor * gd_c * material.d_mm * 1e-3;
+      h.stribeck_exponent = r.uniform(2, 4);
+      p = {{"friction_drop", s}, {"slip_speed_c_m_s", h.slip_speed_c_m_s}, {"transition_rate_per_s", gd_c},
+           {"stribeck_exponent", h.stribeck_exponent}, {"slip_speed_factor", h.slip_speed_factor}};
+    } else if (e == "rolling_resistance") {
+      h.mu_r = s;
+      p = {{"mu_r", s}};
+    } else if (e == "grain_softening") {
+      h.soft_friction_drop = s;
+      h.soft_width_K = r.uniform(5, 12);
+      p = {{"soft_friction_drop", s}, {"soft_width_K", h.soft_width_K}};
+    } else if (e == "inertial_rheology") {
+      h.mu2_minus_mus = s;
+      h.I0 = r.uniform(0.1, 0.3);
+      p = {{"mu2_minus_mus", s}, {"I0", h.I0}};
+    } else if (e == "cohesive_rheology") {
+      h.cohesion_Pa = s;
+      h.fade_I = r.log_uniform(0.005, 0.04);
+      p = {{"cohesion_Pa", s}, {"fade_I", h.fade_I}};
+    } else if (e == "shear_localisation") {
+      h.band_width_mm = s;
+      p = {{"band_width_mm", s}};
+    } else if (e == "dilatancy") {
+      h.dphi_dI = s;
+      h.transient_strain = r.uniform(0.1, 1.0);
+      p = {{"dphi_dI", s}, {"transient_strain", h.transient_strain}};
+    } else if (e == "motor_slip") {
+      h.slip_rpm_per_N = s;
+      p = {{"slip_rpm_per_N", s}};
+    } else if (e == "seal_friction") {
+      h.seal_load_N_per_kPa = s;
+      h.seal_stribeck_N = 10 * s;
+      h.seal_stribeck_rpm = r.log_uniform(15, 80);
+      p = {{"seal_load_N_per_kPa", s}, {"seal_stribeck_N", h.seal_stribeck_N}, {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
+    } else if (e == "wall_slip") {
+      // μ_w below the bulk's highest τ/σ on this design's first log by the drawn deficit.
+      double bulk_max = 0;
+      for (double rpm : sweep_rpm) {
+        const double gd = reduction::shear_rate_per_s(rig.geometry, rpm, design.logs.front().bed_height_mm);
+        bulk_max = std::max(bulk_max, bed_ratio(Hidden{}, cal, curve, material, gd, sigma_ref, x_ref, material.ambient_C, x_ref));
+      }
+      h.mu_w = (1 - s) * bulk_max;
+      h.mu_w_clog_rise = r.uniform(0, 0.08);
+      p = {{"mu_w_deficit", s}, {"mu_w", h.mu_w}, {"mu_w_clog_rise", h.mu_w_clog_rise}, {"clog_time_s", h.clog_time_s}};
+    } else if (e == "radial_rate_variation") {
+      h.taper_mm = s;
+      p = {{"gap_taper_mm", s}};
+    } else if (e == "load_cell_drift") {
+      h.drift_N_per_h = s;
+      h.drift_walk_N_per_sqrt_h = s * r.uniform(0.2, 0.6);
+      p = {{"drift_N_per_h", s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
+    } else if (e == "centrifugal_vibration") {
+      h.weakening_at_300rpm = s;
+      p = {{"weakening_at_300rpm", s}};
+    } else if (e == "moisture_loss") {
+      h.drying_rate_per_s = s;
+      h.moisture_eq_pct = r.uniform(8, 10);
+      p = {{"drying_rate_per_s", s}, {"moisture_eq_pct", h.moisture_eq_pct}};
+    } else if (e == "frictional_heating") {
+      h.dratio_dT_per_K = s;
+      p = {{"dratio_dT_per_K", s}};
     }
-    h.mu_w = (1 - s) * bulk_max;
-    h.mu_w_clog_rise = rng.uniform(0, 0.08);
-    p = {{"mu_w_deficit", s}, {"mu_w", h.mu_w}, {"mu_w_clog_rise", h.mu_w_clog_rise}, {"clog_time_s", h.clog_time_s}};
-  } else if (e == "radial_rate_variation") {
-    h.taper_mm = s;
-    p = {{"gap_taper_mm", s}};
-  } else if (e == "load_cell_drift") {
-    h.drift_N_per_h = s;
-    h.drift_walk_N_per_sqrt_h = s * rng.uniform(0.2, 0.6);
-    p = {{"drift_N_per_h", s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
-  } else if (e == "centrifugal_vibration") {
-    h.weakening_at_300rpm = s;
-    p = {{"weakening_at_300rpm", s}};
-  } else if (e == "moisture_loss") {
-    h.drying_rate_per_s = s;
-    h.moisture_eq_pct = rng.uniform(8, 10);
-    p = {{"drying_rate_per_s", s}, {"moisture_eq_pct", h.moisture_eq_pct}};
-  } else if (e == "frictional_heating") {
-    h.dratio_dT_per_K = s;
-    p = {{"dratio_dT_per_K", s}};
+    return h;
+  };
+  double size = spec.size;
+  const VisitNoise noise = null_case ? VisitNoise{} : visit_noise(design.logs, cal, curve, rig, spec.seed);
+  if (!null_case && spec.above_detection_limit) {
+    const double u = std::clamp(std::log(spec.size / info->size_min) / std::log(info->size_max / info->size_min), 0.0, 1.0);
+    std::map<std::string, double> scratch;
+    auto visible = [&](double trial) {
+      const Signal sg = effect_signal(design.logs, hidden_at(trial, scratch), cal, curve, rig, spec.seed, noise);
+      return sg.noncentrality >= detectable_noncentrality;
+    };
+    double limit = info->size_min;
+    if (!visible(info->size_max)) {
+      limit = info->size_max;
+    } else if (!visible(info->size_min)) {
+      double lo = std::log(info->size_min), hi = std::log(info->size_max);  // invisible at lo, visible at hi
+      for (int k = 0; k < 7; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (visible(std::exp(mid)) ? hi : lo) = mid;
+      }
+      limit = std::exp(hi);
+    }
+    truth.detection_limit = limit;
+    if (limit < info->size_max) size = std::exp(std::log(limit) + u * std::log(info->size_max / limit));
   }
+  truth.size = null_case ? 0 : size;
+  Hidden h = null_case ? Hidden{} : hidden_at(size, truth.parameters);
+  h.effect = spec.effect;
 
   if (null_case) {
     truth.identifiable = true;
@@ -400,11 +523,14 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
     truth.size_parameter = info->size_parameter;
     truth.size_unit = info->unit;
     truth.design_separates = !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
-    const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed);
+    const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed, noise);
+    truth.signal_noncentrality = signal.noncentrality;
+    truth.visit_noise_ratio = noise.ratio;
+    truth.visit_noise_delta_mm = noise.delta_mm;
     truth.signal_ratio = signal.ratio;
     truth.signal_ratio_raw = signal.ratio_raw;
     truth.signal_delta_mm = signal.delta_mm;
-    truth.detectable = signal.ratio >= detectable_ratio || signal.delta_mm >= detectable_delta_mm;
+    truth.detectable = signal.noncentrality >= detectable_noncentrality;
     truth.identifiable = truth.design_separates && truth.detectable;
     truth.expected = {{"effect", e}};
     if (!truth.identifiable) {
@@ -415,7 +541,7 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
     else truth.design_text += "; this design separates " + e;
     if (!truth.detectable) {
       truth.expected.push_back({"none", ""});
-      truth.design_text += "; too small to see on this curve (signal below the fill scatter)";
+      truth.design_text += "; too small to see on this design (footprint λ below 25 visit-noise units)";
     }
   }
 
@@ -429,7 +555,8 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
 }
 
 nlohmann::json to_json(const CaseSpec& s) {
-  return {{"effect", s.effect}, {"size", s.size}, {"design", s.design}, {"seed", s.seed}};
+  return {{"effect", s.effect}, {"size", s.size}, {"design", s.design}, {"seed", s.seed},
+          {"above_detection_limit", s.above_detection_limit}};
 }
 
 nlohmann::json to_json(const Truth& t) {
@@ -444,6 +571,10 @@ nlohmann::json to_json(const Truth& t) {
           {"design_separates", t.design_separates},
           {"detectable", t.detectable},
           {"signal_ratio", t.signal_ratio},
+          {"detection_limit", t.detection_limit},
+          {"signal_noncentrality", t.signal_noncentrality},
+          {"visit_noise_ratio", t.visit_noise_ratio},
+          {"visit_noise_delta_mm", t.visit_noise_delta_mm},
           {"signal_ratio_raw", t.signal_ratio_raw},
           {"signal_delta_mm", t.signal_delta_mm},
           {"design", t.design},
@@ -466,6 +597,8 @@ Truth truth_from_json(const nlohmann::json& j) {
   t.design_separates = j.value("design_separates", true);
   t.detectable = j.value("detectable", true);
   t.signal_ratio = j.value("signal_ratio", 0.0);
+  t.signal_noncentrality = j.value("signal_noncentrality", 0.0);
+  t.detection_limit = j.value("detection_limit", 0.0);
   t.signal_ratio_raw = j.value("signal_ratio_raw", 0.0);
   t.signal_delta_mm = j.value("signal_delta_mm", 0.0);
   t.design = j.value("design", std::string{});

@@ -27,6 +27,12 @@ struct CaseSpec {
   double size = 0;
   std::string design = "standard";
   std::uint64_t seed = 1;
+  // When set, `size` is only a quantile carrier: make_case finds the effect's detection limit on
+  // this case's design and curve (the smallest size whose footprint exceeds what noise and
+  // calibration hide) and draws the size log-uniformly from there to the range's top, by the
+  // quantile `size` has in [size_min, size_max]. An effect invisible even at the top keeps the
+  // drawn size (its right answer is then `none`).
+  bool above_detection_limit = false;
 };
 
 // One acceptable answer of a diagnosis: verdict "none" | "effect" | "unidentifiable", naming
@@ -44,10 +50,13 @@ struct Truth {
   bool identifiable = true;    // design_separates && detectable
   bool design_separates = true;  // the design is the one that tells the effect from its look-alikes
   bool detectable = true;      // the effect's signal (below) is above what noise and calibration hide
+  double detection_limit = 0;  // the smallest detectable size on this design (0: not searched; size_max: none)
   // Largest change the effect makes to a visit's reduced τ/σ (one work segment with its tare),
   // noise-free, after the best calibration ratio·b + a (b in 0.8-1.3) over all the case's
   // visits; and to a visit's bed height.
   double signal_ratio = 0;
+  double signal_noncentrality = 0;  // λ = Σ(r/σ_visit)² of the footprint beyond calibration and fill levels
+  double visit_noise_ratio = 0, visit_noise_delta_mm = 0;  // the design's visit noise σ_visit
   double signal_ratio_raw = 0;  // the same before calibration
   double signal_delta_mm = 0;
   std::string design;          // design name

@@ -30,6 +30,7 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   s.effect = truth.effect;
   s.size = truth.size;
   s.identifiable = truth.identifiable;
+  s.detectable = truth.effect == "none" || truth.detectable;
   s.verdict = diagnosis.value("verdict", std::string{});
   if (diagnosis.contains("effects") && diagnosis["effects"].is_array())
     for (const auto& e : diagnosis["effects"])
@@ -44,6 +45,8 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   } else if (s.verdict == "unidentifiable") {
     s.right = !truth.identifiable && std::find(s.effects.begin(), s.effects.end(), truth.effect) != s.effects.end();
   }
+  // Below the detection limit the data cannot tell, and saying so is right.
+  if (!s.detectable && s.verdict == "none") s.right = true;
   s.signal_ratio = truth.signal_ratio;
   for (const auto& e : truth.expected) {
     if (e.verdict != s.verdict) continue;
@@ -98,7 +101,7 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
       t.bin_right[bin] += s.right;
       if (s.relative_error) t.rel_errors.push_back(*s.relative_error);
     }
-    nlohmann::json c = {{"effect", s.effect},       {"size", s.size},     {"identifiable", s.identifiable},
+    nlohmann::json c = {{"effect", s.effect},       {"size", s.size},     {"identifiable", s.identifiable}, {"detectable", s.detectable},
                         {"verdict", s.verdict},     {"effects", s.effects}, {"named", s.named},
                         {"right", s.right},         {"acceptable", s.acceptable},
                         {"signal_ratio", s.signal_ratio}, {"design", truths[k].design}};

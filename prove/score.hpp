@@ -17,6 +17,7 @@ struct CaseScore {
   std::string effect;          // the truth
   double size = 0;
   bool identifiable = true;
+  bool detectable = true;      // the effect's footprint reaches the detection limit (case.hpp)
   std::string verdict;         // the diagnosis
   std::vector<std::string> effects;
   std::string named;           // confusion-matrix column: "none", "unidentifiable" or the first effect
@@ -28,7 +29,8 @@ struct CaseScore {
 };
 
 // Right: the first named effect is the truth (verdict "effect"); or "unidentifiable" naming the
-// truth where the truth says the design cannot identify it; or "none" on a null case.
+// truth where the truth says the design cannot identify it; or "none" on a null case, or on an
+// effect that stays below the detection limit (the data cannot tell, and saying so is right).
 CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis);
 
 // The whole table as JSON: accuracy, null_cases, null_none_rate, confusion (true effect ->
