@@ -15,6 +15,7 @@ rheo_library(sim STATIC
   measurement.cpp
   particles.cpp
   shear_cell.cpp
+  shear_walls.cpp
   steady_state.cpp
   block_average.cpp)
 target_link_libraries(rheo_sim PUBLIC rheo::core PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)

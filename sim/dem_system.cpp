@@ -54,8 +54,6 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
   inverse_mass_.resize(n);
   inverse_inertia_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    if (particles_.role[k] == Role::lid) lid_members_.push_back(k);
-    if (particles_.role[k] == Role::bottom_wall) bottom_members_.push_back(k);
     inverse_mass_[k] = 1.0 / particles_.mass_kg[k];
     inverse_inertia_[k] = 1.0 / particles_.inertia_kgm2[k];
     if (particles_.role[k] != Role::flow) continue;
@@ -77,11 +75,12 @@ void DemSystem::step() {
     apply_particle_parts();
   }
   integrate_first_half();
-  move_walls();
+  move_boundaries();
   if (skin_used_up()) find_neighbours();
   compute_contact_forces();
   apply_particle_parts();
   integrate_second_half();
+  kick_boundaries();
   ++steps_;
   time_s_ += options_.time_step_s;
   check_blow_up();
@@ -112,23 +111,14 @@ void DemSystem::integrate_first_half() {
       y[i] += dt * vy[i];
     });
   }
-  if (drive_.lid_free && !lid_members_.empty()) {
-    const double force = wall_forces_.lid_y_N - drive_.lid_load_N;
-    lid_velocity_m_s_ += 0.5 * dt * force / drive_.lid_mass_kg;
-    for (const auto k : lid_members_) {
-      p.y_m[k] += dt * lid_velocity_m_s_;
-      p.vy_m_s[k] = lid_velocity_m_s_;
-    }
-  }
 }
 
-void DemSystem::move_walls() {
-  Particles& p = particles_;
-  const double dt = options_.time_step_s;
-  for (const auto k : bottom_members_) {
-    p.vx_m_s[k] = drive_.bottom_velocity_x_m_s;
-    p.x_m[k] += dt * drive_.bottom_velocity_x_m_s;
-  }
+void DemSystem::move_boundaries() {
+  for (auto& boundary : boundaries_) boundary->drift(particles_, options_.time_step_s);
+}
+
+void DemSystem::kick_boundaries() {
+  for (auto& boundary : boundaries_) boundary->kick(particles_, options_.time_step_s);
 }
 
 bool DemSystem::skin_used_up() const {
@@ -197,10 +187,7 @@ void DemSystem::find_neighbours() {
     c.rolling_inertia_kgm2 =
         1.0 / (1.0 / (p.inertia_kgm2[i] + mi * ri * ri) + 1.0 / (p.inertia_kgm2[j] + mj * rj * rj));
   }
-  pair_fx_.assign(pairs_.size(), 0);
-  pair_fy_.assign(pairs_.size(), 0);
-  pair_torque_i_.assign(pairs_.size(), 0);
-  pair_torque_j_.assign(pairs_.size(), 0);
+  pair_forces_.assign(pairs_.size(), PairForce{0, 0, 0, 0});
 
   const std::size_t n = particles_.size();
   member_start_.assign(n + 1, 0);
@@ -221,124 +208,117 @@ void DemSystem::find_neighbours() {
   ++builds_;
 }
 
-void DemSystem::compute_contact_forces() {
-  Particles& p = particles_;
-  const double dt = options_.time_step_s;
+// The contact of listed pair k at the current positions and velocities: its geometry, the law,
+// the force on i and the torques; false for a pair that does not touch (and has no range), which
+// then carries nothing. An overlap beyond the bound is noted, for check_blow_up after the step.
+inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, PairForce& out) {
+  const Particles& p = particles_;
+  const std::size_t i = pairs_[k].i, j = pairs_[k].j;
   const double length = box_.length_x_m;
-  const bool periodic = box_.periodic_x;
-  const double half = 0.5 * length;
-  const bool ranged = law_.has_range();
-  const double max_overlap = options_.max_overlap_fraction;
-  const auto pair_count = static_cast<std::ptrdiff_t>(pairs_.size());
-  std::atomic<std::size_t> first_bad{npos};
-
-  // The force on i of pair k (j gets the opposite) and the torques on both; false for a pair
-  // that does not touch (and has no range), which then carries nothing.
-  auto pair_force = [&](std::size_t k, double& fx, double& fy, double& torque_i, double& torque_j)
-                        __attribute__((always_inline)) {
-    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
-    const double dx = periodic ? periodic_dx(p.x_m[i] - p.x_m[j], length, half) : p.x_m[i] - p.x_m[j];
-    const double dy = p.y_m[i] - p.y_m[j];
-    const double r2 = dx * dx + dy * dy;
-    const PairConstants& pc = pair_constants_[k];
-    const double ri = p.radius_m[i], rj = p.radius_m[j];
-    const double touch = pc.touch_m;
-    if (!ranged && r2 >= touch * touch) {
-      // The history of a pair that was not touching is already zero.
-      if (touching_[k] != 0) {
-        touching_[k] = 0;
-        history_[k] = ContactHistory{};
-      }
-      return false;
+  const double dx = box_.periodic_x ? periodic_dx(p.x_m[i] - p.x_m[j], length, 0.5 * length)
+                                    : p.x_m[i] - p.x_m[j];
+  const double dy = p.y_m[i] - p.y_m[j];
+  const double r2 = dx * dx + dy * dy;
+  const PairConstants& pc = pair_constants_[k];
+  const double ri = p.radius_m[i], rj = p.radius_m[j];
+  const double touch = pc.touch_m;
+  if (!law_.has_range() && r2 >= touch * touch) {
+    // The history of a pair that was not touching is already zero.
+    if (touching_[k] != 0) {
+      touching_[k] = 0;
+      history_[k] = ContactHistory{};
     }
-    const double r = std::sqrt(r2);
-    const double inverse_r = 1.0 / r;
-    const double nx = dx * inverse_r, ny = dy * inverse_r;
-    const double tx = -ny, ty = nx;
-    ContactGeometry g;
-    g.overlap_m = touch - r;
-    if (g.overlap_m > max_overlap * std::min(ri, rj)) keep_smallest(first_bad, k);
-    g.radius_eff_m = pc.radius_eff_m;
-    g.mass_eff_kg = pc.mass_eff_kg;
-    g.mass_eff_sqrt = pc.mass_eff_sqrt;
-    g.rolling_inertia_kgm2 = pc.rolling_inertia_kgm2;
-    const double vrx = p.vx_m_s[i] - p.vx_m_s[j], vry = p.vy_m_s[i] - p.vy_m_s[j];
-    g.normal_velocity_m_s = vrx * nx + vry * ny;
-    // Surface of i at the contact moves with v_i - r_i w_i t, that of j with v_j + r_j w_j t.
-    g.tangential_velocity_m_s = vrx * tx + vry * ty - (ri * p.spin_rad_s[i] + rj * p.spin_rad_s[j]);
-    g.relative_spin_rad_s = p.spin_rad_s[i] - p.spin_rad_s[j];
-    g.time_step_s = dt;
-    const ContactForce f = law_.evaluate(g, history_[k]);
-    touching_[k] = g.overlap_m > 0 ? 1 : 0;
-    fx = f.normal_N * nx + f.tangential_N * tx;
-    fy = f.normal_N * ny + f.tangential_N * ty;
-    // Lever arms to the contact point, r - overlap/2 (as LAMMPS pair granular).
-    const double half_overlap = 0.5 * std::max(g.overlap_m, 0.0);
-    torque_i = -(ri - half_overlap) * f.tangential_N + f.rolling_moment_Nm;
-    torque_j = -(rj - half_overlap) * f.tangential_N - f.rolling_moment_Nm;
-    return true;
-  };
+    return false;
+  }
+  const double r = std::sqrt(r2);
+  const double inverse_r = 1.0 / r;
+  const double nx = dx * inverse_r, ny = dy * inverse_r;
+  const double tx = -ny, ty = nx;
+  ContactGeometry g;
+  g.overlap_m = touch - r;
+  if (g.overlap_m > options_.max_overlap_fraction * std::min(ri, rj)) keep_smallest(first_blow_up_, k);
+  g.radius_eff_m = pc.radius_eff_m;
+  g.mass_eff_kg = pc.mass_eff_kg;
+  g.mass_eff_sqrt = pc.mass_eff_sqrt;
+  g.rolling_inertia_kgm2 = pc.rolling_inertia_kgm2;
+  const double vrx = p.vx_m_s[i] - p.vx_m_s[j], vry = p.vy_m_s[i] - p.vy_m_s[j];
+  g.normal_velocity_m_s = vrx * nx + vry * ny;
+  // Surface of i at the contact moves with v_i - r_i w_i t, that of j with v_j + r_j w_j t.
+  g.tangential_velocity_m_s = vrx * tx + vry * ty - (ri * p.spin_rad_s[i] + rj * p.spin_rad_s[j]);
+  g.relative_spin_rad_s = p.spin_rad_s[i] - p.spin_rad_s[j];
+  g.time_step_s = options_.time_step_s;
+  const ContactForce f = law_.evaluate(g, history_[k]);
+  touching_[k] = g.overlap_m > 0 ? 1 : 0;
+  out.fx_N = f.normal_N * nx + f.tangential_N * tx;
+  out.fy_N = f.normal_N * ny + f.tangential_N * ty;
+  // Lever arms to the contact point, r - overlap/2 (as LAMMPS pair granular).
+  const double half_overlap = 0.5 * std::max(g.overlap_m, 0.0);
+  out.torque_i_Nm = -(ri - half_overlap) * f.tangential_N + f.rolling_moment_Nm;
+  out.torque_j_Nm = -(rj - half_overlap) * f.tangential_N - f.rolling_moment_Nm;
+  return true;
+}
 
+void DemSystem::compute_contact_forces() {
+  first_blow_up_.store(npos, std::memory_order_relaxed);
+  if (options_.threads <= 1) add_pair_forces_in_pair_order();
+  else gather_pair_forces();
+  overlap_blow_up_pair_ = first_blow_up_.load();
+}
+
+// One thread: each pair's force is added to its two grains as it is found. Every grain receives
+// its pairs in increasing pair order, the order of the per-grain sums of gather_pair_forces, so
+// the result is the same bit for bit as with several threads.
+void DemSystem::add_pair_forces_in_pair_order() {
+  Particles& p = particles_;
   double* const force_x = p.fx_N.data();
   double* const force_y = p.fy_N.data();
   double* const torque = p.torque_Nm.data();
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
-  if (options_.threads <= 1) {
-    // One thread: add each pair's force to its two grains as it is found. Every grain receives
-    // its pairs in increasing pair order, the order of the per-grain sums below, so the result
-    // is the same bit for bit as with several threads.
-    std::fill(p.fx_N.begin(), p.fx_N.end(), 0.0);
-    std::fill(p.fy_N.begin(), p.fy_N.end(), 0.0);
-    std::fill(p.torque_Nm.begin(), p.torque_Nm.end(), 0.0);
-    for (std::ptrdiff_t s = 0; s < pair_count; ++s) {
-      const auto k = static_cast<std::size_t>(s);
-      double fx, fy, torque_i, torque_j;
-      if (!pair_force(k, fx, fy, torque_i, torque_j)) continue;
-      const std::size_t i = pairs_[k].i, j = pairs_[k].j;
-      force_x[i] += fx;
-      force_y[i] += fy;
-      torque[i] += torque_i;
-      force_x[j] -= fx;
-      force_y[j] -= fy;
-      torque[j] += torque_j;
-    }
-  } else {
-    parallel_for(pair_count, options_.threads, [&](std::size_t k) {
-      if (!pair_force(k, pair_fx_[k], pair_fy_[k], pair_torque_i_[k], pair_torque_j_[k]))
-        pair_fx_[k] = pair_fy_[k] = pair_torque_i_[k] = pair_torque_j_[k] = 0;
-    });
-    parallel_for(n, options_.threads, [&](std::size_t i) {
-      double fx = 0, fy = 0, t = 0;
-      for (std::uint32_t e = member_start_[i]; e < member_start_[i + 1]; ++e) {
-        const std::uint32_t entry = member_entry_[e];
-        const std::size_t k = entry >> 1;
-        if ((entry & 1u) == 0) {
-          fx += pair_fx_[k];
-          fy += pair_fy_[k];
-          t += pair_torque_i_[k];
-        } else {
-          fx -= pair_fx_[k];
-          fy -= pair_fy_[k];
-          t += pair_torque_j_[k];
-        }
-      }
-      force_x[i] = fx;
-      force_y[i] = fy;
-      torque[i] = t;
-    });
+  std::fill(p.fx_N.begin(), p.fx_N.end(), 0.0);
+  std::fill(p.fy_N.begin(), p.fy_N.end(), 0.0);
+  std::fill(p.torque_Nm.begin(), p.torque_Nm.end(), 0.0);
+  const std::size_t pair_count = pairs_.size();
+  for (std::size_t k = 0; k < pair_count; ++k) {
+    PairForce f;
+    if (!pair_force(k, f)) continue;
+    const std::size_t i = pairs_[k].i, j = pairs_[k].j;
+    force_x[i] += f.fx_N;
+    force_y[i] += f.fy_N;
+    torque[i] += f.torque_i_Nm;
+    force_x[j] -= f.fx_N;
+    force_y[j] -= f.fy_N;
+    torque[j] += f.torque_j_Nm;
   }
-  overlap_blow_up_pair_ = first_bad.load();
+}
 
-  WallForces w;
-  for (const auto i : bottom_members_) {
-    w.bottom_x_N += force_x[i];
-    w.bottom_y_N += force_y[i];
-  }
-  for (const auto i : lid_members_) {
-    w.lid_x_N += force_x[i];
-    w.lid_y_N += force_y[i];
-  }
-  wall_forces_ = w;
+// Several threads: every pair's force into its own slot, then each grain sums its pairs (CSR
+// list, in increasing pair order): no two threads write the same place.
+void DemSystem::gather_pair_forces() {
+  Particles& p = particles_;
+  parallel_for(static_cast<std::ptrdiff_t>(pairs_.size()), options_.threads, [&](std::size_t k) {
+    if (!pair_force(k, pair_forces_[k])) pair_forces_[k] = PairForce{0, 0, 0, 0};
+  });
+  double* const force_x = p.fx_N.data();
+  double* const force_y = p.fy_N.data();
+  double* const torque = p.torque_Nm.data();
+  parallel_for(static_cast<std::ptrdiff_t>(p.size()), options_.threads, [&](std::size_t i) {
+    double fx = 0, fy = 0, t = 0;
+    for (std::uint32_t e = member_start_[i]; e < member_start_[i + 1]; ++e) {
+      const std::uint32_t entry = member_entry_[e];
+      const PairForce& f = pair_forces_[entry >> 1];
+      if ((entry & 1u) == 0) {
+        fx += f.fx_N;
+        fy += f.fy_N;
+        t += f.torque_i_Nm;
+      } else {
+        fx -= f.fx_N;
+        fy -= f.fy_N;
+        t += f.torque_j_Nm;
+      }
+    }
+    force_x[i] = fx;
+    force_y[i] = fy;
+    torque[i] = t;
+  });
 }
 
 void DemSystem::apply_particle_parts() {
@@ -402,13 +382,6 @@ void DemSystem::integrate_second_half() {
       if (p.role[i] == Role::flow &&
           !std::isfinite(vx[i] + vy[i] + w[i] + p.x_m[i] + p.y_m[i]))
         non_finite_particle_ = i;
-  if (drive_.lid_free && !lid_members_.empty()) {
-    const double force = wall_forces_.lid_y_N - drive_.lid_load_N;
-    lid_velocity_m_s_ += 0.5 * dt * force / drive_.lid_mass_kg;
-    for (const auto k : lid_members_) p.vy_m_s[k] = lid_velocity_m_s_;
-  } else {
-    lid_velocity_m_s_ = 0;
-  }
 }
 
 void DemSystem::check_blow_up() {

@@ -1,12 +1,15 @@
 #pragma once
-// The integrator of the strip: grains, walls of glued grains, the neighbour list with the contact
-// histories, and one step function whose phases are named (velocity Verlet, as LAMMPS's
-// fix nve/sphere). Knows nothing of the shear test: ShearCell drives it.
+// The integrator of the strip: grains, the neighbour list with the contact histories, and one
+// step function whose phases are named (velocity Verlet, as LAMMPS's fix nve/sphere). Knows
+// nothing of the shear test: the walls are boundaries (sim/boundary_motion.hpp) that ShearCell
+// adds and drives (sim/shear_walls.hpp).
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sim/boundary_motion.hpp"
 #include "sim/contact_law.hpp"
 #include "sim/neighbour_grid.hpp"
 #include "sim/particle_parts.hpp"
@@ -28,20 +31,6 @@ class BlowUp : public std::runtime_error {
   std::size_t particle_;
 };
 
-// How the walls move: the bottom at a prescribed x velocity, the lid as one rigid body in y
-// under a downward load (the servo target) and its contact forces.
-struct WallDrive {
-  double bottom_velocity_x_m_s = 0;
-  bool lid_free = false;      // false: the lid stays where it is
-  double lid_load_N = 0;      // downward, sigma L t
-  double lid_mass_kg = 1;
-};
-
-// Sums of the contact forces on each wall, from the last force evaluation (on the wall).
-struct WallForces {
-  double bottom_x_N = 0, bottom_y_N = 0, lid_x_N = 0, lid_y_N = 0;
-};
-
 struct DemOptions {
   double time_step_s = 0;
   double skin_m = 0;
@@ -55,17 +44,17 @@ class DemSystem {
 
   void add_particle_part(ParticlePartPtr part) { particle_parts_.push_back(std::move(part)); }
   ParticlePart* particle_part(const std::string& name);
+  // Grains that are not flowing stay where they are unless a boundary moves them.
+  void add_boundary(BoundaryMotionPtr boundary) { boundaries_.push_back(std::move(boundary)); }
 
-  // One time step: integrate_first_half, move_walls, find_neighbours (when the skin is used
-  // up), compute_contact_forces, apply_particle_parts, integrate_second_half, check_blow_up.
+  // One time step: integrate_first_half, move_boundaries, find_neighbours (when the skin is
+  // used up), compute_contact_forces, apply_particle_parts, integrate_second_half,
+  // kick_boundaries, check_blow_up.
   void step();
 
   Particles& particles() { return particles_; }
   const Particles& particles() const { return particles_; }
   const Box& box() const { return box_; }
-  WallDrive& drive() { return drive_; }
-  const WallForces& wall_forces() const { return wall_forces_; }
-  double lid_velocity_m_s() const { return lid_velocity_m_s_; }
   double time_step_s() const { return options_.time_step_s; }
   double time_s() const { return time_s_; }
   std::uint64_t steps() const { return steps_; }
@@ -76,12 +65,20 @@ class DemSystem {
   const ContactLaw& law() const { return law_; }
 
  private:
+  // The force on i of listed pair k (j gets the opposite) and the torques on both.
+  struct PairForce {
+    double fx_N, fy_N, torque_i_Nm, torque_j_Nm;
+  };
   void integrate_first_half();
-  void move_walls();
+  void move_boundaries();
   void find_neighbours();
   void compute_contact_forces();
+  bool pair_force(std::size_t k, PairForce& out);
+  void add_pair_forces_in_pair_order();
+  void gather_pair_forces();
   void apply_particle_parts();
   void integrate_second_half();
+  void kick_boundaries();
   void check_blow_up();
   bool skin_used_up() const;
   void wrap_periodic();
@@ -90,9 +87,8 @@ class DemSystem {
   Box box_;
   ContactLaw law_;
   DemOptions options_;
-  WallDrive drive_;
-  WallForces wall_forces_;
   std::vector<ParticlePartPtr> particle_parts_;
+  std::vector<BoundaryMotionPtr> boundaries_;
   NeighbourGrid grid_;
 
   // What does not change while a pair stays listed: computed once per neighbour build.
@@ -102,7 +98,7 @@ class DemSystem {
   std::vector<PairIndex> pairs_;
   std::vector<PairConstants> pair_constants_;
   std::vector<ContactHistory> history_;
-  std::vector<double> pair_fx_, pair_fy_, pair_torque_i_, pair_torque_j_;
+  std::vector<PairForce> pair_forces_;  // with several threads: each pair's force, then gathered
   std::vector<std::uint8_t> touching_;
   // Per particle, the pairs it belongs to (CSR): entry = 2 * pair + (0 if it is i, 1 if j).
   std::vector<std::uint32_t> member_start_, member_entry_;
@@ -111,16 +107,14 @@ class DemSystem {
   // Contiguous runs [begin, end) of flowing grains: the integration loops skip the walls without
   // a test per grain.
   std::vector<std::pair<std::size_t, std::size_t>> flow_runs_;
-  std::vector<std::size_t> lid_members_;
-  std::vector<std::size_t> bottom_members_;
 
-  double lid_velocity_m_s_ = 0;
   double time_s_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t builds_ = 0;
   bool need_build_ = true;
   // First blow-up found in the last force evaluation: pair index, or npos.
   std::size_t overlap_blow_up_pair_ = static_cast<std::size_t>(-1);
+  std::atomic<std::size_t> first_blow_up_{static_cast<std::size_t>(-1)};  // while forces are evaluated
   std::size_t non_finite_particle_ = static_cast<std::size_t>(-1);  // first flowing grain, or npos
 };
 

@@ -137,7 +137,12 @@ void ShearCell::build() {
   gravity_ = gravity.get();
   dem_->add_particle_part(std::move(gravity));
   if (m.local_damping > 0) dem_->add_particle_part(std::make_unique<LocalDamping>(m.local_damping));
-  dem_->drive().lid_mass_kg = lid_mass;
+  auto lid = std::make_unique<LidServo>(grains_of_role(dem_->particles(), Role::lid), lid_mass);
+  lid_ = lid.get();
+  dem_->add_boundary(std::move(lid));
+  auto bottom = std::make_unique<SlidingWall>(grains_of_role(dem_->particles(), Role::bottom_wall));
+  bottom_wall_ = bottom.get();
+  dem_->add_boundary(std::move(bottom));
 }
 
 double ShearCell::bottom_line_m() const { return mean_line(dem_->particles(), Role::bottom_wall); }
@@ -147,7 +152,10 @@ double ShearCell::gap_height_m() const {
   return lid_line_m() - bottom_line_m() - wall_diameter_m_;
 }
 
-double ShearCell::lid_stress_Pa() const { return dem_->wall_forces().lid_y_N / stress_area_m2(); }
+Vec2 ShearCell::lid_force_N() const { return force_sum_N(dem_->particles(), lid_->grains()); }
+Vec2 ShearCell::bottom_force_N() const { return force_sum_N(dem_->particles(), bottom_wall_->grains()); }
+
+double ShearCell::lid_stress_Pa() const { return lid_force_N().y / stress_area_m2(); }
 
 void ShearCell::settle() {
   const Protocol& p = config_.protocol;
@@ -167,8 +175,7 @@ void ShearCell::compact() {
   const double drop = lid_bottom - bed_top;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.role[i] == Role::lid) p.y_m[i] -= drop;
-  WallDrive& drive = dem_->drive();
-  drive.lid_free = true;
+  lid_->set_free(true);
   const double full_load = config_.cell.normal_stress_Pa * stress_area_m2();
   const auto steps =
       static_cast<std::uint64_t>(std::ceil(config_.protocol.compaction_time_s / time_step_s()));
@@ -176,10 +183,10 @@ void ShearCell::compact() {
   // on the few highest grains and drive their overlaps past the blow-up bound.
   const double ramp = std::max(1.0, 0.5 * static_cast<double>(steps));
   for (std::uint64_t k = 0; k < steps; ++k) {
-    drive.lid_load_N = full_load * std::min(1.0, static_cast<double>(k + 1) / ramp);
+    lid_->set_load_N(full_load * std::min(1.0, static_cast<double>(k + 1) / ramp));
     dem_->step();
   }
-  drive.lid_load_N = full_load;
+  lid_->set_load_N(full_load);
 }
 
 namespace {
@@ -191,7 +198,7 @@ double process_cpu_s() {
 }  // namespace
 
 ShearCell::Timing ShearCell::run_steps(double gamma_dot_per_s, std::uint64_t steps) {
-  dem_->drive().bottom_velocity_x_m_s = gamma_dot_per_s * gap_height_m();
+  bottom_wall_->set_velocity_x(gamma_dot_per_s * gap_height_m());
   const double cpu_start = process_cpu_s();
   const auto start = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < steps; ++k) dem_->step();
@@ -207,7 +214,7 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   const double d_mean = config_.cell.diameter_mean_mm * 1e-3;
   const double gap = gap_height_m();
   const double wall_velocity = gamma_dot_per_s * gap;
-  dem_->drive().bottom_velocity_x_m_s = wall_velocity;
+  bottom_wall_->set_velocity_x(wall_velocity);
   auto steps_for = [&](double strain) {
     return static_cast<std::uint64_t>(std::max(1.0, std::ceil(strain / (gamma_dot_per_s * dt))));
   };
@@ -239,14 +246,14 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   while (steps < max_steps) {
     dem_->step();
     ++steps;
-    const auto& w = dem_->wall_forces();
-    const double tau_now = w.lid_x_N / area, sigma_now = w.lid_y_N / area;
+    const Vec2 on_lid = lid_force_N(), on_bottom = bottom_force_N();
+    const double tau_now = on_lid.x / area, sigma_now = on_lid.y / area;
     tau += tau_now;
     sigma += sigma_now;
     bin_tau += tau_now;
     bin_sigma += sigma_now;
-    tau_b += -w.bottom_x_N / area;
-    sigma_b += -w.bottom_y_N / area;
+    tau_b += -on_bottom.x / area;
+    sigma_b += -on_bottom.y / area;
     samples += 1;
     const std::uint64_t recorded = steps - transient;
     if (--bin_left == 0) {

@@ -10,6 +10,7 @@
 
 #include "sim/dem_system.hpp"
 #include "sim/material.hpp"
+#include "sim/shear_walls.hpp"
 
 namespace rheo::sim {
 
@@ -68,6 +69,8 @@ class ShearCell {
 
   double gap_height_m() const;     // lid centre line - bottom centre line - mean wall diameter
   double lid_stress_Pa() const;    // from the last force evaluation
+  Vec2 lid_force_N() const;        // contact forces on the lid, from the last force evaluation
+  Vec2 bottom_force_N() const;     // the same on the bottom wall
   double kappa() const { return kappa_; }
   double time_step_s() const { return dem_->time_step_s(); }
   const std::string& limiting_part() const { return limiting_part_; }
@@ -88,6 +91,8 @@ class ShearCell {
   SimulationConfig config_;
   std::unique_ptr<DemSystem> dem_;
   Gravity* gravity_ = nullptr;
+  SlidingWall* bottom_wall_ = nullptr;  // owned by dem_
+  LidServo* lid_ = nullptr;             // owned by dem_
   double length_m_ = 0, thickness_m_ = 0, wall_diameter_m_ = 0;
   double kappa_ = 0, critical_step_s_ = 0;
   std::string limiting_part_;

@@ -13,6 +13,7 @@
 #include "sim/contact_parts.hpp"
 #include "sim/contact_registry.hpp"
 #include "sim/dem_system.hpp"
+#include "sim/shear_walls.hpp"
 
 namespace fs = std::filesystem;
 using namespace rheo::sim;
@@ -280,13 +281,16 @@ Results driven_pair(const toml::table& t) {
   ContactLaw law = build_contact_law(b.material);
   const double dt = number(t, "numerics.time_step_s");
   DemSystem dem(std::move(p), Box{0, false}, std::move(law), options(dt));
+  auto wall = std::make_unique<SlidingWall>(std::vector<std::size_t>{0});
+  SlidingWall& driven = *wall;
+  dem.add_boundary(std::move(wall));
   struct Record {
     int phase;  // 0 in, 1 out
     double gap_m, force_N;
   };
   std::vector<Record> records;
   int phase = 0;
-  dem.drive().bottom_velocity_x_m_s = speed;
+  driven.set_velocity_x(speed);
   for (long k = 0; k < 100'000'000; ++k) {
     dem.step();
     const auto& q = dem.particles();
@@ -295,7 +299,7 @@ Results driven_pair(const toml::table& t) {
     records.push_back({phase, gap, -q.fx_N[0]});
     if (phase == 0 && gap <= turn_gap) {
       phase = 1;
-      dem.drive().bottom_velocity_x_m_s = -speed;
+      driven.set_velocity_x(-speed);
     } else if (phase == 1 && gap >= end_gap) {
       break;
     }
