@@ -20,3 +20,7 @@ rheo_library(sim STATIC
   block_average.cpp)
 target_link_libraries(rheo_sim PUBLIC rheo::core PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
 target_link_libraries(rheo_sim PUBLIC nlohmann_json::nlohmann_json)
+# No errno from sqrt, and no floating-point traps assumed (none is ever enabled): the contact
+# kernel's square roots and selects become plain instructions that the compiler vectorises.
+# Neither changes a computed value (IEEE arithmetic, round to nearest, as before).
+target_compile_options(rheo_sim PRIVATE -fno-math-errno -fno-trapping-math)

@@ -38,6 +38,13 @@ void ContactLaw::find_direct_parts() {
   direct_ = hertz_ != nullptr && tsuji_ != nullptr && mindlin_ != nullptr && coulomb_ != nullptr;
 }
 
+ContactLaw::PaperLawConstants ContactLaw::paper_law_constants() const {
+  if (!direct_) throw std::logic_error("contact law: not the paper's four parts");
+  // The same products as HertzNormal, TsujiDamping and MindlinTangential form in apply().
+  return {4.0 / 3.0 * hertz_->elastic().youngs_eff_Pa, tsuji_->alpha() * tsuji_->stiffness_sqrt(),
+          8.0 * mindlin_->elastic().shear_eff_Pa, coulomb_->friction()};
+}
+
 double ContactLaw::critical_time_step_s(const ContactScale& scale, std::string* limiting_part) const {
   double step = std::numeric_limits<double>::infinity();
   for (const auto* list : {&material_parts_, &parts_}) {

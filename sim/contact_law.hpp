@@ -37,6 +37,20 @@ class ContactLaw {
     return force;
   }
 
+  // True when the law is the paper's four parts and nothing else: the step then evaluates them as
+  // one fused kernel over blocks of contacts (DemSystem), with these constants, operation for
+  // operation as the parts' apply() (the same results bit for bit).
+  bool paper_law_only() const { return direct_ && parts_.size() == 4; }
+  struct PaperLawConstants {
+    double hertz_Pa;            // 4/3 E*
+    double damping_sqrt_Pa;     // sqrt(2) alpha(e) sqrt(4/3 E*)
+    double mindlin_Pa;          // 8 G*
+    double friction;            // mu
+  };
+  PaperLawConstants paper_law_constants() const;
+  // Whether any part uses ContactHistory::extra (the step copies those slots only then).
+  bool uses_extra_history() const { return next_history_slot_ > 0; }
+
   // The smallest critical time step over the parts, and the part that sets it.
   double critical_time_step_s(const ContactScale& scale, std::string* limiting_part = nullptr) const;
   // The largest range beyond touching over the parts (0 for contact-only laws).

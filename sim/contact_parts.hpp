@@ -27,6 +27,7 @@ class HertzNormal final : public ContactPart {
   double critical_time_step_s(const ContactScale& scale) const override;
   // Tangent stiffness dF/d(overlap) = 2 E* a at the normal force F_n (for time steps and tests).
   double tangent_stiffness_N_m(double radius_eff_m, double normal_force_N) const;
+  const ElasticPair& elastic() const { return elastic_; }
 
  private:
   ElasticPair elastic_;
@@ -43,6 +44,7 @@ class TsujiDamping final : public ContactPart {
   void apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const override;
   double critical_time_step_s(const ContactScale& scale) const override;
   double alpha() const { return alpha_; }  // sqrt(2) alpha(e)
+  double stiffness_sqrt() const { return stiffness_sqrt_; }  // sqrt(4/3 E*)
   static double alpha_of_restitution(double restitution);
 
  private:
@@ -60,6 +62,7 @@ class MindlinTangential final : public ContactPart {
   ContactStage stage() const override { return ContactStage::tangential; }
   void apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const override;
   double critical_time_step_s(const ContactScale& scale) const override;
+  const ElasticPair& elastic() const { return elastic_; }
 
  private:
   ElasticPair elastic_;
@@ -72,6 +75,7 @@ class CoulombFriction final : public ContactPart {
   std::string name() const override { return "coulomb"; }
   ContactStage stage() const override { return ContactStage::tangential; }
   void apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const override;
+  double friction() const { return friction_; }
 
  private:
   double friction_;

@@ -60,6 +60,16 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
     if (!flow_runs_.empty() && flow_runs_.back().second == k) flow_runs_.back().second = k + 1;
     else flow_runs_.emplace_back(k, k + 1);
   }
+  paper_law_ = law_.paper_law_only();
+  if (paper_law_) paper_ = law_.paper_law_constants();
+}
+
+ContactHistory DemSystem::history(std::size_t pair) const {
+  ContactHistory h;
+  h.tangential_force_N = tangential_force_N_[pair];
+  h.rolling_moment_Nm = rolling_moment_Nm_[pair];
+  h.extra = history_extra_[pair];
+  return h;
 }
 
 ParticlePart* DemSystem::particle_part(const std::string& name) {
@@ -159,35 +169,44 @@ void DemSystem::find_neighbours() {
   grid_.build(particles_, box_, reach, fresh);
 
   // Carry the histories of the pairs that stay (both lists are sorted by (i, j)).
-  std::vector<ContactHistory> carried(fresh.size());
-  std::vector<std::uint8_t> carried_touching(fresh.size(), 0);
+  const std::size_t count = fresh.size();
+  std::vector<double> tangential(count, 0.0), rolling(count, 0.0);
+  std::vector<std::array<double, 4>> extra(count, std::array<double, 4>{});
+  std::vector<std::uint8_t> carried_touching(count, 0);
   std::size_t old = 0;
-  for (std::size_t k = 0; k < fresh.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     while (old < pairs_.size() && (pairs_[old].i < fresh[k].i ||
                                    (pairs_[old].i == fresh[k].i && pairs_[old].j < fresh[k].j)))
       ++old;
     if (old < pairs_.size() && pairs_[old].i == fresh[k].i && pairs_[old].j == fresh[k].j) {
-      carried[k] = history_[old];
+      tangential[k] = tangential_force_N_[old];
+      rolling[k] = rolling_moment_Nm_[old];
+      extra[k] = history_extra_[old];
       carried_touching[k] = touching_[old];
     }
   }
   pairs_ = std::move(fresh);
-  history_ = std::move(carried);
+  tangential_force_N_ = std::move(tangential);
+  rolling_moment_Nm_ = std::move(rolling);
+  history_extra_ = std::move(extra);
   touching_ = std::move(carried_touching);
-  pair_constants_.resize(pairs_.size());
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  touch_m_.resize(count);
+  radius_eff_m_.resize(count);
+  mass_eff_kg_.resize(count);
+  mass_eff_sqrt_.resize(count);
+  rolling_inertia_kgm2_.resize(count);
+  const Particles& p = particles_;
+  for (std::size_t k = 0; k < count; ++k) {
     const std::size_t i = pairs_[k].i, j = pairs_[k].j;
-    const Particles& p = particles_;
     const double ri = p.radius_m[i], rj = p.radius_m[j], mi = p.mass_kg[i], mj = p.mass_kg[j];
-    PairConstants& c = pair_constants_[k];
-    c.touch_m = ri + rj;
-    c.radius_eff_m = ri * rj / (ri + rj);
-    c.mass_eff_kg = mi * mj / (mi + mj);
-    c.mass_eff_sqrt = std::sqrt(c.mass_eff_kg);
-    c.rolling_inertia_kgm2 =
+    touch_m_[k] = ri + rj;
+    radius_eff_m_[k] = ri * rj / (ri + rj);
+    mass_eff_kg_[k] = mi * mj / (mi + mj);
+    mass_eff_sqrt_[k] = std::sqrt(mass_eff_kg_[k]);
+    rolling_inertia_kgm2_[k] =
         1.0 / (1.0 / (p.inertia_kgm2[i] + mi * ri * ri) + 1.0 / (p.inertia_kgm2[j] + mj * rj * rj));
   }
-  pair_forces_.assign(pairs_.size(), PairForce{0, 0, 0, 0});
+  pair_forces_.assign(count, PairForce{0, 0, 0, 0});
 
   const std::size_t n = particles_.size();
   member_start_.assign(n + 1, 0);
@@ -219,14 +238,14 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
                                     : p.x_m[i] - p.x_m[j];
   const double dy = p.y_m[i] - p.y_m[j];
   const double r2 = dx * dx + dy * dy;
-  const PairConstants& pc = pair_constants_[k];
   const double ri = p.radius_m[i], rj = p.radius_m[j];
-  const double touch = pc.touch_m;
+  const double touch = touch_m_[k];
   if (!law_.has_range() && r2 >= touch * touch) {
     // The history of a pair that was not touching is already zero.
     if (touching_[k] != 0) {
       touching_[k] = 0;
-      history_[k] = ContactHistory{};
+      tangential_force_N_[k] = rolling_moment_Nm_[k] = 0;
+      history_extra_[k] = std::array<double, 4>{};
     }
     return false;
   }
@@ -237,17 +256,24 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
   ContactGeometry g;
   g.overlap_m = touch - r;
   if (g.overlap_m > options_.max_overlap_fraction * std::min(ri, rj)) keep_smallest(first_blow_up_, k);
-  g.radius_eff_m = pc.radius_eff_m;
-  g.mass_eff_kg = pc.mass_eff_kg;
-  g.mass_eff_sqrt = pc.mass_eff_sqrt;
-  g.rolling_inertia_kgm2 = pc.rolling_inertia_kgm2;
+  g.radius_eff_m = radius_eff_m_[k];
+  g.mass_eff_kg = mass_eff_kg_[k];
+  g.mass_eff_sqrt = mass_eff_sqrt_[k];
+  g.rolling_inertia_kgm2 = rolling_inertia_kgm2_[k];
   const double vrx = p.vx_m_s[i] - p.vx_m_s[j], vry = p.vy_m_s[i] - p.vy_m_s[j];
   g.normal_velocity_m_s = vrx * nx + vry * ny;
   // Surface of i at the contact moves with v_i - r_i w_i t, that of j with v_j + r_j w_j t.
   g.tangential_velocity_m_s = vrx * tx + vry * ty - (ri * p.spin_rad_s[i] + rj * p.spin_rad_s[j]);
   g.relative_spin_rad_s = p.spin_rad_s[i] - p.spin_rad_s[j];
   g.time_step_s = options_.time_step_s;
-  const ContactForce f = law_.evaluate(g, history_[k]);
+  ContactHistory h;
+  h.tangential_force_N = tangential_force_N_[k];
+  h.rolling_moment_Nm = rolling_moment_Nm_[k];
+  if (law_.uses_extra_history()) h.extra = history_extra_[k];
+  const ContactForce f = law_.evaluate(g, h);
+  tangential_force_N_[k] = h.tangential_force_N;
+  rolling_moment_Nm_[k] = h.rolling_moment_Nm;
+  if (law_.uses_extra_history()) history_extra_[k] = h.extra;
   touching_[k] = g.overlap_m > 0 ? 1 : 0;
   out.fx_N = f.normal_N * nx + f.tangential_N * tx;
   out.fy_N = f.normal_N * ny + f.tangential_N * ty;
@@ -256,6 +282,139 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
   out.torque_i_Nm = -(ri - half_overlap) * f.tangential_N + f.rolling_moment_Nm;
   out.torque_j_Nm = -(rj - half_overlap) * f.tangential_N - f.rolling_moment_Nm;
   return true;
+}
+
+// The paper's four parts (sim/contact_parts.hpp: HertzNormal, TsujiDamping, MindlinTangential,
+// CoulombFriction) fused, operation for operation as their apply() so that the results are the
+// same bit for bit. A block of pairs goes through four loops: the distances of all listed pairs,
+// the list of those that touch (so that the law itself has no branch a random packing would
+// mispredict), the law on that list as straight-line arithmetic with selects (which the compiler
+// vectorises: two square roots and a division per contact), and the forces added in pair order.
+template <bool add_in_place>
+void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
+  constexpr std::size_t block = 64;
+  Particles& p = particles_;
+  const double* const x = p.x_m.data();
+  const double* const y = p.y_m.data();
+  const double* const vx = p.vx_m_s.data();
+  const double* const vy = p.vy_m_s.data();
+  const double* const spin = p.spin_rad_s.data();
+  const double* const radius = p.radius_m.data();
+  double* const force_x = p.fx_N.data();
+  double* const force_y = p.fy_N.data();
+  double* const torque = p.torque_Nm.data();
+  const PairIndex* const pairs = pairs_.data();
+  const double* const touch_m = touch_m_.data();
+  double* const tangential_history = tangential_force_N_.data();
+  std::uint8_t* const touching = touching_.data();
+  const double length = box_.length_x_m, half = 0.5 * length;
+  const bool periodic = box_.periodic_x;
+  const double dt = options_.time_step_s, max_overlap = options_.max_overlap_fraction;
+  const ContactLaw::PaperLawConstants law = paper_;
+
+  alignas(64) double dx_b[block], dy_b[block], r2_b[block], touch_b[block];
+  alignas(64) double ri_b[block], rj_b[block], radius_eff_b[block], mass_sqrt_b[block];
+  alignas(64) double vn_x_b[block], vn_y_b[block], spin_sum_b[block], history_b[block];
+  alignas(64) double fx_b[block], fy_b[block], torque_i_b[block], torque_j_b[block];
+  // Flags as doubles (1 or 0): a loop of one element width is what the compiler vectorises.
+  alignas(64) double bad_b[block], touch_now_b[block];
+  std::uint32_t contact_b[block];
+  for (std::size_t start = begin; start < end; start += block) {
+    const std::size_t n = std::min(block, end - start);
+    // 1. Distances (minimum image in x).
+    for (std::size_t m = 0; m < n; ++m) {
+      const PairIndex pr = pairs[start + m];
+      double dx = x[pr.i] - x[pr.j];
+      if (periodic) dx = dx > half ? dx - length : (dx < -half ? dx + length : dx);
+      dx_b[m] = dx;
+      dy_b[m] = y[pr.i] - y[pr.j];
+      r2_b[m] = dx * dx + dy_b[m] * dy_b[m];
+    }
+    // 2. The pairs that touch, in pair order; a pair that does not loses its history.
+    std::size_t contacts = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+      const std::size_t k = start + m;
+      const bool candidate = r2_b[m] < touch_m[k] * touch_m[k];
+      contact_b[contacts] = static_cast<std::uint32_t>(m);
+      contacts += candidate ? 1 : 0;
+      if (!candidate) {
+        tangential_history[k] = 0;
+        touching[k] = 0;
+        if constexpr (!add_in_place) pair_forces_[k] = PairForce{0, 0, 0, 0};
+      }
+    }
+    // 3. Gather what the law reads of each contact.
+    for (std::size_t c = 0; c < contacts; ++c) {
+      const std::size_t m = contact_b[c], k = start + m;
+      const PairIndex pr = pairs[k];
+      dx_b[c] = dx_b[m];
+      dy_b[c] = dy_b[m];
+      r2_b[c] = r2_b[m];
+      touch_b[c] = touch_m[k];
+      ri_b[c] = radius[pr.i];
+      rj_b[c] = radius[pr.j];
+      radius_eff_b[c] = radius_eff_m_[k];
+      mass_sqrt_b[c] = mass_eff_sqrt_[k];
+      vn_x_b[c] = vx[pr.i] - vx[pr.j];
+      vn_y_b[c] = vy[pr.i] - vy[pr.j];
+      spin_sum_b[c] = radius[pr.i] * spin[pr.i] + radius[pr.j] * spin[pr.j];
+      history_b[c] = tangential_history[k];
+    }
+    // 4. The law: no branch, every contact alike (an overlap <= 0 after the square root gives
+    // zero force and history, as ContactLaw::evaluate).
+#pragma GCC ivdep
+    for (std::size_t c = 0; c < contacts; ++c) {
+      const double r = std::sqrt(r2_b[c]);
+      const double inverse_r = 1.0 / r;
+      const double nx = dx_b[c] * inverse_r, ny = dy_b[c] * inverse_r;
+      const double overlap = touch_b[c] - r;
+      const bool pressed = overlap > 0;
+      const double ri = ri_b[c], rj = rj_b[c];
+      bad_b[c] = overlap > max_overlap * std::min(ri, rj) ? 1.0 : 0.0;
+      touch_now_b[c] = pressed ? 1.0 : 0.0;
+      const double vn = vn_x_b[c] * nx + vn_y_b[c] * ny;
+      const double vt = vn_x_b[c] * -ny + vn_y_b[c] * nx - spin_sum_b[c];
+      // Hertz (1882): F = 4/3 E* sqrt(R*) d^{3/2}, a = sqrt(R* d).
+      const double a = std::sqrt(radius_eff_b[c] * (pressed ? overlap : 0.0));
+      const double elastic = law.hertz_Pa * a * overlap;
+      // Tsuji damping as LAMMPS (with the sqrt(2)): eta = sqrt(2) alpha sqrt(m* 4/3 E* a).
+      const double eta = law.damping_sqrt_Pa * mass_sqrt_b[c] * std::sqrt(a);
+      const double normal = elastic + -eta * vn;
+      // Mindlin (1949), incremental: dF_t = -8 G* a v_t dt.
+      const double spring = history_b[c] - law.mindlin_Pa * a * vt * dt;
+      // Coulomb (the paper's Eq. 15): |F_t| <= mu |F_n|, the spring cut back to the limit.
+      const double limit = law.friction * std::abs(normal);
+      const double limited = std::copysign(limit, spring);
+      const double tangential_raw = std::abs(spring) > limit ? limited : spring;
+      const double tangential = pressed ? tangential_raw : 0.0;
+      const double normal_force = pressed ? normal : 0.0;
+      history_b[c] = tangential;
+      fx_b[c] = normal_force * nx + tangential * -ny;
+      fy_b[c] = normal_force * ny + tangential * nx;
+      // Lever arms to the contact point, r - overlap/2 (as LAMMPS pair granular).
+      const double half_overlap = 0.5 * (pressed ? overlap : 0.0);
+      torque_i_b[c] = -(ri - half_overlap) * tangential + 0.0;
+      torque_j_b[c] = -(rj - half_overlap) * tangential - 0.0;
+    }
+    // 5. Results in pair order.
+    for (std::size_t c = 0; c < contacts; ++c) {
+      const std::size_t k = start + contact_b[c];
+      tangential_history[k] = history_b[c];
+      touching[k] = touch_now_b[c] != 0 ? 1 : 0;
+      if (bad_b[c] != 0) keep_smallest(first_blow_up_, k);
+      if constexpr (add_in_place) {
+        const PairIndex pr = pairs[k];
+        force_x[pr.i] += fx_b[c];
+        force_y[pr.i] += fy_b[c];
+        torque[pr.i] += torque_i_b[c];
+        force_x[pr.j] -= fx_b[c];
+        force_y[pr.j] -= fy_b[c];
+        torque[pr.j] += torque_j_b[c];
+      } else {
+        pair_forces_[k] = PairForce{fx_b[c], fy_b[c], torque_i_b[c], torque_j_b[c]};
+      }
+    }
+  }
 }
 
 void DemSystem::compute_contact_forces() {
@@ -277,6 +436,10 @@ void DemSystem::add_pair_forces_in_pair_order() {
   std::fill(p.fy_N.begin(), p.fy_N.end(), 0.0);
   std::fill(p.torque_Nm.begin(), p.torque_Nm.end(), 0.0);
   const std::size_t pair_count = pairs_.size();
+  if (paper_law_) {
+    paper_law_forces<true>(0, pair_count);
+    return;
+  }
   for (std::size_t k = 0; k < pair_count; ++k) {
     PairForce f;
     if (!pair_force(k, f)) continue;
@@ -294,9 +457,17 @@ void DemSystem::add_pair_forces_in_pair_order() {
 // list, in increasing pair order): no two threads write the same place.
 void DemSystem::gather_pair_forces() {
   Particles& p = particles_;
-  parallel_for(static_cast<std::ptrdiff_t>(pairs_.size()), options_.threads, [&](std::size_t k) {
-    if (!pair_force(k, pair_forces_[k])) pair_forces_[k] = PairForce{0, 0, 0, 0};
-  });
+  if (paper_law_) {
+    const auto chunks = static_cast<std::size_t>(options_.threads);
+    const std::size_t count = pairs_.size();
+    parallel_for(options_.threads, options_.threads, [&](std::size_t c) {
+      paper_law_forces<false>(count * c / chunks, count * (c + 1) / chunks);
+    });
+  } else {
+    parallel_for(static_cast<std::ptrdiff_t>(pairs_.size()), options_.threads, [&](std::size_t k) {
+      if (!pair_force(k, pair_forces_[k])) pair_forces_[k] = PairForce{0, 0, 0, 0};
+    });
+  }
   double* const force_x = p.fx_N.data();
   double* const force_y = p.fy_N.data();
   double* const torque = p.torque_Nm.data();

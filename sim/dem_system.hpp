@@ -3,6 +3,7 @@
 // step function whose phases are named (velocity Verlet, as LAMMPS's fix nve/sphere). Knows
 // nothing of the shear test: the walls are boundaries (sim/boundary_motion.hpp) that ShearCell
 // adds and drives (sim/shear_walls.hpp).
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
@@ -61,7 +62,7 @@ class DemSystem {
   std::uint64_t neighbour_builds() const { return builds_; }
   const std::vector<PairIndex>& pairs() const { return pairs_; }
   bool touching(std::size_t pair) const { return touching_[pair] != 0; }
-  const ContactHistory& history(std::size_t pair) const { return history_[pair]; }
+  ContactHistory history(std::size_t pair) const;
   const ContactLaw& law() const { return law_; }
 
  private:
@@ -74,6 +75,10 @@ class DemSystem {
   void find_neighbours();
   void compute_contact_forces();
   bool pair_force(std::size_t k, PairForce& out);
+  // The paper's law (ContactLaw::paper_law_only) fused over pairs [begin, end), in blocks: with
+  // add_in_place the forces are added to the grains in pair order, otherwise stored per pair.
+  template <bool add_in_place>
+  void paper_law_forces(std::size_t begin, std::size_t end);
   void add_pair_forces_in_pair_order();
   void gather_pair_forces();
   void apply_particle_parts();
@@ -91,13 +96,14 @@ class DemSystem {
   std::vector<BoundaryMotionPtr> boundaries_;
   NeighbourGrid grid_;
 
-  // What does not change while a pair stays listed: computed once per neighbour build.
-  struct PairConstants {
-    double touch_m, radius_eff_m, mass_eff_kg, mass_eff_sqrt, rolling_inertia_kgm2;
-  };
+  // Per listed pair, as arrays (the force kernel streams the few it needs): what does not change
+  // while a pair stays listed (computed once per neighbour build), and the contact history.
   std::vector<PairIndex> pairs_;
-  std::vector<PairConstants> pair_constants_;
-  std::vector<ContactHistory> history_;
+  std::vector<double> touch_m_, radius_eff_m_, mass_eff_kg_, mass_eff_sqrt_, rolling_inertia_kgm2_;
+  std::vector<double> tangential_force_N_, rolling_moment_Nm_;
+  std::vector<std::array<double, 4>> history_extra_;
+  bool paper_law_ = false;
+  ContactLaw::PaperLawConstants paper_{};
   std::vector<PairForce> pair_forces_;  // with several threads: each pair's force, then gathered
   std::vector<std::uint8_t> touching_;
   // Per particle, the pairs it belongs to (CSR): entry = 2 * pair + (0 if it is i, 1 if j).
