@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include <omp.h>
+
 namespace rheo::sim {
 namespace {
 constexpr std::size_t npos = static_cast<std::size_t>(-1);
@@ -56,6 +58,7 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
   for (std::size_t k = 0; k < n; ++k) {
     inverse_mass_[k] = 1.0 / particles_.mass_kg[k];
     inverse_inertia_[k] = 1.0 / particles_.inertia_kgm2[k];
+    if (particles_.role[k] != Role::flow) not_flowing_.push_back(k);
     if (particles_.role[k] != Role::flow) continue;
     if (!flow_runs_.empty() && flow_runs_.back().second == k) flow_runs_.back().second = k + 1;
     else flow_runs_.emplace_back(k, k + 1);
@@ -84,19 +87,73 @@ void DemSystem::step() {
     compute_contact_forces();
     apply_particle_parts();
   }
-  integrate_first_half();
-  move_boundaries();
-  if (skin_used_up()) find_neighbours();
-  compute_contact_forces();
-  apply_particle_parts();
-  integrate_second_half();
+  first_blow_up_.store(npos, std::memory_order_relaxed);
+  const auto threads = static_cast<std::size_t>(std::max(1, options_.threads));
+  thread_largest_.assign(threads, 0.0);
+  thread_finite_.assign(threads, 1);
+  if (threads == 1) {
+    step_phases(0, 1);
+  } else {
+    // One parallel region per step: its threads meet at three barriers (positions moved, pair
+    // forces found, the end), and only the neighbour rebuild runs on one of them.
+#pragma omp parallel num_threads(options_.threads)
+    step_phases(static_cast<std::size_t>(omp_get_thread_num()),
+                static_cast<std::size_t>(omp_get_num_threads()));
+  }
+  overlap_blow_up_pair_ = first_blow_up_.load();
+  non_finite_particle_ = npos;
+  for (std::size_t t = 0; t < thread_finite_.size(); ++t)
+    if (thread_finite_[t] == 0) find_non_finite();
   kick_boundaries();
   ++steps_;
   time_s_ += options_.time_step_s;
   check_blow_up();
 }
 
-void DemSystem::integrate_first_half() {
+// Thread `thread` of `threads` (0 of 1 without OpenMP): grains [n t / T, n (t+1) / T) and pairs
+// [P t / T, P (t+1) / T) are its own. Every grain's and every pair's arithmetic is the same
+// whatever the split, so the result does not depend on the number of threads.
+void DemSystem::step_phases(std::size_t thread, std::size_t threads) {
+  const std::size_t n = particles_.size();
+  const std::size_t begin = n * thread / threads, end = n * (thread + 1) / threads;
+  // 1. Half kick and drift of the own flowing grains, and how far they moved since the build;
+  // thread 0 also moves the boundaries.
+  double largest = kick_and_drift(begin, end);
+  if (thread == 0) {
+    move_boundaries();
+    largest = std::max(largest, largest_boundary_displacement());
+  }
+  thread_largest_[thread] = largest;
+  if (threads > 1) {
+#pragma omp barrier
+  }
+  // 2. The neighbour list when the skin is used up (a max is exact: every thread decides alike).
+  const double limit = 0.25 * options_.skin_m * options_.skin_m;  // (skin / 2)^2
+  bool rebuild = need_build_;
+  for (std::size_t t = 0; t < threads; ++t) rebuild = rebuild || thread_largest_[t] > limit;
+  if (rebuild) {
+    if (threads > 1) {
+#pragma omp single
+      find_neighbours();
+    } else {
+      find_neighbours();
+    }
+  }
+  // 3. Contact forces of the own pairs.
+  const std::size_t pair_count = pairs_.size();
+  if (threads <= 1) {
+    add_pair_forces_in_pair_order();
+  } else {
+    store_pair_forces(pair_count * thread / threads, pair_count * (thread + 1) / threads);
+#pragma omp barrier
+    gather_pair_forces(begin, end);
+  }
+  // 4. The own grains' particle parts and second half kick.
+  for (const auto& part : particle_parts_) part->apply(particles_, begin, end);
+  thread_finite_[thread] = kick(begin, end) ? 1 : 0;
+}
+
+double DemSystem::kick_and_drift(std::size_t first, std::size_t last) {
   Particles& p = particles_;
   const double dt = options_.time_step_s;
   const double half_dt = 0.5 * dt;
@@ -110,17 +167,67 @@ void DemSystem::integrate_first_half() {
   const double* const torque = p.torque_Nm.data();
   const double* const inv_m = inverse_mass_.data();
   const double* const inv_i = inverse_inertia_.data();
-  for (const auto& [begin, end] : flow_runs_) {
-    parallel_for(static_cast<std::ptrdiff_t>(end - begin), options_.threads, [&](std::size_t k) {
-      const std::size_t i = begin + k;
+  const double* const x0 = x_at_build_.data();
+  const double* const y0 = y_at_build_.data();
+  double largest = 0;
+  for (const auto& [run_begin, run_end] : flow_runs_) {
+    const std::size_t b = std::max(run_begin, first), e = std::min(run_end, last);
+    for (std::size_t i = b; i < e; ++i) {
       // Velocity Verlet (Swope et al. 1982), as LAMMPS fix nve/sphere: half kick, then drift.
       vx[i] += half_dt * fx[i] * inv_m[i];
       vy[i] += half_dt * fy[i] * inv_m[i];
       w[i] += half_dt * torque[i] * inv_i[i];
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
-    });
+      largest = std::max(largest, (x[i] - x0[i]) * (x[i] - x0[i]) + (y[i] - y0[i]) * (y[i] - y0[i]));
+    }
   }
+  return largest;
+}
+
+double DemSystem::largest_boundary_displacement() const {
+  const Particles& p = particles_;
+  double largest = 0;
+  for (const auto i : not_flowing_)
+    largest = std::max(largest, (p.x_m[i] - x_at_build_[i]) * (p.x_m[i] - x_at_build_[i]) +
+                                    (p.y_m[i] - y_at_build_[i]) * (p.y_m[i] - y_at_build_[i]));
+  return largest;
+}
+
+bool DemSystem::kick(std::size_t first, std::size_t last) {
+  Particles& p = particles_;
+  const double half_dt = 0.5 * options_.time_step_s;
+  double* const vx = p.vx_m_s.data();
+  double* const vy = p.vy_m_s.data();
+  double* const w = p.spin_rad_s.data();
+  const double* const fx = p.fx_N.data();
+  const double* const fy = p.fy_N.data();
+  const double* const torque = p.torque_Nm.data();
+  const double* const inv_m = inverse_mass_.data();
+  const double* const inv_i = inverse_inertia_.data();
+  const double* const x = p.x_m.data();
+  const double* const y = p.y_m.data();
+  // A NaN anywhere reaches the velocities of the grains it touches in this very step; a flag
+  // finds it cheaply, find_non_finite names the grain.
+  bool all_finite = true;
+  for (const auto& [run_begin, run_end] : flow_runs_) {
+    const std::size_t b = std::max(run_begin, first), e = std::min(run_end, last);
+    for (std::size_t i = b; i < e; ++i) {
+      vx[i] += half_dt * fx[i] * inv_m[i];
+      vy[i] += half_dt * fy[i] * inv_m[i];
+      w[i] += half_dt * torque[i] * inv_i[i];
+      all_finite = all_finite && std::isfinite(vx[i] + vy[i] + w[i] + x[i] + y[i]);
+    }
+  }
+  return all_finite;
+}
+
+void DemSystem::find_non_finite() {
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size() && non_finite_particle_ == npos; ++i)
+    if (p.role[i] == Role::flow &&
+        !std::isfinite(p.vx_m_s[i] + p.vy_m_s[i] + p.spin_rad_s[i] + p.x_m[i] + p.y_m[i]))
+      non_finite_particle_ = i;
 }
 
 void DemSystem::move_boundaries() {
@@ -129,28 +236,6 @@ void DemSystem::move_boundaries() {
 
 void DemSystem::kick_boundaries() {
   for (auto& boundary : boundaries_) boundary->kick(particles_, options_.time_step_s);
-}
-
-bool DemSystem::skin_used_up() const {
-  if (need_build_) return true;
-  const Particles& p = particles_;
-  const double limit = 0.25 * options_.skin_m * options_.skin_m;  // (skin / 2)^2
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
-  const double* const x = p.x_m.data();
-  const double* const y = p.y_m.data();
-  const double* const x0 = x_at_build_.data();
-  const double* const y0 = y_at_build_.data();
-  // The largest displacement since the build (a max is exact, so any split gives the same answer).
-  double largest = 0;
-  if (options_.threads <= 1) {
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      largest = std::max(largest, (x[i] - x0[i]) * (x[i] - x0[i]) + (y[i] - y0[i]) * (y[i] - y0[i]));
-  } else {
-#pragma omp parallel for schedule(static) num_threads(options_.threads) reduction(max : largest)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      largest = std::max(largest, (x[i] - x0[i]) * (x[i] - x0[i]) + (y[i] - y0[i]) * (y[i] - y0[i]));
-  }
-  return largest > limit;
 }
 
 void DemSystem::wrap_periodic() {
@@ -417,10 +502,15 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
   }
 }
 
+// The first evaluation, before the first step (the step itself evaluates in step_phases).
 void DemSystem::compute_contact_forces() {
   first_blow_up_.store(npos, std::memory_order_relaxed);
-  if (options_.threads <= 1) add_pair_forces_in_pair_order();
-  else gather_pair_forces();
+  if (options_.threads <= 1) {
+    add_pair_forces_in_pair_order();
+  } else {
+    store_pair_forces(0, pairs_.size());
+    gather_pair_forces(0, particles_.size());
+  }
   overlap_blow_up_pair_ = first_blow_up_.load();
 }
 
@@ -453,25 +543,24 @@ void DemSystem::add_pair_forces_in_pair_order() {
   }
 }
 
-// Several threads: every pair's force into its own slot, then each grain sums its pairs (CSR
-// list, in increasing pair order): no two threads write the same place.
-void DemSystem::gather_pair_forces() {
-  Particles& p = particles_;
+// Several threads, the first half: every pair's force into its own slot (pairs [first, last)).
+void DemSystem::store_pair_forces(std::size_t first, std::size_t last) {
   if (paper_law_) {
-    const auto chunks = static_cast<std::size_t>(options_.threads);
-    const std::size_t count = pairs_.size();
-    parallel_for(options_.threads, options_.threads, [&](std::size_t c) {
-      paper_law_forces<false>(count * c / chunks, count * (c + 1) / chunks);
-    });
-  } else {
-    parallel_for(static_cast<std::ptrdiff_t>(pairs_.size()), options_.threads, [&](std::size_t k) {
-      if (!pair_force(k, pair_forces_[k])) pair_forces_[k] = PairForce{0, 0, 0, 0};
-    });
+    paper_law_forces<false>(first, last);
+    return;
   }
+  for (std::size_t k = first; k < last; ++k)
+    if (!pair_force(k, pair_forces_[k])) pair_forces_[k] = PairForce{0, 0, 0, 0};
+}
+
+// The second half, once every pair is stored: each grain of [first, last) sums its pairs (CSR
+// list, in increasing pair order). No two threads write the same place.
+void DemSystem::gather_pair_forces(std::size_t first, std::size_t last) {
+  Particles& p = particles_;
   double* const force_x = p.fx_N.data();
   double* const force_y = p.fy_N.data();
   double* const torque = p.torque_Nm.data();
-  parallel_for(static_cast<std::ptrdiff_t>(p.size()), options_.threads, [&](std::size_t i) {
+  for (std::size_t i = first; i < last; ++i) {
     double fx = 0, fy = 0, t = 0;
     for (std::uint32_t e = member_start_[i]; e < member_start_[i + 1]; ++e) {
       const std::uint32_t entry = member_entry_[e];
@@ -489,7 +578,7 @@ void DemSystem::gather_pair_forces() {
     force_x[i] = fx;
     force_y[i] = fy;
     torque[i] = t;
-  });
+  }
 }
 
 void DemSystem::apply_particle_parts() {
@@ -504,55 +593,6 @@ void DemSystem::apply_particle_parts() {
     const std::size_t begin = n * r / ranges, end = n * (r + 1) / ranges;
     for (const auto& part : particle_parts_) part->apply(particles_, begin, end);
   });
-}
-
-void DemSystem::integrate_second_half() {
-  Particles& p = particles_;
-  const double dt = options_.time_step_s;
-  const double half_dt = 0.5 * dt;
-  double* const vx = p.vx_m_s.data();
-  double* const vy = p.vy_m_s.data();
-  double* const w = p.spin_rad_s.data();
-  const double* const fx = p.fx_N.data();
-  const double* const fy = p.fy_N.data();
-  const double* const torque = p.torque_Nm.data();
-  const double* const inv_m = inverse_mass_.data();
-  const double* const inv_i = inverse_inertia_.data();
-  const double* const x = p.x_m.data();
-  const double* const y = p.y_m.data();
-  // A NaN anywhere reaches the velocities of the grains it touches in this very step; a flag
-  // finds it cheaply, the scan below names the grain.
-  bool all_finite = true;
-  for (const auto& [begin, end] : flow_runs_) {
-    const auto count = static_cast<std::ptrdiff_t>(end - begin);
-    // The same loop twice on purpose: one kept free of OpenMP for one thread. Sharing the body
-    // as a lambda was tried (15 Dec 2026) and measured no faster: 2.41e7 against 2.50e7
-    // particle-steps/s in one pair of runs, within this machine's ±3 % noise.
-    if (options_.threads <= 1) {
-      for (std::ptrdiff_t k = 0; k < count; ++k) {
-        const auto i = begin + static_cast<std::size_t>(k);
-        vx[i] += half_dt * fx[i] * inv_m[i];
-        vy[i] += half_dt * fy[i] * inv_m[i];
-        w[i] += half_dt * torque[i] * inv_i[i];
-        all_finite = all_finite && std::isfinite(vx[i] + vy[i] + w[i] + x[i] + y[i]);
-      }
-    } else {
-#pragma omp parallel for schedule(static) num_threads(options_.threads) reduction(&& : all_finite)
-      for (std::ptrdiff_t k = 0; k < count; ++k) {
-        const auto i = begin + static_cast<std::size_t>(k);
-        vx[i] += half_dt * fx[i] * inv_m[i];
-        vy[i] += half_dt * fy[i] * inv_m[i];
-        w[i] += half_dt * torque[i] * inv_i[i];
-        all_finite = all_finite && std::isfinite(vx[i] + vy[i] + w[i] + x[i] + y[i]);
-      }
-    }
-  }
-  non_finite_particle_ = npos;
-  if (!all_finite)
-    for (std::size_t i = 0; i < p.size() && non_finite_particle_ == npos; ++i)
-      if (p.role[i] == Role::flow &&
-          !std::isfinite(vx[i] + vy[i] + w[i] + p.x_m[i] + p.y_m[i]))
-        non_finite_particle_ = i;
 }
 
 void DemSystem::check_blow_up() {

@@ -48,9 +48,9 @@ class DemSystem {
   // Grains that are not flowing stay where they are unless a boundary moves them.
   void add_boundary(BoundaryMotionPtr boundary) { boundaries_.push_back(std::move(boundary)); }
 
-  // One time step: integrate_first_half, move_boundaries, find_neighbours (when the skin is
-  // used up), compute_contact_forces, apply_particle_parts, integrate_second_half,
-  // kick_boundaries, check_blow_up.
+  // One time step (step_phases): half kick and drift, move_boundaries, find_neighbours (when
+  // the largest displacement since the last build exceeds half the skin), the contact forces,
+  // the particle parts, the second half kick; then kick_boundaries, check_blow_up.
   void step();
 
   Particles& particles() { return particles_; }
@@ -70,7 +70,9 @@ class DemSystem {
   struct PairForce {
     double fx_N, fy_N, torque_i_Nm, torque_j_Nm;
   };
-  void integrate_first_half();
+  void step_phases(std::size_t thread, std::size_t threads);
+  double kick_and_drift(std::size_t first, std::size_t last);
+  double largest_boundary_displacement() const;
   void move_boundaries();
   void find_neighbours();
   void compute_contact_forces();
@@ -80,12 +82,13 @@ class DemSystem {
   template <bool add_in_place>
   void paper_law_forces(std::size_t begin, std::size_t end);
   void add_pair_forces_in_pair_order();
-  void gather_pair_forces();
+  void store_pair_forces(std::size_t first, std::size_t last);
+  void gather_pair_forces(std::size_t first, std::size_t last);
   void apply_particle_parts();
-  void integrate_second_half();
+  bool kick(std::size_t first, std::size_t last);
+  void find_non_finite();
   void kick_boundaries();
   void check_blow_up();
-  bool skin_used_up() const;
   void wrap_periodic();
 
   Particles particles_;
@@ -113,6 +116,9 @@ class DemSystem {
   // Contiguous runs [begin, end) of flowing grains: the integration loops skip the walls without
   // a test per grain.
   std::vector<std::pair<std::size_t, std::size_t>> flow_runs_;
+  std::vector<std::size_t> not_flowing_;  // moved by the boundaries, if at all
+  std::vector<double> thread_largest_;      // per thread: largest squared displacement since the build
+  std::vector<std::uint8_t> thread_finite_;  // per thread: all its grains finite
 
   double time_s_ = 0;
   std::uint64_t steps_ = 0;
