@@ -12,11 +12,12 @@ add_executable(rheo
   cmd_live_demo.cpp
   cmd_diagnose.cpp
   diagnose_curves.cpp
-  cmd_prove.cpp)
+  cmd_prove.cpp
+  cmd_sweep.cpp)
 target_include_directories(rheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheo PRIVATE rheo_warnings rheo::core rheo::profile rheo::store rheo::forcelog
   rheo::reduction rheo::diagnose rheo::report rheo::daq rheo::sim rheo::run rheo::rig CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-target_link_libraries(rheo PRIVATE rheo::live rheo::prove)
+target_link_libraries(rheo PRIVATE rheo::live rheo::prove rheo::sweep)
 install(TARGETS rheo RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/hw-profiles/ DESTINATION share/rheo/hw-profiles)
 # `rheo prove make` defaults to the bundled simulated curve of the source tree.

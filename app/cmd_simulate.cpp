@@ -13,6 +13,7 @@
 #include "core/version.hpp"
 #include "profile/rig_profile.hpp"
 #include "sim/compare.hpp"
+#include "sim/config_options.hpp"
 #include "sim/curve.hpp"
 #include "sim/figure.hpp"
 #include "sim/lammps_input.hpp"
@@ -28,77 +29,10 @@ struct SimulateArgs {
   std::vector<double> rates{6, 20, 50, 75, 100, 125, 150, 190, 225, 260, 300, 375};
   std::string json_path, plot_path, db_path, lammps_dir;
   std::optional<std::uint64_t> steps;
-  std::optional<double> kappa;
-  std::optional<double> target_se;
   bool quiet = false;
-  // Overrides of the file, by option name.
-  std::map<std::string, double> numbers;
-  std::optional<int> particles, threads, steady_count;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::string> rolling_model;
-  std::optional<std::vector<std::string>> extra_parts;
-  bool force = false;
+  // Overrides of the file, by option name (sim/config_options.hpp, shared with `rheo sweep`).
+  sim::ConfigOverrides overrides;
 };
-
-struct NumberOption {
-  const char* name;
-  const char* help;
-  double* (*field)(sim::SimulationConfig&);
-};
-
-// Every numeric parameter that can be given on the command line as well as in the file.
-const std::vector<NumberOption>& number_options() {
-  using C = sim::SimulationConfig;
-  static const std::vector<NumberOption> options = {
-      {"--mu", "sliding friction coefficient", [](C& c) { return &c.material.friction; }},
-      {"--mu-rol", "rolling friction coefficient (Eq. 16 or Ai et al.)", [](C& c) { return &c.material.rolling_friction; }},
-      {"--rolling-damping", "eta_r of the Ai type C rolling dashpot", [](C& c) { return &c.material.rolling_damping; }},
-      {"--damping", "PFC local damping C (Eq. 18), 0 = off", [](C& c) { return &c.material.local_damping; }},
-      {"--restitution", "normal restitution coefficient e (viscous damping, LAMMPS tsuji); 1 = off", [](C& c) { return &c.material.restitution; }},
-      {"--shear-modulus-Pa", "grain shear modulus G", [](C& c) { return &c.material.shear_modulus_Pa; }},
-      {"--poisson", "grain Poisson ratio", [](C& c) { return &c.material.poisson; }},
-      {"--density", "grain density, kg/m3", [](C& c) { return &c.material.density_kg_m3; }},
-      {"--normal-stress-Pa", "servo target on the lid", [](C& c) { return &c.cell.normal_stress_Pa; }},
-      {"--diameter-min-mm", "smallest grain diameter", [](C& c) { return &c.cell.diameter_min_mm; }},
-      {"--diameter-max-mm", "largest grain diameter", [](C& c) { return &c.cell.diameter_max_mm; }},
-      {"--diameter-mean-mm", "mean grain diameter", [](C& c) { return &c.cell.diameter_mean_mm; }},
-      {"--diameter-sd-mm", "standard deviation of the grain diameter", [](C& c) { return &c.cell.diameter_sd_mm; }},
-      {"--thickness-mm", "out-of-plane thickness of the disks (mass and stress)", [](C& c) { return &c.cell.thickness_mm; }},
-      {"--strip-length-mm", "length of the periodic strip (default: pi d / 10 of the profile)", [](C& c) { return &c.cell.strip_length_mm; }},
-      {"--min-layer-diameters", "least settled layer thickness, in mean diameters", [](C& c) { return &c.cell.min_layer_diameters; }},
-      {"--lid-mass-factor", "lid mass / bed mass", [](C& c) { return &c.cell.lid_mass_factor; }},
-      {"--stiffness-scale", "G used = G * scale, for speed (kappa is reported)", [](C& c) { return &c.numerics.stiffness_scale; }},
-      {"--kappa-min", "rigid limit of kappa", [](C& c) { return &c.numerics.kappa_min; }},
-      {"--dt-fraction", "time step / critical time step", [](C& c) { return &c.numerics.time_step_fraction; }},
-      {"--transient-strain", "strain dropped after each rate change", [](C& c) { return &c.protocol.transient_strain; }},
-      {"--sample-strain", "strain between values of the steady criterion", [](C& c) { return &c.protocol.sample_strain; }},
-      {"--steady-tolerance", "steady when the last values agree within this fraction", [](C& c) { return &c.protocol.steady_tolerance; }},
-      {"--max-strain", "give up on steadiness after this strain", [](C& c) { return &c.protocol.max_strain; }},
-      {"--settle-time-s", "gravity settling time", [](C& c) { return &c.protocol.settle_time_s; }},
-      {"--compaction-time-s", "compaction time under the lid", [](C& c) { return &c.protocol.compaction_time_s; }},
-      // Moist grains: read by the parts named in --extra-parts (docs/dem.md, sim/moist_parts.hpp).
-      {"--moisture-pct", "grain moisture, wet basis % w/w (bridge volume, softening)", [](C& c) { return &c.material.moisture_pct; }},
-      {"--bound-water-pct", "bound water not in bridges, g per 100 g dry solid", [](C& c) { return &c.material.bound_water_pct; }},
-      {"--wet-contacts", "bridges sharing a grain's free water Z_w", [](C& c) { return &c.material.wet_contacts; }},
-      {"--liquid-density", "bridge liquid density, kg/m3", [](C& c) { return &c.material.liquid_density_kg_m3; }},
-      {"--bridge-volume-fraction", "bridge volume / volume of the sphere of radius 2R* (0 = from the moisture)", [](C& c) { return &c.material.bridge_volume_fraction; }},
-      {"--surface-tension", "surface tension of the bridge liquid, N/m", [](C& c) { return &c.material.surface_tension_N_m; }},
-      {"--contact-angle-deg", "contact angle of the bridge liquid, degrees", [](C& c) { return &c.material.contact_angle_deg; }},
-      {"--formation-time-s", "bridge formation time tau_f (0 = instant)", [](C& c) { return &c.material.formation_time_s; }},
-      {"--viscosity-Pa-s", "viscosity of the bridge liquid (bridge_viscous)", [](C& c) { return &c.material.viscosity_Pa_s; }},
-      {"--lubrication-min-gap-m", "roughness cut-off h_min of the lubrication force, m", [](C& c) { return &c.material.lubrication_min_gap_m; }},
-      {"--friction-mu-static", "mu_s of friction_rate (--mu is mu_d)", [](C& c) { return &c.material.friction_mu_static; }},
-      {"--friction-v-c", "slip speed v_c of friction_rate, m/s", [](C& c) { return &c.material.friction_v_c_m_s; }},
-      {"--softening-temperature-K", "grain temperature T (softening)", [](C& c) { return &c.material.softening_temperature_K; }},
-      {"--tg-solid-K", "Gordon-Taylor Tg of the dry solid, K", [](C& c) { return &c.material.tg_solid_K; }},
-      {"--tg-water-K", "Gordon-Taylor Tg of water, K", [](C& c) { return &c.material.tg_water_K; }},
-      {"--gordon-taylor-k", "Gordon-Taylor constant k", [](C& c) { return &c.material.gordon_taylor_k; }},
-      {"--softening-width-K", "width a_T of the Fermi drop, K", [](C& c) { return &c.material.softening_width_K; }},
-      {"--stiffness-ratio-rubbery", "stiffness far above Tg / the material's (glassy) stiffness", [](C& c) { return &c.material.stiffness_ratio_rubbery; }},
-      {"--friction-ratio-rubbery", "friction far above Tg / the material's friction", [](C& c) { return &c.material.friction_ratio_rubbery; }},
-  };
-  return options;
-}
 
 sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source,
                                    profile::RigProfile& rig) {
@@ -109,32 +43,9 @@ sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source
     sim::apply_material_file(args.material_file, config);
     source = args.material_file + " and the command line";
   }
-  for (const auto& option : number_options()) {
-    const auto it = args.numbers.find(option.name);
-    if (it != args.numbers.end()) *option.field(config) = it->second;
-  }
-  if (args.particles) config.cell.particles = *args.particles;
-  if (args.threads) config.numerics.threads = *args.threads;
-  if (args.seed) config.numerics.seed = *args.seed;
-  if (args.steady_count) config.protocol.steady_count = *args.steady_count;
-  if (args.rolling_model) config.material.rolling_model = *args.rolling_model;
-  if (args.extra_parts) config.material.extra_parts = *args.extra_parts;
-  if (args.force) config.numerics.force = true;
+  sim::apply_overrides(args.overrides, config, "command line");
   // One tenth of the annulus (the paper's strip): pi d_mean / 10 of the rig's mean diameter.
   if (config.cell.strip_length_mm <= 0) config.cell.strip_length_mm = M_PI * rig.geometry.mean_diameter_mm / 10;
-  if (args.kappa) {
-    if (!(*args.kappa > 0)) throw InputError({"command line", 0, "--kappa"}, "expected a positive stiffness number");
-    config.numerics.stiffness_scale =
-        std::min(1.0, sim::stiffness_scale_for_kappa(config.material, *args.kappa, config.cell.normal_stress_Pa));
-  }
-  if (args.target_se) {
-    // Given on the command line it asks for a target: 0 (off, as in a file) is refused here.
-    if (!(*args.target_se > 0 && *args.target_se < 1))
-      throw InputError({"command line", 0, "--target-se"},
-                       fmt::format("expected a relative standard error of tau/sigma in (0, 1), e.g. 0.01 for 1 %, "
-                                   "got {}", *args.target_se));
-    config.protocol.target_se = *args.target_se;
-  }
   for (std::size_t k = 0; k < args.rates.size(); ++k)
     if (!(args.rates[k] > 0) || !std::isfinite(args.rates[k]))
       throw InputError({"command line", 0, "--rates"},
@@ -281,26 +192,26 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--db", args->db_path, "store the run (parameters, seed, software version) in this database");
   simulate->add_option("--steps", args->steps, "benchmark: exactly N shear steps at the first rate after preparation");
   simulate->add_option("--lammps", args->lammps_dir, "write LAMMPS inputs of the prepared strip into this folder and stop");
-  simulate->add_option("--kappa", args->kappa, "choose the stiffness scale that gives this kappa");
-  simulate->add_option("--target-se", args->target_se,
+  simulate->add_option("--kappa", args->overrides.kappa, "choose the stiffness scale that gives this kappa");
+  simulate->add_option("--target-se", args->overrides.target_se,
                        "continue each rate (beyond the steady criterion) until the relative standard error of "
                        "tau/sigma is below this, up to --max-strain; e.g. 0.01");
-  simulate->add_option("--particles", args->particles, "number of flowing grains");
-  simulate->add_option("--seed", args->seed, "random seed (recorded)");
-  simulate->add_option("--threads", args->threads, "OpenMP threads");
-  simulate->add_option("--steady-count", args->steady_count, "successive values that must agree (paper: 10)");
-  simulate->add_option("--rolling-model", args->rolling_model, "eq16 | ai_a | ai_c | none");
+  simulate->add_option("--particles", args->overrides.particles, "number of flowing grains");
+  simulate->add_option("--seed", args->overrides.seed, "random seed (recorded)");
+  simulate->add_option("--threads", args->overrides.threads, "OpenMP threads");
+  simulate->add_option("--steady-count", args->overrides.steady_count, "successive values that must agree (paper: 10)");
+  simulate->add_option("--rolling-model", args->overrides.rolling_model, "eq16 | ai_a | ai_c | none");
   simulate
       ->add_option_function<std::vector<std::string>>(
-          "--extra-parts", [args](const std::vector<std::string>& names) { args->extra_parts = names; },
+          "--extra-parts", [args](const std::vector<std::string>& names) { args->overrides.extra_parts = names; },
           "contact parts added to the law (replaces the file's list), e.g. capillary_willett,bridge_viscous,"
           "friction_rate,softening")
       ->delimiter(',');
-  simulate->add_flag("--force", args->force, "accept a stiffness scale below the rigid limit");
+  simulate->add_flag("--force", args->overrides.force, "accept a stiffness scale below the rigid limit");
   simulate->add_flag("--quiet", args->quiet, "no progress lines");
-  for (const auto& option : number_options()) {
+  for (const auto& option : sim::number_options()) {
     simulate->add_option_function<double>(option.name, [args, name = std::string(option.name)](const double& v) {
-      args->numbers[name] = v;
+      args->overrides.numbers[name] = v;
     }, option.help);
   }
   simulate->callback([args] { run_simulate(*args); });

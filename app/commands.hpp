@@ -16,4 +16,5 @@ void add_simulate_commands(CLI::App& rheo);  // `rheo simulate`, `rheo compare`
 void add_live_demo_command(CLI::App& rheo);  // `rheo live-demo`
 void add_diagnose_command(CLI::App& rheo);   // `rheo diagnose`
 void add_prove_commands(CLI::App& rheo);     // `rheo prove make`
+void add_sweep_commands(CLI::App& rheo);     // `rheo sweep`, `rheo store merge`
 }  // namespace rheo::app

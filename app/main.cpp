@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   rheo::app::add_live_demo_command(rheo);
   rheo::app::add_diagnose_command(rheo);
   rheo::app::add_prove_commands(rheo);
+  rheo::app::add_sweep_commands(rheo);
 
   try {
     rheo.parse(argc, argv);

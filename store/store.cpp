@@ -916,6 +916,27 @@ SimulationRecord Store::simulation(SimulationId id) const {
   }
 }
 
+Store::Counts Store::counts() const {
+  auto& im = *impl_;
+  Counts c;
+  try {
+    SQLite::Statement q(im.db,
+                        "SELECT (SELECT count(*) FROM runs), (SELECT count(*) FROM reductions), "
+                        "(SELECT count(*) FROM simulations), (SELECT count(*) FROM fits), "
+                        "(SELECT count(*) FROM diagnoses)");
+    if (q.executeStep()) {
+      c.runs = q.getColumn(0).getInt64();
+      c.reductions = q.getColumn(1).getInt64();
+      c.simulations = q.getColumn(2).getInt64();
+      c.fits = q.getColumn(3).getInt64();
+      c.diagnoses = q.getColumn(4).getInt64();
+    }
+  } catch (const SQLite::Exception& e) {
+    im.fail("cannot count the records", e);
+  }
+  return c;
+}
+
 std::vector<SimulationId> Store::list_simulations() const {
   auto& im = *impl_;
   std::vector<SimulationId> out;

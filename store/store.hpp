@@ -108,6 +108,11 @@ class Store {
   DiagnosisRecord diagnosis(DiagnosisId id) const;
   std::vector<ReductionId> reductions_of_run(RunId run) const;
   std::vector<SimulationId> list_simulations() const;
+  // How many records of each kind the store holds (e.g. to refuse merging what cannot be merged).
+  struct Counts {
+    std::int64_t runs = 0, reductions = 0, simulations = 0, fits = 0, diagnoses = 0;
+  };
+  Counts counts() const;
 
  private:
   explicit Store(std::unique_ptr<Impl> impl);

@@ -1,0 +1,164 @@
+// `rheo sweep`: DEM runs over a design of free parameters, stored one by one, resumable, spread
+// over MPI ranks when started by mpirun (docs/sweep.md); and `rheo store merge`: the shards of a
+// sweep run as separate jobs joined into one store.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <optional>
+
+#include "app/commands.hpp"
+#include "core/sha256.hpp"
+#include "profile/rig_profile.hpp"
+#include "store/store.hpp"
+#include "sweep/design.hpp"
+#include "sweep/merge.hpp"
+#include "sweep/plan.hpp"
+#include "sweep/ranks.hpp"
+#include "sweep/runner.hpp"
+
+namespace rheo::app {
+namespace {
+
+struct SweepArgs {
+  std::string material_file, design_file, db_path;
+  std::string profile = "opalinski-2016";
+  std::optional<int> threads;
+  bool quiet = false, list = false;
+};
+
+// Every rank plans the sweep itself from the same files; this fingerprint shows they agree.
+std::string plan_fingerprint(const sweep::Plan& plan) {
+  std::string text = plan.design.sha256;
+  for (const auto& run : plan.runs) text += "\n" + run.identity;
+  return sha256_hex(text);
+}
+
+void print_plan(const sweep::Plan& plan, const store::Store* db) {
+  std::vector<bool> stored(plan.runs.size(), false);
+  if (db) {
+    std::vector<bool> todo(plan.runs.size(), false);
+    for (const auto index : sweep::runs_to_do(plan, *db)) todo[index] = true;
+    for (std::size_t k = 0; k < todo.size(); ++k) stored[k] = !todo[k];
+  }
+  const auto& d = plan.design;
+  std::cout << fmt::format("# sweep {} ({} design, {} points, design sha256 {})\n", d.name, sweep::to_string(d.kind),
+                           d.point_count, d.sha256);
+  std::cout << fmt::format("{:>5} {:>5}", "run", "point");
+  for (const auto& p : d.free) std::cout << fmt::format(" {:>12}", p.name);
+  std::cout << fmt::format(" {:>10} {:>8} {:>8}{}\n", "sigma_Pa", "seed", "kappa", db ? "  stored" : "");
+  for (const auto& run : plan.runs) {
+    std::cout << fmt::format("{:>5} {:>5}", run.index + 1, run.point + 1);
+    for (const double v : run.free_values) std::cout << fmt::format(" {:>12.6g}", v);
+    const double kappa = sim::stiffness_number(run.config.material, run.config.numerics, run.normal_stress_Pa);
+    std::cout << fmt::format(" {:>10.6g} {:>8} {:>8.0f}{}\n", run.normal_stress_Pa, run.dem_seed, kappa,
+                             db ? (stored[run.index] ? "  yes" : "  no") : "");
+  }
+}
+
+void run_sweep_command(const SweepArgs& a) {
+  sweep::RankSession ranks;
+  const bool root = ranks.rank() == 0;
+  std::optional<sweep::Plan> plan;
+  std::optional<store::Store> db;
+  sweep::Provenance provenance;
+  std::string error;
+  try {
+    if (a.db_path.empty() && !a.list) throw std::runtime_error("--db is required (the store the runs go to)");
+    const auto rig = profile::resolve_profile(a.profile);
+    provenance = {rig.id, rig.sha256};
+    const auto design = sweep::read_design_file(a.design_file);
+    // One tenth of the annulus unless the material or the design sets the strip (as `rheo simulate`).
+    plan = sweep::plan_sweep(design, {a.material_file, M_PI * rig.geometry.mean_diameter_mm / 10, a.threads});
+    if (root && !a.db_path.empty())
+      db.emplace(store::Store::open(a.db_path, {.sync_full = true, .must_exist = a.list}));
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  // Every rank reads the files; an error on rank 0 is reported by rank 0 alone, one on another
+  // rank only (a file missing on that node) by that rank.
+  const bool root_ok = ranks.broadcast(error.empty() ? "ok" : "failed") == "ok";
+  if (!ranks.all_ok(error.empty())) {
+    if (!error.empty() && (root || root_ok))
+      std::cerr << (ranks.distributed() ? fmt::format("rheo: error (rank {}): ", ranks.rank()) : "rheo: error: ")
+                << error << "\n";
+    throw CLI::RuntimeError(1);
+  }
+  const auto fingerprint = ranks.broadcast(plan_fingerprint(*plan));
+  const bool same = fingerprint == plan_fingerprint(*plan);
+  if (!ranks.all_ok(same)) {
+    if (!same)
+      std::cerr << fmt::format("rheo: error (rank {}): this rank planned a different sweep from rank 0's (different "
+                               "design, material or rheo version on this node?)\n",
+                               ranks.rank());
+    throw CLI::RuntimeError(1);
+  }
+  if (a.list) {
+    if (root) print_plan(*plan, db ? &*db : nullptr);
+    return;
+  }
+  if (!root) {
+    ranks.serve(*plan, provenance);
+    return;
+  }
+  sweep::SweepSummary summary;
+  try {
+    const auto peers = ranks.peers();
+    summary = sweep::run_sweep(*plan, *db, provenance, peers.get(), a.quiet ? nullptr : &std::cerr);
+  } catch (const std::exception& e) {
+    if (!ranks.distributed()) throw;
+    std::cerr << "rheo: error: " << e.what() << "\n";
+    ranks.abort(1);  // the workers wait for runs that will not come
+  }
+  std::cout << fmt::format("sweep {}: {} runs: {} stored before, {} stored now, {} failed; {} on {} rank(s); store {}\n",
+                           plan->design.name, summary.total, summary.already_stored, summary.stored, summary.failed,
+                           sweep::duration_text(summary.wall_s), ranks.size(), a.db_path);
+  if (summary.failed > 0) {
+    for (const auto& line : summary.failures) std::cerr << "rheo: failed: " << line << "\n";
+    std::cerr << fmt::format("rheo: error: {} of {} runs failed (not stored); running the sweep again retries them\n",
+                             summary.failed, summary.total);
+    throw CLI::RuntimeError(1);
+  }
+}
+
+void run_merge_command(const std::vector<std::string>& sources, const std::string& into_path) {
+  std::vector<std::filesystem::path> files(sources.begin(), sources.end());
+  auto into = store::Store::open(into_path);
+  std::size_t copied = 0, duplicates = 0;
+  for (const auto& m : sweep::merge_simulations(files, into)) {
+    std::cout << fmt::format("{}: {} simulation(s) copied, {} already present\n", m.file, m.copied, m.duplicates);
+    copied += m.copied;
+    duplicates += m.duplicates;
+  }
+  std::cout << fmt::format("{}: {} simulation(s) added, {} duplicate(s) left out, {} in all\n", into_path, copied,
+                           duplicates, into.counts().simulations);
+}
+
+}  // namespace
+
+void add_sweep_commands(CLI::App& rheo) {
+  auto args = std::make_shared<SweepArgs>();
+  auto* sweep = rheo.add_subcommand(
+      "sweep", "DEM runs over a design of free parameters (Sobol, Latin hypercube or points), stored one by one; "
+               "resumable; spread over the ranks of mpirun");
+  sweep->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
+  sweep->add_option("--design", args->design_file, "TOML design file (docs/sweep.md)")->required();
+  sweep->add_option("--db", args->db_path, "store the runs go to (SQLite; created if missing; only rank 0 writes)");
+  sweep->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")->capture_default_str();
+  sweep->add_option("--threads", args->threads, "OpenMP threads per run (per rank); wins over the design's");
+  sweep->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  sweep->add_flag("--list", args->list, "print the runs of the design (and, with --db, which are stored) and stop");
+  sweep->callback([args] { run_sweep_command(*args); });
+
+  auto* store = rheo.add_subcommand("store", "operations on whole stores");
+  store->require_subcommand(1);
+  auto sources = std::make_shared<std::vector<std::string>>();
+  auto into = std::make_shared<std::string>();
+  auto* merge = store->add_subcommand("merge", "copy the simulations of several stores (a sweep's shards) into one, "
+                                               "leaving out runs it already holds");
+  merge->add_option("SOURCE", *sources, "stores to copy from")->required()->check(CLI::ExistingFile);
+  merge->add_option("--into", *into, "store to copy into (created if missing)")->required();
+  merge->callback([sources, into] { run_merge_command(*sources, *into); });
+}
+
+}  // namespace rheo::app
