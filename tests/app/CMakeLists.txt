@@ -7,3 +7,11 @@ rheo_add_test(test_cli_prove SOURCES test_cli_prove.cpp LIBS nlohmann_json::nloh
 add_dependencies(test_cli_prove rheo)
 rheo_add_test(test_cli_diagnose SOURCES test_cli_diagnose.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
 add_dependencies(test_cli_diagnose rheo)
+rheo_add_test(test_cli_sweep SOURCES test_cli_sweep.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_sweep rheo)
+# The MPI test needs rheo built with MPI and an mpirun (CI runs as root: --allow-run-as-root).
+if(RHEO_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  rheo_add_test(test_cli_sweep_mpi SOURCES test_cli_sweep_mpi.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
+  target_compile_definitions(test_cli_sweep_mpi PRIVATE RHEO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_cli_sweep_mpi rheo)
+endif()
