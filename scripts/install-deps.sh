@@ -6,6 +6,7 @@ packages=(
   libboost-system-dev libboost-dev libeigen3-dev libsqlite3-dev libsqlitecpp-dev sqlite3
   catch2 libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev libnlopt-cxx-dev
   nlohmann-json3-dev libssl-dev gnuplot-nox libgnuplot-iostream-dev
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
   lammps
   chromium
