@@ -2,12 +2,17 @@
 //   worker -> 0, tag_ready:  empty, "give me a run" (the first message of every worker);
 //   worker -> 0, tag_result: a finished run as JSON text, which also asks for the next run;
 //   0 -> worker, tag_assign: one int64, the run's index in the plan, or -1 = stop.
-// Rank 0 polls (MPI_Iprobe, then 20 ms of sleep when idle) instead of waiting in MPI_Recv, which
-// OpenMPI implements by spinning: it would take a core from rank 0's own DEM run.
+// Nobody waits in a blocking call: OpenMPI's MPI_Recv, MPI_Barrier and MPI_Finalize spin, which
+// would take a core from a DEM run (rank 0 runs its own on a second thread) or, at the end, from
+// the last runs of the others. Rank 0 polls (MPI_Iprobe, then 20 ms of sleep when idle); a worker
+// waits for its next run with MPI_Irecv + MPI_Test and 2 ms sleeps; every rank meets the others
+// in an MPI_Ibarrier polled the same way before MPI_Finalize.
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +23,16 @@ namespace rheo::sweep {
 namespace {
 
 constexpr int tag_ready = 1, tag_result = 2, tag_assign = 3;
+
+// Waits for a request without spinning a core.
+void wait_politely(MPI_Request& request, std::chrono::milliseconds nap) {
+  int done = 0;
+  while (true) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(nap);
+  }
+}
 
 std::string result_text(const RunResult& r) {
   return nlohmann::json{{"index", r.index}, {"ok", r.ok}, {"result_json", r.result_json}, {"error", r.error},
@@ -79,7 +94,11 @@ RankSession::RankSession() {
 }
 
 RankSession::~RankSession() {
-  if (initialised_) MPI_Finalize();
+  if (!initialised_) return;
+  MPI_Request everyone_here;
+  MPI_Ibarrier(MPI_COMM_WORLD, &everyone_here);
+  wait_politely(everyone_here, std::chrono::milliseconds(20));
+  MPI_Finalize();
 }
 
 bool RankSession::all_ok(bool mine) const {
@@ -113,10 +132,14 @@ void RankSession::serve(const Plan& plan, const Provenance& provenance) const {
   MPI_Send(nullptr, 0, MPI_CHAR, 0, tag_ready, MPI_COMM_WORLD);
   while (true) {
     std::int64_t index = -1;
-    MPI_Recv(&index, 1, MPI_INT64_T, 0, tag_assign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Request assignment;
+    MPI_Irecv(&index, 1, MPI_INT64_T, 0, tag_assign, MPI_COMM_WORLD, &assignment);
+    wait_politely(assignment, std::chrono::milliseconds(2));
     if (index < 0 || static_cast<std::size_t>(index) >= plan.runs.size()) return;
     const auto text = result_text(execute_run(plan, plan.runs[static_cast<std::size_t>(index)], provenance, rank_));
-    MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag_result, MPI_COMM_WORLD);
+    MPI_Request sent;
+    MPI_Isend(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag_result, MPI_COMM_WORLD, &sent);
+    wait_politely(sent, std::chrono::milliseconds(2));
   }
 }
 
