@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed-up of `rheo sweep` on 2 MPI ranks over 1: one small sweep (8 runs of about 5 s of one
+# The speed-up of `rheo sweep` on 2 MPI ranks over 1: one small sweep (8 runs of about 4 s of one
 # core each on a free machine) run with `mpirun -np 1` and `mpirun -np 2` into fresh stores.
 # Prints the command, the wall and CPU time of each, their ratio, the load average before and
 # after, and checks that both stores hold the same runs (the DEM is deterministic).
