@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   rheo::app::add_prove_commands(rheo);
   rheo::app::add_emulator_commands(rheo);
   rheo::app::add_calibrate_command(rheo);
+  rheo::app::add_sweep_commands(rheo);
 
   try {
     rheo.parse(argc, argv);

@@ -15,3 +15,11 @@ rheo_add_test(test_cli_effects_long SOURCES test_cli_effects_long.cpp LIBS nlohm
 add_dependencies(test_cli_effects_long rheo)
 rheo_add_test(test_cli_calibrate SOURCES test_cli_calibrate.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_calibrate rheo)
+rheo_add_test(test_cli_sweep SOURCES test_cli_sweep.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_sweep rheo)
+# The MPI test needs rheo built with MPI and an mpirun (CI runs as root: --allow-run-as-root).
+if(RHEO_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  rheo_add_test(test_cli_sweep_mpi SOURCES test_cli_sweep_mpi.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
+  target_compile_definitions(test_cli_sweep_mpi PRIVATE RHEO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_cli_sweep_mpi rheo)
+endif()
