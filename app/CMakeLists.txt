@@ -12,6 +12,7 @@ add_executable(rheo
   cmd_live_demo.cpp
   cmd_diagnose.cpp
   diagnose_curves.cpp
+  dem_confirmation.cpp
   cmd_prove.cpp)
 target_include_directories(rheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheo PRIVATE rheo_warnings rheo::core rheo::profile rheo::store rheo::forcelog

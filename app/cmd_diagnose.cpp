@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/dem_confirmation.hpp"
 #include "app/diagnose_curves.hpp"
 #include "core/version.hpp"
 #include "diagnose/candidate.hpp"
@@ -33,7 +34,7 @@ struct DiagnoseArgs {
   std::optional<int> dem_particles, dem_threads, dem_rates;
   std::optional<double> dem_strip_mm;
   std::uint64_t seed = 1;
-  bool skip_unsteady = false, quiet = false;
+  bool skip_unsteady = false, quiet = false, confirm_dem = false;
 };
 
 void write_text(const std::string& path, const std::string& text) {
@@ -138,6 +139,9 @@ void run_diagnose(const DiagnoseArgs& args) {
   if (args.logs.empty() && args.runs.empty())
     throw std::runtime_error("rheo diagnose: give force logs (LOG...) or stored runs (--run ID with --db)");
   if (!args.runs.empty() && args.db_path.empty()) throw std::runtime_error("rheo diagnose: --run needs --db");
+  if (args.confirm_dem && args.material.empty())
+    throw std::runtime_error("rheo diagnose: --confirm-dem needs --material FILE (the DEM is run again with the named "
+                             "effect's contact part)");
   std::optional<store::Store> db;
   if (!args.db_path.empty()) db.emplace(store::Store::open(args.db_path));
   auto say = [&](const std::string& line) {
@@ -171,15 +175,20 @@ void run_diagnose(const DiagnoseArgs& args) {
   if (input.visits.visits.empty())
     throw std::runtime_error(fmt::format("{}: no work segment with a steady window to diagnose", logs.front().source));
 
+  DemRequest dem_base;  // the DEM strip of --material, for the baseline and the confirmation
+  dem_base.material_file = args.material;
+  dem_base.profile = rigs.front().source_path.empty() ? rigs.front().id : rigs.front().source_path;
+  dem_base.particles = args.dem_particles;
+  dem_base.threads = args.dem_threads;
+  dem_base.strip_length_mm = args.dem_strip_mm;
+  if (args.dem_rates) dem_base.rates = std::max(3, *args.dem_rates);
   input.curves = curves_from_files(args.simulated);
   if (input.curves.empty()) {
     // The DEM at the recordings' median normal stress, over their rate range mapped to it.
     std::vector<double> sigma;
     for (const auto& v : input.visits.visits) sigma.push_back(v.stresses.sigma_Pa);
     std::nth_element(sigma.begin(), sigma.begin() + static_cast<long>(sigma.size() / 2), sigma.end());
-    DemRequest request;
-    request.material_file = args.material;
-    request.profile = rigs.front().source_path.empty() ? rigs.front().id : rigs.front().source_path;
+    DemRequest request = dem_base;
     request.sigma_Pa = sigma[sigma.size() / 2];
     request.rate_low_per_s = 1e300;
     request.rate_high_per_s = 0;
@@ -188,10 +197,6 @@ void run_diagnose(const DiagnoseArgs& args) {
       request.rate_low_per_s = std::min(request.rate_low_per_s, g);
       request.rate_high_per_s = std::max(request.rate_high_per_s, g);
     }
-    request.particles = args.dem_particles;
-    request.threads = args.dem_threads;
-    request.strip_length_mm = args.dem_strip_mm;
-    if (args.dem_rates) request.rates = std::max(3, *args.dem_rates);
     input.curves.push_back(dem_curve(request, db ? &*db : nullptr, say));
   }
 
@@ -199,9 +204,25 @@ void run_diagnose(const DiagnoseArgs& args) {
   nlohmann::json j = diagnose::to_json(d);
   j["inputs"] = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material}};
   j["software_version"] = software_version();
+  std::optional<DemConfirmation> confirmation;
+  if (args.confirm_dem) {
+    confirmation = confirm_with_dem(d, input.visits, dem_base, db ? &*db : nullptr, say);
+    j["dem_confirmation"] = to_json(*confirmation);
+  }
 
   const bool stdout_taken = args.json_path == "-";
   if (!args.quiet) print_summary(d, stdout_taken ? std::cerr : std::cout);
+  if (!args.quiet && confirmation) {
+    auto& out = stdout_taken ? std::cerr : std::cout;
+    if (!confirmation->part.empty()) {
+      out << fmt::format("\n{:<18} {:>8} {:>8} {:>10}\n", "DEM confirmation", "RMSE", "R²", "raw RMSE");
+      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM", confirmation->before.rmse,
+                         confirmation->before.r_squared, confirmation->before.rmse_raw);
+      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM + " + confirmation->part, confirmation->after.rmse,
+                         confirmation->after.r_squared, confirmation->after.rmse_raw);
+    }
+    out << "\n" << confirmation->text << "\n";
+  }
   if (!args.json_path.empty()) write_text(args.json_path, j.dump(2) + "\n");
   if (!args.report_dir.empty()) {
     const std::filesystem::path dir(args.report_dir);
@@ -212,7 +233,10 @@ void run_diagnose(const DiagnoseArgs& args) {
     std::vector<std::string> names;
     for (const auto& log : logs) names.push_back(std::filesystem::path(log.source).filename().string());
     try {
-      const auto files = report::draw_figure(report::diagnosis_figure(d, names), dir / "diagnosis");
+      std::optional<report::DemOverlay> overlay;
+      if (confirmation && !confirmation->part.empty())
+        overlay = report::DemOverlay{confirmation->part, confirmation->before.fitted, confirmation->after.fitted};
+      const auto files = report::draw_figure(report::diagnosis_figure(d, names, overlay ? &*overlay : nullptr), dir / "diagnosis");
       say(fmt::format("rheo diagnose: report in {}: diagnosis.json, visits.csv, {}, {}", dir.string(),
                       files.png.filename().string(), files.svg.filename().string()));
     } catch (const std::exception& e) {
@@ -261,6 +285,9 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--dem-threads", args.dem_threads, "threads of the DEM (with --material)");
   cmd->add_option("--dem-strip-mm", args.dem_strip_mm, "length of the DEM strip (with --material; default a tenth of the annulus)");
   cmd->add_option("--dem-rates", args.dem_rates, "how many rates the DEM simulates (with --material; default 6)");
+  cmd->add_flag("--confirm-dem", args.confirm_dem,
+                "re-run the DEM of --material with the named effect's contact part at the fitted parameters and "
+                "report its fit to the recording before and after (cached in --db)");
   cmd->add_flag("--skip-unsteady", args.skip_unsteady, "leave out segments that never settle, instead of failing");
   cmd->add_flag("-q,--quiet", args.quiet, "print nothing but errors (and the JSON with --json -)");
   cmd->callback([] { run_diagnose(args); });

@@ -114,6 +114,7 @@ struct RunArgs {
   double speedup = 50;
   std::uint64_t seed = 1;
   std::optional<double> moisture_pct;
+  double added_load_N = 0;
   std::string simulated;
   std::optional<std::uint16_t> live_port;
 };
@@ -186,6 +187,8 @@ void dryrun_command(const RunArgs& a) {
   sim.seed = a.seed;
   if (a.moisture_pct) plan.moisture_pct = a.moisture_pct;
   if (plan.moisture_pct) sim.powder.moisture_pct = *plan.moisture_pct;
+  // A dead weight on the plate is read by the normal load cell (Eq. 1), as in prove/'s σ series.
+  sim.powder.Fn_at_rest_N += a.added_load_N;
   std::string plant = "mu(I) bed, plant/bed_model.hpp";
   if (!a.simulated.empty()) {
     // The bed follows a simulated curve, so that a dry run with nothing added meets it.
@@ -210,7 +213,8 @@ void dryrun_command(const RunArgs& a) {
                                          {"fill_scatter", {{"packing_sd", sim.fill.packing_sd},
                                                            {"friction_per_packing", sim.fill.friction_per_packing},
                                                            {"height_sd_mm", sim.fill.height_sd_mm}}},
-                                         {"moisture_pct", sim.powder.moisture_pct}}.dump();
+                                         {"moisture_pct", sim.powder.moisture_pct},
+                                         {"added_load_N", a.added_load_N}}.dump();
   std::cerr << fmt::format("rheo: dry run of {} on simulated {} (SPIDER8 on {}, Lenze on {}), {}x real time\n", a.plan,
                            rig_profile.id, rig.profile().amplifier.link.port, rig.profile().drive.link.port, a.speedup);
   LiveView view(rig.profile(), plan, a.live_port);
@@ -254,6 +258,9 @@ void add_run_commands(CLI::App& rheo) {
   dry->add_option("--report", args.report_dir, "folder for the report (points, figure)")->capture_default_str();
   dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")->capture_default_str();
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
+  dry->add_option("--added-load-N", args.added_load_N,
+                  "dead weight added on the plate, N (a higher normal stress; read by the normal load cell)")
+      ->check(CLI::Range(0.0, 200.0));
   dry->add_option("--simulated", args.simulated,
                   "the simulated bed follows this curve (rheo simulate --json) instead of its own μ(I)");
   dry->add_option("--live-port", args.live_port, "serve the live page on http://127.0.0.1:PORT/ (0 = any free port)");

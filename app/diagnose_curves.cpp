@@ -29,8 +29,8 @@ std::vector<diagnose::SimulatedCurve> curves_from_files(const std::vector<std::s
   return curves;
 }
 
-diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
-                                   const std::function<void(const std::string&)>& say) {
+nlohmann::json dem_curve_json(const DemRequest& r, store::Store* db,
+                              const std::function<void(const std::string&)>& say) {
   sim::SimulationConfig config;
   sim::apply_material_file(r.material_file, config);
   const auto rig = profile::resolve_profile(r.profile);
@@ -40,6 +40,7 @@ diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
   if (r.particles) config.cell.particles = *r.particles;
   if (r.threads) config.numerics.threads = *r.threads;
   if (r.seed) config.numerics.seed = *r.seed;
+  if (r.adjust) r.adjust(config);
   sim::validate(config, r.material_file);
   // Log-spaced rates a little beyond the range, so that interpolation never extrapolates.
   std::vector<double> rates;
@@ -55,14 +56,16 @@ diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
       const auto p = nlohmann::json::parse(rec.parameters_json);
       if (p.value("cache_key", "") != hash) continue;
       say(fmt::format("rheo diagnose: the DEM curve for these parameters is stored (simulation {}), not run again", id));
-      return diagnose::simulated_curve_from_json(nlohmann::json::parse(rec.result_json),
-                                                 fmt::format("{} simulation {}", db->file().string(), id));
+      auto j = nlohmann::json::parse(rec.result_json);
+      j["cache"] = {{"source", fmt::format("{} simulation {}", db->file().string(), id)}, {"hash", hash}};
+      return j;
     }
   }
-  say(fmt::format("rheo diagnose: running the DEM ({} grains, {} rates from {:.3g} to {:.3g} 1/s at σ {:.0f} Pa)",
-                  config.cell.particles, rates.size(), rates.front(), rates.back(), r.sigma_Pa));
+  say(fmt::format("rheo diagnose: running the DEM ({} grains, {} rates from {:.3g} to {:.3g} 1/s at σ {:.0f} Pa{})",
+                  config.cell.particles, rates.size(), rates.front(), rates.back(), r.sigma_Pa,
+                  config.material.extra_parts.empty() ? "" : fmt::format(", with {}", fmt::join(config.material.extra_parts, ", "))));
   const sim::Curve curve = sim::run_curve(config, rates, say);
-  const nlohmann::json j = sim::curve_json(config, curve);
+  nlohmann::json j = sim::curve_json(config, curve);
   if (db) {
     store::SimulationRecord rec;
     rec.kind = "dem-curve-for-diagnosis";
@@ -73,7 +76,14 @@ diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
     const auto id = db->add_simulation(rec);
     say(fmt::format("rheo diagnose: stored the DEM curve as simulation {}", id));
   }
-  return diagnose::simulated_curve_from_json(j, fmt::format("DEM of {} (hash {})", r.material_file, hash.substr(0, 12)));
+  j["cache"] = {{"source", fmt::format("DEM of {} (hash {})", r.material_file, hash.substr(0, 12))}, {"hash", hash}};
+  return j;
+}
+
+diagnose::SimulatedCurve dem_curve(const DemRequest& r, store::Store* db,
+                                   const std::function<void(const std::string&)>& say) {
+  const auto j = dem_curve_json(r, db, say);
+  return diagnose::simulated_curve_from_json(j, j["cache"]["source"].get<std::string>());
 }
 
 }  // namespace rheo::app

@@ -19,7 +19,7 @@ std::string stem(const std::string& file) {
 }
 }  // namespace
 
-Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names) {
+Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names, const DemOverlay* dem) {
   Figure f;
   const std::string named = d.effects.empty() ? "nothing named" : fmt::format("{}: {}", d.verdict, words(d.effects.front()));
   f.title = "Diagnosis (" + named + ")";
@@ -38,6 +38,8 @@ Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::str
     Series before{name + " simulation", {}, {}, {}, "lines"};
     Series after{name + " + " + (d.effects.empty() ? std::string("nothing") : words(d.effects.front())), {}, {}, {}, "lines"};
     Series r_before{name + " before", {}, {}, {}, "points"}, r_after{name + " after", {}, {}, {}, "points"};
+    Series dem_before{name + " DEM re-run", {}, {}, {}, "lines"};
+    Series dem_after{name + " DEM + " + (dem ? words(dem->part) : std::string()), {}, {}, {}, "lines"};
     for (std::size_t i : idx) {
       if (!d.visit_used.empty() && !d.visit_used[i]) continue;
       const double g = d.visit_gamma_dot_per_s[i];
@@ -51,10 +53,20 @@ Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::str
       r_before.y.push_back(d.measured[i] - d.predicted_before[i]);
       r_after.x.push_back(d.visit_axis[i]);
       r_after.y.push_back(d.measured[i] - d.predicted_after[i]);
+      if (dem) {
+        dem_before.x.push_back(g);
+        dem_before.y.push_back(dem->before[i]);
+        dem_after.x.push_back(g);
+        dem_after.y.push_back(dem->after[i]);
+      }
     }
     curve.series.push_back(std::move(measured));
     curve.series.push_back(std::move(before));
     if (!d.effects.empty()) curve.series.push_back(std::move(after));
+    if (dem) {
+      curve.series.push_back(std::move(dem_before));
+      curve.series.push_back(std::move(dem_after));
+    }
     residual.series.push_back(std::move(r_before));
     if (!d.effects.empty()) residual.series.push_back(std::move(r_after));
   }

@@ -6,6 +6,13 @@
 
 namespace rheo::report {
 
-Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names);
+// The DEM confirmation's curves (calibrated, per visit): the DEM without and with the part.
+struct DemOverlay {
+  std::string part;
+  std::vector<double> before, after;
+};
+
+Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names,
+                        const DemOverlay* dem = nullptr);
 
 }  // namespace rheo::report

@@ -7,3 +7,5 @@ rheo_add_test(test_cli_prove SOURCES test_cli_prove.cpp LIBS nlohmann_json::nloh
 add_dependencies(test_cli_prove rheo)
 rheo_add_test(test_cli_diagnose SOURCES test_cli_diagnose.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
 add_dependencies(test_cli_diagnose rheo)
+rheo_add_test(test_cli_confirm_dem SOURCES test_cli_confirm_dem.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
+add_dependencies(test_cli_confirm_dem rheo)

@@ -1,0 +1,143 @@
+// `rheo diagnose --confirm-dem` end to end (issue 10, "Done when"): recordings made with the DEM
+// with capillary bridges on — its curves at three normal stresses, each followed by the bed of a
+// dry run (the plant model, the instrument's noise, fills, tares) with the matching dead weight on
+// the plate, into one store — diagnosed against the plain DEM. The diagnosis must name
+// capillary_cohesion, and the DEM run again with capillary_willett at the mapped parameters must
+// bring the DEM's RMSE against the recording down by at least half.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
+
+using namespace rheo::test;
+
+namespace {
+
+const std::filesystem::path out_dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-confirm-dem";
+
+// A small strip (200 grains over 3 mm, about 11 diameters high) at a fixed stiffness that is
+// κ ≈ 1000 at 8 kPa and ≈ 500 at 22 kPa (hence force): cheap, and the same for every run.
+std::string strip_toml(const std::string& name, const std::string& extra_material) {
+  return "name = \"" + name + "\"\n[material]\n" + extra_material + R"(density = 1550.0
+shear-modulus-Pa = 5.09e9
+poisson = 0.2
+mu = 0.5
+mu-rol = 0.0
+rolling-model = "none"
+damping = 0.0
+restitution = 0.5
+contact-angle-deg = 40
+bridge-volume-fraction = 0.02
+[cell]
+particles = 200
+diameter-min-mm = 0.16
+diameter-max-mm = 0.20
+diameter-mean-mm = 0.18
+diameter-sd-mm = 0.01
+thickness-mm = 0.18
+normal-stress-Pa = 8000.0
+strip-length-mm = 3.0
+min-layer-diameters = 10
+[numerics]
+stiffness-scale = 0.0199
+force = true
+[protocol]
+settle-time-s = 0.002
+compaction-time-s = 0.002
+)";
+}
+
+void write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  REQUIRE(out.good());
+}
+
+}  // namespace
+
+TEST_CASE("a recording made with capillary bridges in the DEM is named capillary_cohesion and the DEM with "
+          "capillary_willett meets it",
+          "[cli][diagnose][confirm-dem]") {
+  std::filesystem::remove_all(out_dir);
+  std::filesystem::create_directories(out_dir);
+  const auto plain = out_dir / "plain.toml", wet = out_dir / "wet.toml", plan = out_dir / "plan.toml";
+  write(plain, strip_toml("confirm-test-strip", ""));
+  // Bridges of Γ = 0.5 N/m: F0 = π d Γ cos 40° = 2.2e-4 N, a Bond number F0/(σ d t) of 0.8 at 8.3 kPa.
+  write(wet, strip_toml("confirm-test-wet", "extra-parts = [\"capillary_willett\"]\nsurface-tension = 0.5\n"));
+  write(plan, "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
+              "[speeds]\nrpm = [30, 90, 180]\nmin_dwell_s = 15\nrecord_s = 20\n"
+              "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n");
+  const auto db = out_dir / "confirm.sqlite";
+  // Dead weights of 0, 12 and 30 N: σ_n = (W + 1.5 N at rest + load − tare)/A ≈ 8.3, 14.0, 22.6 kPa.
+  const std::vector<std::pair<double, double>> load_sigma = {{0, 8272}, {12, 14017}, {30, 22634}};
+  int seed = 1;
+  for (const auto& [load, sigma] : load_sigma) {
+    const auto curve = out_dir / ("wet-" + std::to_string(static_cast<int>(sigma)) + ".json");
+    const auto sim = run_command(rheo_binary() + " simulate --material " + wet.string() + " --rates 43,122,345" +
+                                 " --normal-stress-Pa " + std::to_string(sigma) + " --quiet --json " + curve.string());
+    INFO(sim.err);
+    REQUIRE(sim.exit_status == 0);
+    const auto dry = run_command(rheo_binary() + " dryrun --plan " + plan.string() + " --db " + db.string() +
+                                 " --simulated " + curve.string() + " --added-load-N " + std::to_string(load) +
+                                 " --seed " + std::to_string(seed++) + " --speedup 300 --report " +
+                                 (out_dir / "dryrun").string());
+    INFO(dry.err);
+    REQUIRE(dry.exit_status == 0);
+  }
+  const auto report = out_dir / "report";
+  const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
+                             plain.string() + " --dem-rates 3 --confirm-dem --json - -q --report " + report.string());
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  INFO(j.dump(2));
+  CHECK(j["verdict"] == "effect");
+  REQUIRE(!j["effects"].empty());
+  CHECK(j["effects"][0] == "capillary_cohesion");
+  REQUIRE(j.contains("dem_confirmation"));
+  const auto& c = j["dem_confirmation"];
+  REQUIRE(c["part"] == "capillary_willett");
+  for (const char* key : {"rmse_before", "rmse_after", "r_squared_before", "r_squared_after"}) CHECK(c[key].is_number());
+  CHECK(c["parameters"]["surface_tension_N_m"].get<double>() > 0);
+  CHECK(c["levels"].size() == 3);
+  CHECK(!c["mapping"].get<std::string>().empty());
+  // The issue's criterion: the DEM with the part halves the DEM's RMSE against the recording.
+  CHECK(c["rmse_after"].get<double>() <= 0.5 * c["rmse_before"].get<double>());
+  CHECK(c["r_squared_after"].get<double>() > c["r_squared_before"].get<double>());
+  CHECK(c["reproduces"] == true);
+  CHECK(std::filesystem::file_size(report / "diagnosis.png") > 1000);
+
+  // A second confirmation runs no DEM: every curve is in the store.
+  const auto again = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
+                                 plain.string() + " --dem-rates 3 --confirm-dem --json -");
+  REQUIRE(again.exit_status == 0);
+  CHECK(again.err.find("running the DEM") == std::string::npos);
+  CHECK(nlohmann::json::parse(again.out)["dem_confirmation"]["rmse_after"] == c["rmse_after"]);
+}
+
+TEST_CASE("--confirm-dem needs a material file, and an effect without a DEM part says so without running it",
+          "[cli][diagnose][confirm-dem]") {
+  const auto dir = out_dir / "no-part";
+  std::filesystem::remove_all(dir);
+  const auto made = run_command(rheo_binary() + " prove make --cases 8 --seed 1 --out " + dir.string());
+  REQUIRE(made.exit_status == 0);
+  std::string logs;  // case 4: a shear band at two bed heights (named shear_localisation)
+  for (const auto& e : std::filesystem::directory_iterator(dir / "case-004"))
+    if (e.path().extension() == ".csv") logs += " " + e.path().string();
+  const std::string curve = std::string(RHEO_SOURCE_DIR) + "/examples/dem-opalinski-2016-14pct.json";
+  const auto missing = run_command(rheo_binary() + " diagnose" + logs + " --simulated " + curve + " --confirm-dem");
+  CHECK(missing.exit_status == 1);
+  CHECK(missing.err.find("--confirm-dem needs --material") != std::string::npos);
+  const auto r = run_command(rheo_binary() + " diagnose" + logs + " --simulated " + curve + " --material " +
+                             std::string(RHEO_SOURCE_DIR) + "/sim/materials/opalinski-2016-table2.toml" +
+                             " --confirm-dem --json - -q");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["effects"][0] == "shear_localisation");
+  CHECK(j["dem_confirmation"]["part"].is_null());
+  CHECK(j["dem_confirmation"]["why_not"].get<std::string>().find("no contact part") != std::string::npos);
+}
