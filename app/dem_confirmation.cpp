@@ -31,6 +31,10 @@ constexpr double ratio_per_contact_friction = 0.15;
 constexpr double boyer_slope = 76;
 // A bridge volume for the bridge parts when the material gives none (no moisture, f_V = 0).
 constexpr double default_bridge_volume_fraction = 0.02;
+// The secant step on Γ is taken when the strip's cohesion with the mapped Γ is off the fitted c by
+// more than this: below it the step is within the small strip's noise (a point's τ/σ has an SE of
+// 0.015-0.02 with bridges, about 10 % of the cohesion's share at 8 kPa).
+constexpr double refine_beyond = 0.25;
 // The part reproduces the recording when it closes at least this much of the gap between the
 // plain DEM and the curve-level fit.
 constexpr double reproduces_fraction = 0.5;
@@ -126,9 +130,10 @@ struct PlainStrip {
   double ratio = 0, solid_fraction = 0, coordination = 0;
 };
 
+// `refined_gamma`: the surface tension of the secant step (capillary only), instead of the mapping's.
 std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::string& effect,
                                     const sim::SimulationConfig& material, const PlainStrip& plain,
-                                    double gamma_scale) {
+                                    std::optional<double> refined_gamma) {
   const auto& m = material.material;
   const double t_m = material.cell.thickness_mm * 1e-3;
   const double d_m = material.cell.diameter_mean_mm * 1e-3;
@@ -145,10 +150,10 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
     // Rumpf's (1 − ε) k F / (π d²), catalogue B8); friction turns it into c = μ_eff p_c
     // (Mohr-Coulomb: τ = μ (σ + p_c)). With Willett's F0 = π d Γ cos θ (equal grains, catalogue A1):
     // Γ = c t / (μ_eff φ Z cos θ), d cancels.
-    const double gamma = gamma_scale * c * t_m / (plain.ratio * plain.solid_fraction * plain.coordination * cos_theta);
+    const double gamma = c * t_m / (plain.ratio * plain.solid_fraction * plain.coordination * cos_theta);
     PartSetting s;
     s.part = "capillary_willett";
-    const double gamma_used = std::min(gamma, 0.5);
+    const double gamma_used = std::min(refined_gamma.value_or(gamma), 0.5);
     s.parameters = {{"surface_tension_N_m", gamma_used}, {"contact_angle_deg", m.contact_angle_deg},
                     {"bridge_volume_fraction", f_v}};
     s.mapping = fmt::format(
@@ -157,8 +162,10 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
         "cos θ; catalogue A1, B8) with the plain DEM's μ_eff = {:.3f}, φ = {:.3f}, Z = {:.2f}, t = {:.3g} mm, θ = {:g}°, "
         "{}",
         c, gamma, plain.ratio, plain.solid_fraction, plain.coordination, t_m * 1e3, m.contact_angle_deg, volume_note);
-    if (gamma_scale != 1.0) s.mapping += fmt::format("; times {:.3f} to meet the fitted c on the DEM itself (see below)", gamma_scale);
     if (gamma > 0.5) s.mapping += "; beyond the part's range of Γ (0.5 N/m): run at 0.5";
+    if (refined_gamma)
+      s.mapping += fmt::format("; refined on the DEM itself to Γ = {:.4g} N/m{} (see below)", *refined_gamma,
+                               *refined_gamma > 0.5 ? ", beyond the range: run at 0.5" : "");
     double tau_f = 0;
     const double gamma_star = parameter(d, "gamma_star_per_s");
     if (std::isfinite(gamma_star)) {
@@ -343,7 +350,7 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   }
   const PlainStrip strip{mean_over_points(plain, "ratio"), mean_over_points(plain, "solid_fraction"),
                          mean_over_points(plain, "coordination")};
-  auto setting = part_for(d, out.effect, material, strip, 1.0);
+  auto setting = part_for(d, out.effect, material, strip, std::nullopt);
   if (!setting) {
     out.why_not = why_no_part(out.effect);
     out.text = "DEM confirmation: " + out.why_not + ".";
@@ -392,17 +399,18 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
       }
     const double c_dem = sum / n, c_fit = parameter(d, "cohesion_Pa");
     const auto first = fit_dem_to_visits(visits, per_visit(with_part), d.visit_used, visit_scatter_sd);
-    if (c_dem > 0 && std::abs(c_dem / c_fit - 1) > 0.1) {
-      setting = part_for(d, out.effect, material, strip, c_fit / c_dem);
+    const double gamma_first = setting->parameters["surface_tension_N_m"].get<double>();
+    if (c_dem > 0 && std::abs(c_dem / c_fit - 1) > refine_beyond) {
+      setting = part_for(d, out.effect, material, strip, gamma_first * c_fit / c_dem);
       with_part = run_part(*setting);
       refinement = fmt::format(
-          " The mapped Γ gave the strip a cohesion of {:.4g} Pa (mean of Δ(τ/σ)·σ over its points) against the fitted "
-          "{:.4g} Pa (RMSE {:.4f} with it): Γ was scaled by {:.3f} and the DEM run again.",
-          c_dem, c_fit, first.rmse, c_fit / c_dem);
-      out.parameters["first_pass"] = {{"cohesion_dem_Pa", c_dem}, {"rmse_after", first.rmse},
-                                      {"r_squared_after", first.r_squared}};
+          " Γ = {:.4g} N/m gave the strip a cohesion of {:.4g} Pa (the mean of Δ(τ/σ)·σ over its points) against the "
+          "fitted {:.4g} Pa (RMSE {:.4f} with it): Γ was scaled by {:.3f} and the DEM run again.",
+          gamma_first, c_dem, c_fit, first.rmse, c_fit / c_dem);
+      out.parameters["first_pass"] = {{"surface_tension_N_m", gamma_first}, {"cohesion_dem_Pa", c_dem},
+                                      {"rmse_after", first.rmse}, {"r_squared_after", first.r_squared}};
     } else {
-      out.parameters["first_pass"] = {{"cohesion_dem_Pa", c_dem}};
+      out.parameters["first_pass"] = {{"surface_tension_N_m", gamma_first}, {"cohesion_dem_Pa", c_dem}};
     }
   }
   for (const auto& [key, value] : setting->parameters.items()) out.parameters[key] = value;

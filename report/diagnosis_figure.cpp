@@ -14,8 +14,10 @@ std::string words(std::string id) {
   return id;
 }
 std::string stem(const std::string& file) {
+  // "log1.csv" → "log1"; a stored run, "lab.sqlite run 3", keeps its run number.
   const auto dot = file.rfind('.');
-  return words(dot == std::string::npos ? file : file.substr(0, dot));
+  if (dot == std::string::npos || file.find(' ', dot) != std::string::npos) return words(file);
+  return words(file.substr(0, dot));
 }
 }  // namespace
 

@@ -68,7 +68,7 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
   // Bridges of Γ = 0.5 N/m: F0 = π d Γ cos 40° = 2.2e-4 N, a Bond number F0/(σ d t) of 0.8 at 8.3 kPa.
   write(wet, strip_toml("confirm-test-wet", "extra-parts = [\"capillary_willett\"]\nsurface-tension = 0.5\n"));
   write(plan, "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
-              "[speeds]\nrpm = [30, 90, 180]\nmin_dwell_s = 15\nrecord_s = 20\n"
+              "[speeds]\nrpm = [45, 100, 200]\nmin_dwell_s = 15\nrecord_s = 20\n"
               "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n");
   const auto db = out_dir / "confirm.sqlite";
   // Dead weights of 0, 12 and 30 N: σ_n = (W + 1.5 N at rest + load − tare)/A ≈ 8.3, 14.0, 22.6 kPa.
@@ -76,7 +76,7 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
   int seed = 1;
   for (const auto& [load, sigma] : load_sigma) {
     const auto curve = out_dir / ("wet-" + std::to_string(static_cast<int>(sigma)) + ".json");
-    const auto sim = run_command(rheo_binary() + " simulate --material " + wet.string() + " --rates 43,122,345" +
+    const auto sim = run_command(rheo_binary() + " simulate --material " + wet.string() + " --rates 65,160,390" +
                                  " --normal-stress-Pa " + std::to_string(sigma) + " --quiet --json " + curve.string());
     INFO(sim.err);
     REQUIRE(sim.exit_status == 0);
@@ -118,7 +118,7 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
   CHECK(nlohmann::json::parse(again.out)["dem_confirmation"]["rmse_after"] == c["rmse_after"]);
 }
 
-TEST_CASE("--confirm-dem needs a material file, and an effect without a DEM part says so without running it",
+TEST_CASE("the DEM confirmation needs a material file and an effect without a DEM part says so without running it",
           "[cli][diagnose][confirm-dem]") {
   const auto dir = out_dir / "no-part";
   std::filesystem::remove_all(dir);
