@@ -28,7 +28,7 @@ for k in $(seq "${REPEAT:-3}"); do
     tag=$(echo "$name" | tr ' ' '_')
     # shellcheck disable=SC2086
     "$rheo" simulate --material "$strip" --threads 1 --quiet --rates 150 --seed 1 --steps "$steps" $options \
-      --json "$out/$tag-$k.json" > /dev/null
+      --json "$out/$tag-$k.json" > /dev/null || echo "$name: failed (see above)"
   done
 done
 echo "load after: $(cat /proc/loadavg)"
@@ -38,7 +38,8 @@ if [ "${CALLGRIND:-0}" = 1 ]; then
     # shellcheck disable=SC2086
     valgrind --tool=callgrind --collect-atstart=no --toggle-collect='rheo::sim::ShearCell::run_steps*' \
       --callgrind-out-file="$out/$tag.callgrind" "$rheo" simulate --material "$strip" --threads 1 --quiet \
-      --rates 150 --seed 1 --steps "$steps" $options --json "$out/$tag-callgrind.json" > /dev/null 2> "$out/$tag.valgrind.txt"
+      --rates 150 --seed 1 --steps "$steps" $options --json "$out/$tag-callgrind.json" > /dev/null 2> "$out/$tag.valgrind.txt" ||
+      echo "$name: failed under callgrind (see $out/$tag.valgrind.txt)"
     sed -n 's/^summary: \([0-9]*\).*/\1/p' "$out/$tag.callgrind" > "$out/$tag.ir"
   done
 fi

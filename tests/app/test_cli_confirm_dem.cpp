@@ -19,7 +19,9 @@ namespace {
 const std::filesystem::path out_dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-confirm-dem";
 
 // A small strip (200 grains over 3 mm, about 11 diameters high) at a fixed stiffness that is
-// κ ≈ 1000 at 8 kPa and ≈ 500 at 22 kPa (hence force): cheap, and the same for every run.
+// κ ≈ 1000 at 8 kPa and ≈ 500 at 22 kPa (hence force), and the blow-up guard at 10 % of the
+// smaller radius (at 5 % a wall grain's impact at 22 kPa with bridges tripped it): cheap, and the
+// same for every run.
 std::string strip_toml(const std::string& name, const std::string& extra_material) {
   return "name = \"" + name + "\"\n[material]\n" + extra_material + R"(density = 1550.0
 shear-modulus-Pa = 5.09e9
@@ -44,6 +46,7 @@ min-layer-diameters = 10
 [numerics]
 stiffness-scale = 0.0199
 force = true
+max-overlap-fraction = 0.1
 [protocol]
 settle-time-s = 0.002
 compaction-time-s = 0.002
@@ -82,7 +85,7 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
     REQUIRE(sim.exit_status == 0);
     const auto dry = run_command(rheo_binary() + " dryrun --plan " + plan.string() + " --db " + db.string() +
                                  " --simulated " + curve.string() + " --added-load-N " + std::to_string(load) +
-                                 " --seed " + std::to_string(seed++) + " --speedup 300 --report " +
+                                 " --seed " + std::to_string(seed++) + " --speedup 100 --report " +
                                  (out_dir / "dryrun").string());
     INFO(dry.err);
     REQUIRE(dry.exit_status == 0);
