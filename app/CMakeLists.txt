@@ -16,7 +16,8 @@ add_executable(rheo
   cmd_prove.cpp
   cmd_emulator.cpp
   cmd_calibrate.cpp
-  cmd_sweep.cpp)
+  cmd_sweep.cpp
+  dem_confirmation.cpp)
 target_include_directories(rheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheo PRIVATE rheo_warnings rheo::core rheo::profile rheo::store rheo::forcelog
   rheo::reduction rheo::diagnose rheo::report rheo::daq rheo::sim rheo::run rheo::auto_operator rheo::rig CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
