@@ -1,7 +1,7 @@
 // Sustained acquisition from the baud-paced simulated SPIDER8 through the real driver over a pty,
 // sequence-checked: every value must be the simulator's sequence pattern at its sample index.
 // Reports the values per second achieved against the link's theoretical limit (2 bytes per value
-// at baud / bits-per-character characters per second, reference §5), and the line utilisation.
+// at baud / bits-per-character characters per second, spider8-protocol.md §5), and the line utilisation.
 //
 //   spider8_throughput --duration-s 1800 --baud 76800 --channels 1
 //   spider8_throughput --duration-s 15 --rate 4800   # faster than the link: measures the link

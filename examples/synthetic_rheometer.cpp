@@ -87,7 +87,7 @@ forcelog::ForceLog generate_log(const profile::RigProfile& rig, const PowderMode
       log.phase.push_back(phase);
       log.setpoint_rpm.push_back(target_rpm);
       log.rep.push_back(rep);
-      // Inverter frequency for the motor speed, ignoring slip: f = p n_motor / 60 (lecom §5).
+      // Inverter frequency for the motor speed, ignoring slip: f = p n_motor / 60 (lecom-protocol.md §5).
       drive_freq.push_back(forcelog::number_text(std::round(rig.drive.motor_pole_pairs * speed * rig.drive.gear_ratio / 60.0 * 100) / 100));
     }
   };

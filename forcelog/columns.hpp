@@ -1,5 +1,5 @@
 #pragma once
-// The columns and metadata keys that rheo-forcelog/1 names (../shared/specs/forcelog-csv-v1.md),
+// The columns and metadata keys that rheo-forcelog/1 names (docs/reference/forcelog-csv-v1.md),
 // in one place for the reader, the writer and the store import.
 #include <array>
 #include <optional>

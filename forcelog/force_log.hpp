@@ -1,6 +1,6 @@
 #pragma once
 // A recorded force log in memory: the content of one rheo-forcelog/1 file
-// (../shared/specs/forcelog-csv-v1.md), calibrated channels in physical units.
+// (docs/reference/forcelog-csv-v1.md), calibrated channels in physical units.
 #include <algorithm>
 #include <compare>
 #include <cstddef>

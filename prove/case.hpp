@@ -19,7 +19,7 @@
 
 namespace rheo::prove {
 
-// What to make: the hidden effect (an id of ../shared/reference/physics-catalogue.md, or "none"),
+// What to make: the hidden effect (an id of docs/reference/physics-catalogue.md, or "none"),
 // its size in the units of that effect's size parameter (effect_info(id)), the design by name
 // (design_names()), and the seed every other random choice of the case follows from.
 struct CaseSpec {

@@ -1,6 +1,6 @@
 #pragma once
 // The physical laws the concealed-effect generator puts into its recordings, one function each,
-// in SI units unless a name says otherwise. They follow ../shared/reference/physics-catalogue.md
+// in SI units unless a name says otherwise. They follow docs/reference/physics-catalogue.md
 // (section ids A1..C18) and are written here from the sources, apart from the diagnosis's own
 // candidate models (diagnose/), which this module never calls or copies.
 #include <algorithm>

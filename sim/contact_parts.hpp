@@ -1,6 +1,6 @@
 #pragma once
 // The contact parts of the paper's model (Opalinski et al. 2016, Eqs. 11-17, with the corrections
-// in DESIGN.md) and the rolling resistances of Ai et al. (2011). Each is registered by name in
+// in docs/reference/opalinski-2016.md) and the rolling resistances of Ai et al. (2011). Each is registered by name in
 // contact_registry.cpp; formulas and their sources are in contact_parts.cpp.
 #include <cmath>
 

@@ -1,7 +1,7 @@
 #pragma once
 // The parameters of a simulated shear test, in one place: the grains' material, the cell, the
 // contact law, and the shear protocol. Defaults are the paper's Table 2 where it gives them
-// (Opalinski et al. 2016; DESIGN.md); the others are marked [unverified] and documented in
+// (Opalinski et al. 2016; docs/reference/opalinski-2016.md); the others are marked [unverified] and documented in
 // docs/dem.md. Every value can come from a TOML material file or the command line.
 #include <cstdint>
 #include <string>
@@ -23,7 +23,7 @@ struct Material {
   // Extra contact parts by registered name, appended to the ones above (new physics).
   std::vector<std::string> extra_parts;
 
-  // Moist grains (sim/moist_parts.hpp; reference/physics-catalogue.md A1-A5). Read only by the
+  // Moist grains (sim/moist_parts.hpp; docs/reference/physics-catalogue.md A1-A5). Read only by the
   // parts that are asked for in extra_parts; the defaults are water on starchy grains.
   double moisture_pct = 0;             // wet basis, % w/w (kg water per 100 kg moist grain)
   double bound_water_pct = 0;          // X_b, dry basis (g per 100 g dry solid): not in bridges

@@ -1,5 +1,5 @@
 #pragma once
-// Contact parts of moist grains (reference/physics-catalogue.md A1, A2, A3, A5): the pendular
+// Contact parts of moist grains (docs/reference/physics-catalogue.md A1, A2, A3, A5): the pendular
 // capillary bridge (Willett et al. 2000, rupture after Lian et al. 1993), squeeze and shear
 // lubrication of the bridge liquid (Pitois et al. 2000; Goldman, Cox & Brenner 1967), a slip-rate
 // dependent friction coefficient, and the softening of wet grains (Gordon-Taylor Tg(X), a Fermi

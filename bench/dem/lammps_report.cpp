@@ -88,7 +88,7 @@ void each_snapshot(const std::string& path, Visit&& visit) {
 
 // da Cruz et al. (2005), PRE 72:021309, 2D disks, mu_p = 0.4: mu(I) = mu_min + b I with
 // mu_min ~ 0.25 and b ~ 1.1, phi(I) = phi_max - a I with phi_max ~ 0.81, a ~ 0.31 (their Eqs.
-// 19-20 and section V, as summarised in reference/physics-catalogue.md B6; approximate).
+// 19-20 and section V, as summarised in docs/reference/physics-catalogue.md B6; approximate).
 double da_cruz_mu(double inertial_number) { return 0.25 + 1.1 * inertial_number; }
 double da_cruz_phi(double inertial_number) { return 0.81 - 0.31 * inertial_number; }
 

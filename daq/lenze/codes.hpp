@@ -2,7 +2,7 @@
 // The 8200 vector's LECOM code table as data: which code number a quantity lives at, its value
 // format, the bit maps of the control and status words, the fault numbers, and the few host-side
 // assumptions the speed estimate needs. Most entries are [unverified] in
-// shared/reference/lecom-protocol.md §3-4; all of them are here and nowhere else, and a rig
+// docs/reference/lecom-protocol.md §3-4; all of them are here and nowhere else, and a rig
 // profile's [drive.codes] map (name = integer) overrides any of them without a rebuild.
 #include <cstdint>
 #include <map>

@@ -39,7 +39,7 @@ void MotorModel::step(double dt_s, double setpoint_hz, bool running, const Drive
     return;
   }
   double target = std::clamp(setpoint_hz, -settings.max_frequency_hz, settings.max_frequency_hz);
-  // Ramp times are from 0 to C0011 (reference §3): the slope is C0011 / C0012 (or C0013).
+  // Ramp times are from 0 to C0011 (lecom-protocol.md §3): the slope is C0011 / C0012 (or C0013).
   bool speeding_up = std::abs(target) > std::abs(ramp_hz_) && target * ramp_hz_ >= 0;
   double ramp_s = speeding_up ? settings.accel_time_s : settings.decel_time_s;
   double max_step = ramp_s > 0 ? settings.max_frequency_hz / ramp_s * dt_s : std::abs(target - ramp_hz_);

@@ -1,6 +1,6 @@
 #pragma once
 // LECOM-A/B telegrams as a Lenze 8200 vector with a 2102 module speaks them: bytes <-> messages,
-// no I/O and no clock. Every fact here is from shared/reference/lecom-protocol.md §1-2
+// no I/O and no clock. Every fact here is from docs/reference/lecom-protocol.md §1-2
 // (Lenze EMF2102IB appendix 8.3, SMVector CMVLC401A).
 #include <cstddef>
 #include <cstdint>

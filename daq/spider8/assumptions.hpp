@@ -1,6 +1,6 @@
 #pragma once
 // Every SPIDER8 behaviour that the protocol reference marks [unverified] or lists as an open
-// question (reference/spider8-protocol.md §9), plus the facts that come only from one third-party
+// question (docs/reference/spider8-protocol.md §9), plus the facts that come only from one third-party
 // driver rather than HBM's command help. The driver and the simulator both read them from here;
 // a lab that learns better from its own device changes them here (or passes its own values).
 #include <chrono>

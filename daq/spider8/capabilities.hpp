@@ -1,5 +1,5 @@
 #pragma once
-// What a SPIDER8 can be asked to do, as data (reference §4, §6), and the one check that turns a
+// What a SPIDER8 can be asked to do, as data (spider8-protocol.md §4, §6), and the one check that turns a
 // request it cannot honour into one clear error listing every problem. The driver checks before
 // it sends anything; the simulator refuses the same combinations the device refuses.
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 // The SPIDER8 host protocol as bytes: command lines, replies, the binary measurement block, and
 // the code tables. No I/O, no clock; the driver and the simulator share it, and it is fuzzed.
-// Source: reference/spider8-protocol.md (HBM "Spider8 command Help" [CMD], itom driver [ITOM]).
+// Source: docs/reference/spider8-protocol.md (HBM "Spider8 command Help" [CMD], itom driver [ITOM]).
 #include <cstddef>
 #include <cstdint>
 #include <optional>

@@ -1,4 +1,4 @@
-// LECOM codec against the byte fixtures of shared/reference/lecom-protocol.md §2 (worked examples
+// LECOM codec against the byte fixtures of docs/reference/lecom-protocol.md §2 (worked examples
 // and the Lenze 2102 / motrona manual examples with their printed BCC values).
 #include <catch2/catch.hpp>
 

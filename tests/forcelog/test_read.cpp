@@ -77,7 +77,7 @@ TEST_CASE("a log with optional and extra columns reads into its values", "[force
   CHECK(log.skipped_rows == 0);
 }
 
-// The spec's error cases (../shared/specs/forcelog-csv-v1.md, "Errors"), one fixture each.
+// The spec's error cases (docs/reference/forcelog-csv-v1.md, "Errors"), one fixture each.
 TEST_CASE("spec error: missing required key", "[forcelog][errors]") {
   CHECK_THAT(error_of("missing-key-rig.csv", 3, "rig"),
              Catch::Equals(fixture("missing-key-rig.csv") +
