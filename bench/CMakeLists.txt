@@ -1,5 +1,5 @@
-# Benchmarks: performance figures come from here, never from timed tests. README.md
-# (Benchmarks) says how each is run and where its figures are (docs/spider8.md, docs/dem.md).
+# Benchmarks: performance figures come from here, never from timed tests. bench/README.md lists
+# each bench, its command and where its figures are.
 
 add_executable(reduction_throughput reduction_throughput.cpp)
 target_link_libraries(reduction_throughput PRIVATE rheo_warnings rheo::reduction rheo::forcelog rheo::profile CLI11::CLI11 fmt::fmt)

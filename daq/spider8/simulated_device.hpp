@@ -50,7 +50,7 @@ class SimulatedDevice {
   // Overrun now, as if the host had stopped reading (fault injection).
   void force_overrun();
 
-  // The format the device is talking at; accepts() says whether a host's format is understood.
+  // The format the device is talking at; accepts_baud() says whether a host's baud is understood.
   SerialSettings line_settings() const;
   bool accepts_baud(unsigned host_baud) const;
   void adopt_baud(unsigned host_baud);
