@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RHEO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RHEO_WERROR "Treat compiler warnings as errors (scripts/test.sh, hence CI, turns it on)" OFF)
 option(RHEO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RHEO_BUILD_TESTS "Build the test suite" ON)
 option(RHEO_BUILD_BENCH "Build the benchmarks" ON)

@@ -3,6 +3,10 @@ add_library(rheo_warnings INTERFACE)
 target_compile_options(rheo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105651).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# CI builds with RHEO_WERROR=ON: a new warning fails the build instead of scrolling past.
+if(RHEO_WERROR)
+  target_compile_options(rheo_warnings INTERFACE -Werror)
+endif()
 
 if(RHEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

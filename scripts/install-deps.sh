@@ -7,6 +7,7 @@ packages=(
   catch2 libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev libnlopt-cxx-dev
   nlohmann-json3-dev libssl-dev gnuplot-nox libgnuplot-iostream-dev
   clang libclang-rt-14-dev
+  clang-format clang-tidy python3
   lammps
   chromium
 )
