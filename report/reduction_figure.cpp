@@ -18,7 +18,9 @@ Figure reduction_figure(const reduction::Reduction& reduction) {
   for (const auto& log : reduction.logs) {
     const std::string name = log.moisture_pct ? fmt::format("{:g} % moisture", *log.moisture_pct)
                                               : std::filesystem::path(log.source).filename().string();
-    Series t{name, {}, {}, {}, "linespoints"}, s = t, r = t;
+    Series t{name, {}, {}, {}, "linespoints"};
+    Series s = t;
+    Series r = t;
     for (const auto& p : log.points) {
       for (Series* ser : {&t, &s, &r}) ser->x.push_back(p.gamma_dot_per_s.mean);
       t.y.push_back(p.tau_Pa.mean);

@@ -55,7 +55,7 @@ EOF
       xargs -P "$jobs" -n 1 "$clang_tidy" -p "$build" --quiet >"$log" 2>&1 || tidy_failed=1
   fi
   # Keep the findings and their context; drop the per-file banners and suppressed-warning counts.
-  sed 's/\x1b\[[0-9;]*m//g' "$log" | grep -vE '^(clang-tidy(-[0-9]+)? .* -p=|[0-9]+ warnings? (and [0-9]+ errors? )?generated\.|Suppressed [0-9]+ warnings|Use -header-filter|Error while processing)' || true
+  sed 's/\x1b\[[0-9;]*m//g' "$log" | grep -vE '^([^ ]*clang-tidy(-[0-9]+)? .* -p=|[0-9]+ warnings? (and [0-9]+ errors? )?generated\.|Suppressed [0-9]+ warnings|Use -header-filter|Error while processing)' || true
   rm -f "$log"
   echo "check-style: clang-tidy took $(($(date +%s) - start)) s (load average: $(cut -d' ' -f1-3 /proc/loadavg))"
   if [ "${tidy_failed:-0}" = 1 ]; then
