@@ -101,7 +101,11 @@ void DemSystem::integrate_first_half() {
   const double* const torque = p.torque_Nm.data();
   const double* const inv_m = inverse_mass_.data();
   const double* const inv_i = inverse_inertia_.data();
-  for (const auto& [begin, end] : flow_runs_) {
+  for (const auto& run : flow_runs_) {
+    // Not a structured binding: clang before 16 (clang-tidy) cannot capture one in a lambda or an
+    // OpenMP region.
+    const std::size_t begin = run.first;
+    const std::size_t end = run.second;
     parallel_for(static_cast<std::ptrdiff_t>(end - begin), options_.threads, [&](std::size_t k) {
       const std::size_t i = begin + k;
       // Velocity Verlet (Swope et al. 1982), as LAMMPS fix nve/sphere: half kick, then drift.
@@ -372,7 +376,11 @@ void DemSystem::integrate_second_half() {
   // A NaN anywhere reaches the velocities of the grains it touches in this very step; a flag
   // finds it cheaply, the scan below names the grain.
   bool all_finite = true;
-  for (const auto& [begin, end] : flow_runs_) {
+  for (const auto& run : flow_runs_) {
+    // Not a structured binding: clang before 16 (clang-tidy) cannot capture one in a lambda or an
+    // OpenMP region.
+    const std::size_t begin = run.first;
+    const std::size_t end = run.second;
     const auto count = static_cast<std::ptrdiff_t>(end - begin);
     // The same loop twice on purpose: one kept free of OpenMP for one thread. Sharing the body
     // as a lambda was tried (15 Dec 2026) and measured no faster: 2.41e7 against 2.50e7

@@ -24,6 +24,7 @@ inline void advise_huge_pages(void* data, std::size_t bytes) {
   const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
   const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
   if (data != nullptr && end > begin) {
+    // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise wants the page boundary computed above.
     (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   }
 #else
@@ -85,6 +86,7 @@ class Prefaulter {
         const auto base = reinterpret_cast<std::uintptr_t>(r.data);
         const auto lo = (base + r.bytes * step / steps + page - 1) & ~(page - 1);
         const auto hi = (base + r.bytes * (step + 1) / steps) & ~(page - 1);
+        // NOLINTNEXTLINE(performance-no-int-to-ptr): madvise wants the page boundary computed above.
         if (hi > lo && ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_POPULATE_WRITE) != 0) {
           return;
         }
