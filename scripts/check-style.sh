@@ -6,6 +6,8 @@
 # Usage: scripts/check-style.sh [BUILD_DIR]        BUILD_DIR (default build) must have been
 #        configured and built once: clang-tidy reads its compile_commands.json and the generated
 #        sources. CHECK_STYLE=format or CHECK_STYLE=tidy runs one half only.
+#        clang-tidy reads our libraries, app/, bench/, examples/ and fuzz/; TIDY_TESTS=1 adds the 67
+#        test programs (they double the pass; they are built with -Werror and run under ASan/UBSan).
 # To fix (a): scripts/format.sh. To see (b) for one file: clang-tidy -p build FILE.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,14 +32,16 @@ if [ "$what" = all ] || [ "$what" = tidy ]; then
   [ -f "$db" ] || { echo "check-style: $db missing: configure and build $build first" >&2; exit 2; }
   # The translation units of the compilation database that are ours (not generated into the
   # build tree); each also checks the headers of ours it includes.
-  mapfile -t units < <(python3 - "$db" "$root" <<'EOF'
+  mapfile -t units < <(python3 - "$db" "$root" "${TIDY_TESTS:-0}" <<'EOF'
 import json, os, sys
-db, root = sys.argv[1], os.path.realpath(sys.argv[2])
+db, root, with_tests = sys.argv[1], os.path.realpath(sys.argv[2]), sys.argv[3] == "1"
+tests = os.path.join(root, "tests") + os.sep
 build = os.path.realpath(os.path.dirname(db))
 seen = set()
 for entry in json.load(open(db)):
     path = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
-    if path.startswith(root + os.sep) and not path.startswith(build + os.sep) and path not in seen:
+    if (path.startswith(root + os.sep) and not path.startswith(build + os.sep) and path not in seen
+            and (with_tests or not path.startswith(tests))):
         seen.add(path)
         print(path)
 EOF
