@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <system_error>
 
 #include "daq/transport/detail/custom_baud.hpp"
 
@@ -22,7 +23,8 @@ void make_raw(int fd) {
   ::tcsetattr(fd, TCSANOW, &tio);
 }
 
-std::string errno_text() { return std::strerror(errno); }
+// std::strerror shares one buffer between threads; the error category's message does not.
+std::string errno_text() { return std::system_category().message(errno); }
 
 }  // namespace
 

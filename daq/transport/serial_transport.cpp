@@ -9,6 +9,7 @@
 #include "daq/transport/detail/asio.hpp"
 #include <cerrno>
 #include <cstring>
+#include <system_error>
 
 #include "daq/transport/detail/asio_timed.hpp"
 #include "daq/transport/detail/custom_baud.hpp"
@@ -31,7 +32,7 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
   if (ec) {
     // Asio knows only the rates with a termios constant; 76800 has none on Linux.
     if (int err = detail::set_custom_baud(port.native_handle(), s.baud); err != 0)
-      throw LinkError(device + ": cannot set " + std::to_string(s.baud) + " baud: " + std::strerror(err));
+      throw LinkError(device + ": cannot set " + std::to_string(s.baud) + " baud: " + std::system_category().message(err));
   }
   const auto parity = s.parity == Parity::none   ? base::parity::none
                       : s.parity == Parity::even ? base::parity::even
@@ -41,7 +42,7 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
   // Parity through termios directly: Asio's parity option fails with EINVAL on a pty the second
   // time (the pty driver clears PARENB behind its back), and it leaves INPCK set for "none".
   termios tio{};
-  if (::tcgetattr(port.native_handle(), &tio) != 0) throw LinkError(device + ": cannot read the line settings: " + std::strerror(errno));
+  if (::tcgetattr(port.native_handle(), &tio) != 0) throw LinkError(device + ": cannot read the line settings: " + std::system_category().message(errno));
   if (parity == base::parity::none) {
     tio.c_iflag |= IGNPAR;
     tio.c_iflag &= ~static_cast<tcflag_t>(INPCK | PARMRK);
@@ -60,7 +61,7 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
     termios now{};
     const bool iflags_took = err == EINVAL && ::tcgetattr(port.native_handle(), &now) == 0 &&
                              (now.c_iflag & (INPCK | IGNPAR)) == (tio.c_iflag & (INPCK | IGNPAR));
-    if (!iflags_took) throw LinkError(device + ": cannot set parity: " + std::strerror(err));
+    if (!iflags_took) throw LinkError(device + ": cannot set parity: " + std::system_category().message(err));
   }
   // A pty has no UART: Linux forces CS8 on it (drivers/tty/pty.c, pty_set_termios) and glibc's
   // tcsetattr reports EINVAL when the CSIZE asked for did not take. A 7-bit character travels
