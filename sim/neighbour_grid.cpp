@@ -61,6 +61,7 @@ void NeighbourGrid::build(const Particles& p, const Box& box, double reach_m,
         int x = cx + dx;
         if (box.periodic_x) x = (x + nx_) % nx_;
         else if (x < 0 || x >= nx_) continue;
+        // NOLINTNEXTLINE(bugprone-misplaced-widening-cast): a cell index, below nx_ * ny_, fits an int.
         for (int k = head_[static_cast<std::size_t>(y * nx_ + x)]; k >= 0; k = next_[static_cast<std::size_t>(k)]) {
           const auto j = static_cast<std::size_t>(k);
           if (j <= i) continue;
