@@ -8,6 +8,7 @@ packages=(
   nlohmann-json3-dev libssl-dev gnuplot-nox libgnuplot-iostream-dev
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
+  clang-format clang-tidy python3
   lammps
   chromium
 )
