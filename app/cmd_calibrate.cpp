@@ -59,7 +59,8 @@ std::vector<MeasuredGroup> measured_groups(const CalibrateArgs& a, const emulato
       const std::string where = fmt::format("{}: point {}", source, k);
       for (const char* key : {"gamma_dot_per_s", "sigma_Pa", "ratio"})
         if (!p.contains(key) || !p[key].is_number())
-          throw std::runtime_error(fmt::format("{}: expected a number for \"{}\" (the JSON of rheo reduce --json)", where, key));
+          throw std::runtime_error(
+              fmt::format("{}: expected a number for \"{}\" (the JSON of rheo reduce --json)", where, key));
       emulator::MeasuredPoint m;
       m.gamma_dot_per_s = p["gamma_dot_per_s"].get<double>();
       m.sigma_Pa = p["sigma_Pa"].get<double>();
@@ -68,9 +69,9 @@ std::vector<MeasuredGroup> measured_groups(const CalibrateArgs& a, const emulato
       const double n = number_or(p, "n_reps", 1);
       // The SE of the mean over the repetitions.
       m.ratio_se = n > 1 ? sd / std::sqrt(n) : sd;
-      const std::optional<double> w =
-          p.contains("moisture_pct") && p["moisture_pct"].is_number() ? std::optional(p["moisture_pct"].get<double>())
-                                                                      : std::nullopt;
+      const std::optional<double> w = p.contains("moisture_pct") && p["moisture_pct"].is_number()
+                                          ? std::optional(p["moisture_pct"].get<double>())
+                                          : std::nullopt;
       const std::string material = p.value("material", std::string("measured"));
       const std::string label = w ? fmt::format("{} {:g} %", material, *w) : material;
       auto& g = groups[label];
@@ -113,9 +114,10 @@ std::vector<MeasuredGroup> measured_groups(const CalibrateArgs& a, const emulato
       }
       groups[path] = g;
     } else {
-      throw std::runtime_error(fmt::format("{}: expected the points of rheo reduce --json (an array) or a curve of rheo "
-                                           "simulate --json",
-                                           path));
+      throw std::runtime_error(
+          fmt::format("{}: expected the points of rheo reduce --json (an array) or a curve of rheo "
+                      "simulate --json",
+                      path));
     }
   }
   if (!logs.empty()) {
@@ -137,12 +139,16 @@ std::vector<MeasuredGroup> measured_groups(const CalibrateArgs& a, const emulato
     if (a.moisture && !(g.moisture && std::abs(*g.moisture - *a.moisture) < 1e-9)) continue;
     out.push_back(g);
   }
-  if (out.empty()) throw std::runtime_error("rheo calibrate: no measured curve" + std::string(a.moisture ? " at that --moisture" : ""));
+  if (out.empty())
+    throw std::runtime_error("rheo calibrate: no measured curve" +
+                             std::string(a.moisture ? " at that --moisture" : ""));
   if (out.size() > 1) {
     std::string labels;
     for (const auto& g : out) labels += "\n  " + g.label;
-    throw std::runtime_error("rheo calibrate: the inputs hold more than one curve; calibrate one at a time (--moisture "
-                             "W):" + labels);
+    throw std::runtime_error(
+        "rheo calibrate: the inputs hold more than one curve; calibrate one at a time (--moisture "
+        "W):" +
+        labels);
   }
   return out;
 }
@@ -171,9 +177,12 @@ nlohmann::json confirm_with_dem(const CalibrateArgs& a, const emulator::Emulator
   if (a.dem_threads) config.numerics.threads = *a.dem_threads;
   config.numerics.seed = a.dem_seed;
   auto set = [&](const std::string& name, double v) {
-    if (name == "mu") config.material.friction = v;
-    else if (name == "mu-rol") config.material.rolling_friction = v;
-    else if (name == "damping") config.material.local_damping = v;
+    if (name == "mu")
+      config.material.friction = v;
+    else if (name == "mu-rol")
+      config.material.rolling_friction = v;
+    else if (name == "damping")
+      config.material.local_damping = v;
   };
   for (const auto& [name, v] : e.fixed_parameters()) set(name, v);
   for (const auto& [name, v] : c.held) set(name, v);
@@ -204,19 +213,27 @@ nlohmann::json confirm_with_dem(const CalibrateArgs& a, const emulator::Emulator
     const double r = by_rate.at(rates[i]);
     ys.push_back(c.points[i].measured.ratio);
     ds.push_back(r);
-    points.push_back({{"gamma_dot_per_s", c.points[i].measured.gamma_dot_per_s}, {"dem_ratio", r},
-                      {"emulator_ratio", c.points[i].emulator_mean}, {"ratio", c.points[i].measured.ratio}});
+    points.push_back({{"gamma_dot_per_s", c.points[i].measured.gamma_dot_per_s},
+                      {"dem_ratio", r},
+                      {"emulator_ratio", c.points[i].emulator_mean},
+                      {"ratio", c.points[i].measured.ratio}});
   }
   const auto q = emulator::fit_quality(ys, ds);
-  return {{"r_squared", q.r_squared}, {"rmse", q.rmse}, {"points", points}, {"seed", a.dem_seed},
-          {"particles", config.cell.particles}, {"sigma_Pa", sigma}, {"curve", sim::curve_json(config, curve)}};
+  return {{"r_squared", q.r_squared},
+          {"rmse", q.rmse},
+          {"points", points},
+          {"seed", a.dem_seed},
+          {"particles", config.cell.particles},
+          {"sigma_Pa", sigma},
+          {"curve", sim::curve_json(config, curve)}};
 }
 
 void draw(const std::string& path, const emulator::Emulator& e, const emulator::Calibration& c,
           const std::vector<emulator::RateFit>& per_rate, const std::string& label, const nlohmann::json& dem) {
   report::Figure fig;
   fig.panel_width_px = 720;
-  fig.title = fmt::format("{}: calibrated through the emulator, R^2 = {:.3f}, RMSE = {:.4f}", label, c.r_squared, c.rmse);
+  fig.title =
+      fmt::format("{}: calibrated through the emulator, R^2 = {:.3f}, RMSE = {:.4f}", label, c.r_squared, c.rmse);
   report::Panel curve;
   curve.title = "";
   for (const auto& n : c.names)
@@ -235,8 +252,10 @@ void draw(const std::string& path, const emulator::Emulator& e, const emulator::
   std::vector<double> x(e.inputs().size());
   for (std::size_t k = 0; k < e.inputs().size(); ++k) {
     const auto& name = e.inputs()[k].name;
-    if (c.parameters.count(name)) x[k] = c.parameters.at(name).value;
-    else if (c.held.count(name)) x[k] = c.held.at(name);
+    if (c.parameters.count(name))
+      x[k] = c.parameters.at(name).value;
+    else if (c.held.count(name))
+      x[k] = c.held.at(name);
   }
   std::vector<emulator::MeasuredPoint> used;
   for (const auto& p : c.points) used.push_back(p.measured);
@@ -258,8 +277,8 @@ void draw(const std::string& path, const emulator::Emulator& e, const emulator::
   }
   curve.series = {measured, mean, lo, hi};
   if (!dem.is_null()) {
-    report::Series d{fmt::format("DEM at the optimum (R^2 = {:.3f})", dem["r_squared"].get<double>()), {}, {}, {},
-                     "linespoints"};
+    report::Series d{
+        fmt::format("DEM at the optimum (R^2 = {:.3f})", dem["r_squared"].get<double>()), {}, {}, {}, "linespoints"};
     for (const auto& p : dem["points"]) {
       d.x.push_back(p["gamma_dot_per_s"].get<double>());
       d.y.push_back(p["dem_ratio"].get<double>());
@@ -284,9 +303,11 @@ void draw(const std::string& path, const emulator::Emulator& e, const emulator::
       high.x.push_back(f.gamma_dot_per_s);
       high.y.push_back(f.value.ci95_high);
     }
-    report::Series whole{"whole-curve fit", {g0, g1},
+    report::Series whole{"whole-curve fit",
+                         {g0, g1},
                          {c.parameters.at(per_rate.front().name).value, c.parameters.at(per_rate.front().name).value},
-                         {}, "lines"};
+                         {},
+                         "lines"};
     pr.series = {s, low, high, whole};
     fig.panels.push_back(pr);
   }
@@ -350,9 +371,10 @@ void run_calibrate(const CalibrateArgs& a) {
         out << fmt::format(" {:>+6.2f}", c.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)));
       out << "\n";
     }
-    out << fmt::format("emulator fit: R² = {:.4f}, RMSE = {:.4f}, χ² = {:.1f} over {} points ({:.2f} s, {} likelihood "
-                       "evaluations)\n",
-                       c.r_squared, c.rmse, c.chi2, c.points.size(), seconds, c.likelihood_evaluations);
+    out << fmt::format(
+        "emulator fit: R² = {:.4f}, RMSE = {:.4f}, χ² = {:.1f} over {} points ({:.2f} s, {} likelihood "
+        "evaluations)\n",
+        c.r_squared, c.rmse, c.chi2, c.points.size(), seconds, c.likelihood_evaluations);
     if (!dem.is_null())
       out << fmt::format("DEM at the optimum: R² = {:.4f}, RMSE = {:.4f} (seed {}, {} grains)\n",
                          dem["r_squared"].get<double>(), dem["rmse"].get<double>(), a.dem_seed,
@@ -384,7 +406,8 @@ void add_calibrate_command(CLI::App& rheo) {
   auto* cmd = rheo.add_subcommand("calibrate",
                                   "fit mu, mu-rol and damping to a measured curve through the DEM emulator, with 95 % "
                                   "intervals and their correlation");
-  cmd->add_option("INPUT", a->inputs, "force logs, the JSON of rheo reduce --json, or a DEM curve (rheo simulate --json)")
+  cmd->add_option("INPUT", a->inputs,
+                  "force logs, the JSON of rheo reduce --json, or a DEM curve (rheo simulate --json)")
       ->required();
   cmd->add_option("--emulator", a->emulator, "emulator file (rheo emulator build)")->required();
   cmd->add_option("--free", a->free, "parameters to fit (default: the emulator's free ones), e.g. mu,mu-rol")

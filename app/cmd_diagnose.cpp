@@ -80,9 +80,10 @@ std::string suggested_plan(const diagnose::Diagnosis& d, const std::vector<force
   double bed = std::round(delta * 10) / 10;
   int reps = 3;
   if (kind == "sigma_series") {
-    name = fmt::format("second normal stress: add a dead weight to the plate so that σ_n is about {:.0f} Pa (twice "
-                       "the recorded {:.0f} Pa), same speeds",
-                       2 * sigma, sigma);
+    name = fmt::format(
+        "second normal stress: add a dead weight to the plate so that σ_n is about {:.0f} Pa (twice "
+        "the recorded {:.0f} Pa), same speeds",
+        2 * sigma, sigma);
   } else if (kind == "bed_heights") {
     bed = std::round(delta * 20) / 10;
     name = fmt::format("second bed height: {:.1f} mm instead of {:.1f} mm, same speeds", bed, delta);
@@ -116,7 +117,8 @@ std::string suggested_plan(const diagnose::Diagnosis& d, const std::vector<force
 }
 
 void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
-  out << fmt::format("verdict: {}{}\n", d.verdict, d.effects.empty() ? "" : " — " + fmt::format("{}", fmt::join(d.effects, ", ")));
+  out << fmt::format("verdict: {}{}\n", d.verdict,
+                     d.effects.empty() ? "" : " — " + fmt::format("{}", fmt::join(d.effects, ", ")));
   if (d.mismatch) out << "where: " << d.mismatch->text << "\n";
   for (const auto& [name, p] : d.parameters)
     out << fmt::format("  {:<24} {:.4g} [{:.4g}, {:.4g}] {}\n", name, p.value, p.ci95_low, p.ci95_high, p.unit);
@@ -137,19 +139,22 @@ void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
 
 void run_diagnose(const DiagnoseArgs& args) {
   if (args.simulated.empty() && args.material.empty() && args.calibration.empty())
-    throw std::runtime_error("rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json), "
-                             "--material FILE (rheo runs the DEM), or --emulator E with --material or --calibration");
+    throw std::runtime_error(
+        "rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json), "
+        "--material FILE (rheo runs the DEM), or --emulator E with --material or --calibration");
   if (!args.emulator.empty() && args.material.empty() && args.calibration.empty())
-    throw std::runtime_error("rheo diagnose: --emulator needs the parameters: --calibration C.json (rheo calibrate "
-                             "--json) or --material FILE");
+    throw std::runtime_error(
+        "rheo diagnose: --emulator needs the parameters: --calibration C.json (rheo calibrate "
+        "--json) or --material FILE");
   if (!args.calibration.empty() && args.emulator.empty())
     throw std::runtime_error("rheo diagnose: --calibration needs --emulator E");
   if (args.logs.empty() && args.runs.empty())
     throw std::runtime_error("rheo diagnose: give force logs (LOG...) or stored runs (--run ID with --db)");
   if (!args.runs.empty() && args.db_path.empty()) throw std::runtime_error("rheo diagnose: --run needs --db");
   if (args.confirm_dem && args.material.empty())
-    throw std::runtime_error("rheo diagnose: --confirm-dem needs --material FILE (the DEM is run again with the named "
-                             "effect's contact part)");
+    throw std::runtime_error(
+        "rheo diagnose: --confirm-dem needs --material FILE (the DEM is run again with the named "
+        "effect's contact part)");
   std::optional<store::Store> db;
   if (!args.db_path.empty()) db.emplace(store::Store::open(args.db_path));
   auto say = [&](const std::string& line) {
@@ -168,8 +173,9 @@ void run_diagnose(const DiagnoseArgs& args) {
   for (const auto& log : logs) rigs.push_back(profile::resolve_profile(args.profile.empty() ? log.rig : args.profile));
   for (std::size_t k = 1; k < logs.size(); ++k)
     if (rigs[k].id != rigs[0].id)
-      throw std::runtime_error(fmt::format("{}: recorded on rig '{}', but {} on '{}': diagnose logs of one rig together",
-                                           logs[k].source, rigs[k].id, logs[0].source, rigs[0].id));
+      throw std::runtime_error(
+          fmt::format("{}: recorded on rig '{}', but {} on '{}': diagnose logs of one rig together", logs[k].source,
+                      rigs[k].id, logs[0].source, rigs[0].id));
   reduction::ReduceOptions reduce_options;
   reduce_options.skip_unsteady = args.skip_unsteady;
   diagnose::DiagnosisInput input;
@@ -178,7 +184,8 @@ void run_diagnose(const DiagnoseArgs& args) {
   input.seed = args.seed;
   for (const auto& log : logs) {
     input.log_sources.push_back(log.source);
-    if (const auto* after = log.find_metadata("moisture_after_pct")) input.log_metadata_moisture_after[log.source] = *after;
+    if (const auto* after = log.find_metadata("moisture_after_pct"))
+      input.log_metadata_moisture_after[log.source] = *after;
   }
   if (input.visits.visits.empty())
     throw std::runtime_error(fmt::format("{}: no work segment with a steady window to diagnose", logs.front().source));
@@ -236,8 +243,11 @@ void run_diagnose(const DiagnoseArgs& args) {
 
   const diagnose::Diagnosis d = diagnose::diagnose(input);
   nlohmann::json j = diagnose::to_json(d);
-  j["inputs"] = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material},
-                 {"emulator", args.emulator}, {"calibration", args.calibration}};
+  j["inputs"] = {{"logs", input.log_sources},
+                 {"simulated", args.simulated},
+                 {"material", args.material},
+                 {"emulator", args.emulator},
+                 {"calibration", args.calibration}};
   j["software_version"] = software_version();
   std::optional<DemConfirmation> confirmation;
   if (args.confirm_dem) {
@@ -253,8 +263,8 @@ void run_diagnose(const DiagnoseArgs& args) {
       out << fmt::format("\n{:<18} {:>8} {:>8} {:>10}\n", "DEM confirmation", "RMSE", "R²", "raw RMSE");
       out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM", confirmation->before.rmse,
                          confirmation->before.r_squared, confirmation->before.rmse_raw);
-      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM + " + confirmation->part, confirmation->after.rmse,
-                         confirmation->after.r_squared, confirmation->after.rmse_raw);
+      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM + " + confirmation->part,
+                         confirmation->after.rmse, confirmation->after.r_squared, confirmation->after.rmse_raw);
     }
     out << "\n" << confirmation->text << "\n";
   }
@@ -271,7 +281,8 @@ void run_diagnose(const DiagnoseArgs& args) {
       std::optional<report::DemOverlay> overlay;
       if (confirmation && !confirmation->part.empty())
         overlay = report::DemOverlay{confirmation->part, confirmation->before.fitted, confirmation->after.fitted};
-      const auto files = report::draw_figure(report::diagnosis_figure(d, names, overlay ? &*overlay : nullptr), dir / "diagnosis");
+      const auto files =
+          report::draw_figure(report::diagnosis_figure(d, names, overlay ? &*overlay : nullptr), dir / "diagnosis");
       say(fmt::format("rheo diagnose: report in {}: diagnosis.json, visits.csv, {}, {}", dir.string(),
                       files.png.filename().string(), files.svg.filename().string()));
     } catch (const std::exception& e) {
@@ -289,8 +300,11 @@ void run_diagnose(const DiagnoseArgs& args) {
   if (db) {
     store::DiagnosisRecord rec;
     if (args.runs.size() == 1) rec.run = args.runs.front();
-    nlohmann::json parameters = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material},
-                                 {"seed", args.seed}, {"profile", rigs.front().id}};
+    nlohmann::json parameters = {{"logs", input.log_sources},
+                                 {"simulated", args.simulated},
+                                 {"material", args.material},
+                                 {"seed", args.seed},
+                                 {"profile", rigs.front().id}};
     rec.parameters_json = parameters.dump();
     rec.report_json = j.dump();
     const auto id = db->add_diagnosis(rec);
@@ -322,7 +336,8 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--seed", args.seed, "seed of the fits' multiple starts");
   cmd->add_option("--dem-particles", args.dem_particles, "grains of the DEM strip (with --material)");
   cmd->add_option("--dem-threads", args.dem_threads, "threads of the DEM (with --material)");
-  cmd->add_option("--dem-strip-mm", args.dem_strip_mm, "length of the DEM strip (with --material; default a tenth of the annulus)");
+  cmd->add_option("--dem-strip-mm", args.dem_strip_mm,
+                  "length of the DEM strip (with --material; default a tenth of the annulus)");
   cmd->add_option("--dem-rates", args.dem_rates, "how many rates the DEM simulates (with --material; default 6)");
   cmd->add_flag("--confirm-dem", args.confirm_dem,
                 "re-run the DEM of --material with the named effect's contact part at the fitted parameters and "

@@ -40,9 +40,10 @@ std::string file_bytes(const std::string& path) {
 void run_build(const BuildArgs& a) {
   auto t = emulator::read_training(a.db);
   if (t.free.empty())
-    throw std::runtime_error(fmt::format("{}: no parameter varies over its {} DEM runs (mu, mu-rol, damping, "
-                                         "normal-stress-Pa): nothing to emulate",
-                                         a.db, t.runs));
+    throw std::runtime_error(
+        fmt::format("{}: no parameter varies over its {} DEM runs (mu, mu-rol, damping, "
+                    "normal-stress-Pa): nothing to emulate",
+                    a.db, t.runs));
   // A deterministic thinning when the store holds more points than one process can be fitted on
   // in seconds (the fit is O(n³)).
   std::vector<emulator::TrainingPoint> points = t.points;
@@ -54,9 +55,10 @@ void run_build(const BuildArgs& a) {
     points.resize(a.max_points);
   }
   if (!a.quiet)
-    std::cerr << fmt::format("rheo emulator build: {} DEM runs, {} points ({} without a finite SE skipped{}), free: {}\n",
-                             t.runs, points.size(), t.points_skipped,
-                             thinned ? fmt::format(", {} thinned out", thinned) : "", fmt::join(t.free, ", "));
+    std::cerr << fmt::format(
+        "rheo emulator build: {} DEM runs, {} points ({} without a finite SE skipped{}), free: {}\n", t.runs,
+        points.size(), t.points_skipped, thinned ? fmt::format(", {} thinned out", thinned) : "",
+        fmt::join(t.free, ", "));
   emulator::FitOptions options;
   options.seed = a.seed;
   options.starts = a.starts;
@@ -239,7 +241,8 @@ void run_suggest(const SuggestArgs& a) {
     cand.score = score;
     candidates.push_back(cand);
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
   std::vector<const Candidate*> chosen;
   for (const auto& c : candidates) {
     if (static_cast<int>(chosen.size()) == a.runs) break;
@@ -262,11 +265,12 @@ void run_suggest(const SuggestArgs& a) {
   std::ostringstream toml;
   toml << fmt::format("# Suggested by rheo emulator suggest ({}): the {} parameter sets where {} is least sure\n",
                       software_version(), chosen.size(), a.emulator);
-  toml << fmt::format("# (mean predictive SD of tau/sigma over the training range of I). Run: rheo sweep --design "
-                      "THIS --material M --db F, then rebuild the emulator.\n");
+  toml << fmt::format(
+      "# (mean predictive SD of tau/sigma over the training range of I). Run: rheo sweep --design "
+      "THIS --material M --db F, then rebuild the emulator.\n");
   toml << "[sweep]\n";
-  toml << fmt::format("name = \"{}\"\n", a.name.empty() ? "refine " + prov.value("design", std::string("emulator"))
-                                                         : a.name);
+  toml << fmt::format("name = \"{}\"\n",
+                      a.name.empty() ? "refine " + prov.value("design", std::string("emulator")) : a.name);
   toml << "design = \"points\"\n";
   toml << fmt::format("dem_seeds = [{}]\n", fmt::join(seeds, ", "));
   toml << fmt::format("rates_per_s = [{}]\n", fmt::join(rates, ", "));
@@ -275,8 +279,10 @@ void run_suggest(const SuggestArgs& a) {
   if (!dem.empty()) {
     toml << "\n[numerics]  # as the training runs\n";
     for (const auto& [k, v] : dem.items()) {
-      if (k == "force") toml << fmt::format("{} = {}\n", k, v.get<bool>() ? "true" : "false");
-      else toml << fmt::format("{} = {}\n", k, v.dump());
+      if (k == "force")
+        toml << fmt::format("{} = {}\n", k, v.get<bool>() ? "true" : "false");
+      else
+        toml << fmt::format("{} = {}\n", k, v.dump());
     }
   }
   for (const auto* c : chosen) {
@@ -292,7 +298,8 @@ void run_suggest(const SuggestArgs& a) {
   if (!out) throw std::runtime_error("cannot write " + a.out);
   out << toml.str();
   std::cerr << fmt::format("rheo emulator suggest: {} points in {} (predictive SD {:.4f} to {:.4f})\n", chosen.size(),
-                           a.out, chosen.empty() ? 0.0 : chosen.back()->score, chosen.empty() ? 0.0 : chosen.front()->score);
+                           a.out, chosen.empty() ? 0.0 : chosen.back()->score,
+                           chosen.empty() ? 0.0 : chosen.front()->score);
 }
 
 }  // namespace

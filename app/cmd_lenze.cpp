@@ -100,8 +100,8 @@ void run_set_speed(const LenzeArgs& a) {
   Connection c = connect(a);
   Driver& d = *c.driver;
   if (a.rpm < c.rig.speed.min_rpm || a.rpm > c.rig.speed.max_rpm)
-    throw std::invalid_argument(fmt::format("--rpm {}: expected {}-{} rpm (profile [speed])", a.rpm, c.rig.speed.min_rpm,
-                                            c.rig.speed.max_rpm));
+    throw std::invalid_argument(
+        fmt::format("--rpm {}: expected {}-{} rpm (profile [speed])", a.rpm, c.rig.speed.min_rpm, c.rig.speed.max_rpm));
   DriveSafety::install_signal_handlers();
   DriveSafety guard(d);
   try {
@@ -137,14 +137,15 @@ void run_set_speed(const LenzeArgs& a) {
     }
     if (DriveSafety::stop_requested()) {
       InhibitOutcome out = guard.inhibit_now();
-      throw std::runtime_error(fmt::format("stopped by signal {}; drive {}", DriveSafety::stop_signal(),
-                                           out.acknowledged ? "inhibited (C0040 = 0 ACKed)"
-                                                            : "not answering: C0040 = 0 broadcast"));
+      throw std::runtime_error(
+          fmt::format("stopped by signal {}; drive {}", DriveSafety::stop_signal(),
+                      out.acknowledged ? "inhibited (C0040 = 0 ACKed)" : "not answering: C0040 = 0 broadcast"));
     }
     if (steady_samples > 0) {
-      std::printf("actual speed: %.2f rpm at the cell, setpoint %.2f rpm, error %+.2f %% (estimated from C0050 and C0054: "
-                  "60 f / p minus the slip the current implies; no encoder)\n",
-                  sum_rpm / steady_samples, a.rpm, sum_error / steady_samples);
+      std::printf(
+          "actual speed: %.2f rpm at the cell, setpoint %.2f rpm, error %+.2f %% (estimated from C0050 and C0054: "
+          "60 f / p minus the slip the current implies; no encoder)\n",
+          sum_rpm / steady_samples, a.rpm, sum_error / steady_samples);
     }
     InhibitOutcome out = guard.stop();
     std::printf("%s\n", out.acknowledged ? "drive inhibited (C0040 = 0 ACKed)"
@@ -155,7 +156,8 @@ void run_set_speed(const LenzeArgs& a) {
       std::fprintf(stderr, "rheo: drive %s\n",
                    out.acknowledged ? "inhibited (C0040 = 0 ACKed)"
                                     : fmt::format("did not ACK C0040 = 0 ({}); broadcast {}", out.problem,
-                                                  out.broadcast_sent ? "sent" : "failed too").c_str());
+                                                  out.broadcast_sent ? "sent" : "failed too")
+                                          .c_str());
     }
     throw;
   }
@@ -192,7 +194,9 @@ void add_lenze_commands(CLI::App& rheo) {
   CLI::App* set_speed = lenze->add_subcommand("set-speed", "enable, run at --rpm for --hold s, report, inhibit");
   add_link_options(set_speed, *args);
   set_speed->add_option("--rpm", args->rpm, "cell speed, rpm")->required();
-  set_speed->add_option("--hold", args->hold_s, "seconds at speed")->capture_default_str()->check(CLI::Range(0.0, 86400.0));
+  set_speed->add_option("--hold", args->hold_s, "seconds at speed")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
   set_speed->add_flag("--host-slip", args->host_slip, "without drive slip compensation: add the host's slip estimate");
   set_speed->callback([args] { run_set_speed(*args); });
 }

@@ -31,10 +31,11 @@ void show(const profile::RigProfile& p) {
   const auto& d = p.drive;
   fmt::print("drive      {} on {} ({} baud {}{}{}), address {:02}\n", d.model, d.link.port, d.link.baud,
              d.link.data_bits, profile::to_string(d.link.parity).substr(0, 1), d.link.stop_bits, d.address);
-  fmt::print("  motor {} pole pairs, rated slip {} rpm at {} N m, gear ratio {}, max {} Hz, ramps {}/{} s, "
-             "slip compensation {}, watchdog {} s\n",
-             d.motor_pole_pairs, d.rated_slip_rpm, d.rated_torque_Nm, d.gear_ratio, d.max_frequency_hz,
-             d.accel_time_s, d.decel_time_s, d.slip_compensation ? "on" : "off", d.watchdog_s);
+  fmt::print(
+      "  motor {} pole pairs, rated slip {} rpm at {} N m, gear ratio {}, max {} Hz, ramps {}/{} s, "
+      "slip compensation {}, watchdog {} s\n",
+      d.motor_pole_pairs, d.rated_slip_rpm, d.rated_torque_Nm, d.gear_ratio, d.max_frequency_hz, d.accel_time_s,
+      d.decel_time_s, d.slip_compensation ? "on" : "off", d.watchdog_s);
   fmt::print("speed      {}-{} rpm, resolution {} rpm\n", p.speed.min_rpm, p.speed.max_rpm, p.speed.resolution_rpm);
   const auto& s = p.steady_state;
   fmt::print("steady     window {} s, drift <= max({} N, {}) unless beyond {} SE, sd <= max({} N, {}), dwell {}-{} s\n",

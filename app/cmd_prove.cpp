@@ -1,27 +1,25 @@
 // `rheo prove make`: concealed-effect cases for a blind test of `rheo diagnose`, each in its own
 // folder with its logs and, apart, its truth.
 #include <fmt/format.h>
-
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
-
-#include <unistd.h>
 
 #include "app/commands.hpp"
 #include "diagnose/diagnosis.hpp"
-#include "reduction/visits.hpp"
-#include "prove/score.hpp"
-#include "report/gnuplot.hpp"
 #include "profile/rig_profile.hpp"
 #include "prove/case.hpp"
 #include "prove/curve.hpp"
+#include "prove/score.hpp"
+#include "reduction/visits.hpp"
+#include "report/gnuplot.hpp"
 
 namespace rheo::app {
 namespace {
@@ -69,7 +67,6 @@ void run_prove_make(const ProveMakeArgs& args) {
   std::cout << fmt::format("rheo prove: {} cases in {} (index cases.json)\n", specs.size(), out.string());
 }
 
-
 struct ProveRunArgs {
   int cases = 60;
   std::uint64_t seed = 1;
@@ -95,11 +92,14 @@ nlohmann::json diagnose_blind(const prove::Case& c, const diagnose::SimulatedCur
     in.curves = {curve};
     for (const auto& log : c.logs) {
       in.log_sources.push_back(log.source);
-      if (const auto* after = log.find_metadata("moisture_after_pct")) in.log_metadata_moisture_after[log.source] = *after;
+      if (const auto* after = log.find_metadata("moisture_after_pct"))
+        in.log_metadata_moisture_after[log.source] = *after;
     }
     return diagnose::to_json(diagnose::diagnose(in));
   } catch (const std::exception& e) {
-    return {{"verdict", "error"}, {"effects", nlohmann::json::array()}, {"parameters", nlohmann::json::object()},
+    return {{"verdict", "error"},
+            {"effects", nlohmann::json::array()},
+            {"parameters", nlohmann::json::object()},
             {"error", e.what()}};
   }
 }
@@ -116,15 +116,19 @@ void print_proof(const nlohmann::json& s, std::ostream& out) {
     r[0]++;
     if (!c.value("detectable", true)) r[5]++;
     const std::string named = c["named"].get<std::string>();
-    if (c["right"].get<bool>()) r[1]++;
-    else if (named == "none") r[3]++;
-    else if (named == "unidentifiable") r[4]++;
-    else r[2]++;
+    if (c["right"].get<bool>())
+      r[1]++;
+    else if (named == "none")
+      r[3]++;
+    else if (named == "unidentifiable")
+      r[4]++;
+    else
+      r[2]++;
   }
   // "below limit": cases whose effect stays under the detection limit even at the top of its
   // range on their design (λ < 25, prove/case.cpp); `none` is right for them.
-  out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12} {:>12}\n", "true effect", "cases", "right", "misnamed", "missed",
-                     "cannot tell", "below limit");
+  out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12} {:>12}\n", "true effect", "cases", "right", "misnamed",
+                     "missed", "cannot tell", "below limit");
   for (const auto& [id, r] : rows)
     out << fmt::format("{:<24} {:>6} {:>6} {:>9} {:>7} {:>12} {:>12}\n", id, r[0], r[1], r[2], r[3], r[4], r[5]);
 }
@@ -139,8 +143,8 @@ void run_prove(const ProveRunArgs& args) {
   std::vector<nlohmann::json> diagnoses(specs.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex say;
-  const unsigned threads = args.threads > 0 ? static_cast<unsigned>(args.threads)
-                                            : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads =
+      args.threads > 0 ? static_cast<unsigned>(args.threads) : std::max(1u, std::thread::hardware_concurrency());
   const bool terminal = isatty(STDERR_FILENO) != 0;
   auto worker = [&] {
     for (std::size_t k = next++; k < specs.size(); k = next++) {
@@ -152,12 +156,15 @@ void run_prove(const ProveRunArgs& args) {
         cases[k].spec = specs[k];
         cases[k].truth.effect = specs[k].effect;
         cases[k].truth.size = specs[k].size;
-        diagnoses[k] = {{"verdict", "error"}, {"effects", nlohmann::json::array()},
-                        {"parameters", nlohmann::json::object()}, {"error", std::string("make_case: ") + e.what()}};
+        diagnoses[k] = {{"verdict", "error"},
+                        {"effects", nlohmann::json::array()},
+                        {"parameters", nlohmann::json::object()},
+                        {"error", std::string("make_case: ") + e.what()}};
       }
       std::lock_guard lock(say);
       ++done;
-      if (terminal) std::cerr << fmt::format("\rrheo prove: {}/{} cases diagnosed", done.load(), specs.size()) << std::flush;
+      if (terminal)
+        std::cerr << fmt::format("\rrheo prove: {}/{} cases diagnosed", done.load(), specs.size()) << std::flush;
       else if (done % 10 == 0 || done == specs.size())
         std::cerr << fmt::format("rheo prove: {}/{} cases diagnosed\n", done.load(), specs.size());
     }
@@ -177,8 +184,10 @@ void run_prove(const ProveRunArgs& args) {
   summary["curve"] = args.curve;
   print_proof(summary, std::cout);
   if (!args.json_path.empty()) {
-    if (args.json_path == "-") std::cout << summary.dump(2) << "\n";
-    else std::ofstream(args.json_path) << summary.dump(2) << "\n";
+    if (args.json_path == "-")
+      std::cout << summary.dump(2) << "\n";
+    else
+      std::ofstream(args.json_path) << summary.dump(2) << "\n";
   }
   if (!args.report_dir.empty()) {
     const std::filesystem::path dir(args.report_dir);
@@ -192,7 +201,8 @@ void run_prove(const ProveRunArgs& args) {
     // Detection rate against the effect's size, by size tercile of its range: the detection limit.
     report::Figure f;
     f.title = "Detection rate against effect size (rheo prove)";
-    report::Panel p{"detection", "size tercile of the effect's range (1 small .. 3 large)", "named right (fraction)", false, {}};
+    report::Panel p{
+        "detection", "size tercile of the effect's range (1 small .. 3 large)", "named right (fraction)", false, {}};
     for (const auto& [id, e] : summary["per_effect"].items()) {
       if (!e.contains("by_size")) continue;
       report::Series series{id, {}, {}, {}, "linespoints"};
@@ -228,19 +238,23 @@ void add_prove_commands(CLI::App& rheo) {
   prove->add_option("--effects", run.effects, "comma-separated effect ids to draw from (default: all 17)");
   prove->add_option("--json", run.json_path, "the score as JSON ('-' = standard output)");
   prove->add_option("--report", run.report_dir, "folder for every case's logs, truth and diagnosis, and the figures");
-  prove->add_option("--curve", run.curve, "simulated curve the beds follow and the diagnosis compares with")->capture_default_str();
+  prove->add_option("--curve", run.curve, "simulated curve the beds follow and the diagnosis compares with")
+      ->capture_default_str();
   prove->add_option("--profile", run.profile, "rig profile (file or id)")->capture_default_str();
   prove->add_option("--threads", run.threads, "cases diagnosed at once (default: one per core)");
   prove->callback([prove] {
     if (prove->get_subcommands().empty()) run_prove(run);
   });
   static ProveMakeArgs args;
-  auto* make = prove->add_subcommand("make", "write N concealed-effect cases (logs, case.json; truth.json apart) and cases.json");
-  make->add_option("--cases", args.cases, "number of cases (at least 20 % are null cases)")->check(CLI::NonNegativeNumber);
+  auto* make = prove->add_subcommand(
+      "make", "write N concealed-effect cases (logs, case.json; truth.json apart) and cases.json");
+  make->add_option("--cases", args.cases, "number of cases (at least 20 % are null cases)")
+      ->check(CLI::NonNegativeNumber);
   make->add_option("--seed", args.seed, "seed of the whole set (each case records its own)");
   make->add_option("--effects", args.effects, "comma-separated effect ids to draw from (default: all 17)");
   make->add_option("--out", args.out, "folder for the case folders and cases.json")->required();
-  make->add_option("--curve", args.curve, "simulated curve (rheo simulate --json) the beds follow")->capture_default_str();
+  make->add_option("--curve", args.curve, "simulated curve (rheo simulate --json) the beds follow")
+      ->capture_default_str();
   make->add_option("--profile", args.profile, "rig profile (file or id)")->capture_default_str();
   make->callback([] { run_prove_make(args); });
 }

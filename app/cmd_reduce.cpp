@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/visit_records.hpp"
 #include "core/sha256.hpp"
 #include "forcelog/read.hpp"
 #include "profile/rig_profile.hpp"
@@ -18,7 +19,6 @@
 #include "report/reduction_figure.hpp"
 #include "report/visits.hpp"
 #include "store/store.hpp"
-#include "app/visit_records.hpp"
 
 namespace rheo::app {
 namespace {
@@ -99,7 +99,8 @@ void run_reduce(const ReduceArgs& args) {
   if (!args.quiet) report::write_points_table(result, stdout_taken ? std::cerr : std::cout);
   const nlohmann::ordered_json points = report::points_json(result);
   if (!args.json_path.empty()) write_output(args.json_path, [&](std::ostream& o) { o << points.dump(2) << "\n"; });
-  if (!args.csv_path.empty()) write_output(args.csv_path, [&](std::ostream& o) { report::write_points_csv(result, o); });
+  if (!args.csv_path.empty())
+    write_output(args.csv_path, [&](std::ostream& o) { report::write_points_csv(result, o); });
   if (!args.visits_path.empty()) {
     if (ends_with_json(args.visits_path))
       write_output(args.visits_path, [&](std::ostream& o) { o << report::visits_json(visits).dump(2) << "\n"; });
@@ -127,20 +128,24 @@ void run_reduce(const ReduceArgs& args) {
 
 void add_reduce_command(CLI::App& rheo) {
   static ReduceArgs args;
-  auto* cmd = rheo.add_subcommand("reduce", "reduce force logs (rheo-forcelog/1) to τ, σ_n, τ/σ_n and γ̇ (paper Eqs. 1-4)");
+  auto* cmd =
+      rheo.add_subcommand("reduce", "reduce force logs (rheo-forcelog/1) to τ, σ_n, τ/σ_n and γ̇ (paper Eqs. 1-4)");
   cmd->add_option("LOG", args.logs, "force-log files; several (moisture levels) get a one-way ANOVA per speed")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args.json_path, "write the points as a JSON array ('-' = standard output)");
   cmd->add_option("--csv", args.csv_path, "write the points as CSV ('-' = standard output)");
-  cmd->add_option("--visits", args.visits_path,
-                  "write one row per steady window of a work segment (visit): CSV, or JSON when FILE ends in .json ('-' = "
-                  "standard output, CSV)");
+  cmd->add_option(
+      "--visits", args.visits_path,
+      "write one row per steady window of a work segment (visit): CSV, or JSON when FILE ends in .json ('-' = "
+      "standard output, CSV)");
   cmd->add_option("--plot", args.plot_stem, "draw τ, σ_n, τ/σ_n against γ̇ into FILE.png and FILE.svg");
   cmd->add_option("--profile", args.profile, "rig profile (file or id) instead of the logs' `rig`");
   cmd->add_option("--db", args.db_path, "store the reduced points, with their provenance, in this SQLite store");
-  cmd->add_flag("--skip-unsteady", args.skip_unsteady, "leave out segments that never settle (reported), instead of failing");
-  cmd->add_flag("--skip-bad-rows", args.skip_bad_rows, "drop malformed data rows (counted and reported), instead of failing");
+  cmd->add_flag("--skip-unsteady", args.skip_unsteady,
+                "leave out segments that never settle (reported), instead of failing");
+  cmd->add_flag("--skip-bad-rows", args.skip_bad_rows,
+                "drop malformed data rows (counted and reported), instead of failing");
   cmd->add_flag("-q,--quiet", args.quiet, "do not print the table");
   cmd->callback([] { run_reduce(args); });
 }

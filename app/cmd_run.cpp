@@ -10,10 +10,10 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "diagnose/diagnosis.hpp"
 #include "app/visit_records.hpp"
 #include "daq/lenze/safety.hpp"
 #include "daq/transport/transport.hpp"
+#include "diagnose/diagnosis.hpp"
 #include "live/live_feed.hpp"
 #include "live/run_feed.hpp"
 #include "live/terminal_view.hpp"
@@ -117,9 +117,10 @@ void check_plan_command(const RunArgs& a) {
   std::size_t dwells = 0;
   for (const auto& s : steps) dwells += s.kind == run::StepKind::dwell;
   for (const auto& p : problems) std::cerr << "rheo: " << p << "\n";
-  if (!problems.empty()) throw std::runtime_error(fmt::format("{}: {} problem(s) on rig {}", a.plan, problems.size(), rig.id));
-  fmt::print("{}: ok on rig {}: {} steps ({} dwells), {} repetitions, {} speeds\n", a.plan, rig.id, steps.size(), dwells,
-             plan.repetitions, plan.speeds_rpm.size());
+  if (!problems.empty())
+    throw std::runtime_error(fmt::format("{}: {} problem(s) on rig {}", a.plan, problems.size(), rig.id));
+  fmt::print("{}: ok on rig {}: {} steps ({} dwells), {} repetitions, {} speeds\n", a.plan, rig.id, steps.size(),
+             dwells, plan.repetitions, plan.speeds_rpm.size());
 }
 
 void report_run(store::Store& db, store::RunId run, const profile::RigProfile& rig, const std::string& report_dir) {
@@ -147,15 +148,17 @@ void report_run(store::Store& db, store::RunId run, const profile::RigProfile& r
   std::ofstream visits_csv(std::filesystem::path(report_dir) / "visits.csv");
   report::write_visits_csv(visits, visits_csv);
   const auto files = report::draw_figure(report::reduction_figure(result), std::filesystem::path(report_dir) / "curve");
-  std::cerr << fmt::format("rheo: run {} reduced (reduction {}); report in {}: points.json, points.csv, visits.csv, {}, {}\n",
-                           run, reduction_id, report_dir, files.png.filename().string(), files.svg.filename().string());
+  std::cerr << fmt::format(
+      "rheo: run {} reduced (reduction {}); report in {}: points.json, points.csv, visits.csv, {}, {}\n", run,
+      reduction_id, report_dir, files.png.filename().string(), files.svg.filename().string());
 }
 
-int finish(store::Store& db, const run::RunOutcome& outcome, const profile::RigProfile& rig, const std::string& report_dir) {
+int finish(store::Store& db, const run::RunOutcome& outcome, const profile::RigProfile& rig,
+           const std::string& report_dir) {
   std::cerr << "\n";
-  std::cerr << fmt::format("rheo: run {} {}: {} ({} rows, {} gaps) in {}\n", outcome.run, store::to_string(outcome.status),
-                           outcome.reason.empty() ? "plan complete" : outcome.reason, outcome.rows, outcome.gaps,
-                           db.file().string());
+  std::cerr << fmt::format("rheo: run {} {}: {} ({} rows, {} gaps) in {}\n", outcome.run,
+                           store::to_string(outcome.status), outcome.reason.empty() ? "plan complete" : outcome.reason,
+                           outcome.rows, outcome.gaps, db.file().string());
   if (outcome.rows > 0) {
     try {
       report_run(db, outcome.run, rig, report_dir);
@@ -164,7 +167,8 @@ int finish(store::Store& db, const run::RunOutcome& outcome, const profile::RigP
       if (outcome.status == store::ExitStatus::success) throw;
     }
   }
-  if (outcome.status != store::ExitStatus::success) throw std::runtime_error("run " + std::to_string(outcome.run) + " did not complete: " + outcome.reason);
+  if (outcome.status != store::ExitStatus::success)
+    throw std::runtime_error("run " + std::to_string(outcome.run) + " did not complete: " + outcome.reason);
   return 0;
 }
 
@@ -203,22 +207,29 @@ void dryrun_command(const RunArgs& a) {
   std::filesystem::path db_path(a.db);
   if (db_path.has_parent_path()) std::filesystem::create_directories(db_path.parent_path());
   auto db = store::Store::open(db_path);
-  auto amp_link = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
+  auto amp_link =
+      daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
   auto drive_link = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
   run::AutoOperator op(rig);
   run::EngineOptions options;
   options.seed = static_cast<std::int64_t>(a.seed);
   options.device_clock_scale = a.speedup;
-  options.metadata_json = nlohmann::json{{"dry_run", true}, {"speedup", a.speedup}, {"plant", plant},
-                                         {"fill_scatter", {{"packing_sd", sim.fill.packing_sd},
-                                                           {"friction_per_packing", sim.fill.friction_per_packing},
-                                                           {"height_sd_mm", sim.fill.height_sd_mm}}},
-                                         {"moisture_pct", sim.powder.moisture_pct},
-                                         {"added_load_N", a.added_load_N},
-                                         {"concealed_effects", effects_json(effects)}}.dump();
+  options.metadata_json = nlohmann::json{
+      {"dry_run", true},
+      {"speedup", a.speedup},
+      {"plant", plant},
+      {"fill_scatter",
+       {{"packing_sd", sim.fill.packing_sd},
+        {"friction_per_packing", sim.fill.friction_per_packing},
+        {"height_sd_mm", sim.fill.height_sd_mm}}},
+      {"moisture_pct", sim.powder.moisture_pct},
+      {"added_load_N", a.added_load_N},
+      {"concealed_effects",
+       effects_json(effects)}}.dump();
   std::cerr << fmt::format("rheo: dry run of {} on simulated {} (SPIDER8 on {}, Lenze on {}), {}x real time\n", a.plan,
                            rig_profile.id, rig.profile().amplifier.link.port, rig.profile().drive.link.port, a.speedup);
-  for (const auto& e : effects) std::cerr << "rheo: concealed effect " << e.id << " " << nlohmann::json(e.values).dump() << "\n";
+  for (const auto& e : effects)
+    std::cerr << "rheo: concealed effect " << e.id << " " << nlohmann::json(e.values).dump() << "\n";
   LiveView view(rig.profile(), plan, a.live_port);
   const auto outcome = run::execute_plan(plan, rig.profile(), *amp_link, *drive_link, db, op, view.observer(), options);
   view.stop();
@@ -255,10 +266,13 @@ void add_run_commands(CLI::App& rheo) {
   auto* dry = rheo.add_subcommand("dryrun", "run a plan on the simulated rig (real drivers and engine over ptys)");
   dry->add_option("--plan", args.plan, "plan file (required unless --list-effects)")->check(CLI::ExistingFile);
   dry->add_option("--profile", args.profile, "rig profile (file or id)")->capture_default_str();
-  dry->add_option("--speedup", args.speedup, "simulated seconds per wall-clock second")->capture_default_str()->check(CLI::Range(1.0, 500.0));
+  dry->add_option("--speedup", args.speedup, "simulated seconds per wall-clock second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 500.0));
   dry->add_option("--db", args.db, "SQLite run store")->capture_default_str();
   dry->add_option("--report", args.report_dir, "folder for the report (points, figure)")->capture_default_str();
-  dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")->capture_default_str();
+  dry->add_option("--seed", args.seed, "seed of the simulated rig: transducer noise and each fill's bed")
+      ->capture_default_str();
   dry->add_option("--moisture-pct", args.moisture_pct, "moisture of the simulated powder (default: the plan's)");
   dry->add_option("--added-load-N", args.added_load_N, "a dead weight on the plate, N (a σ series: one run per load)")
       ->capture_default_str()
@@ -267,7 +281,8 @@ void add_run_commands(CLI::App& rheo) {
                   "the simulated bed follows this curve (rheo simulate --json) instead of its own μ(I)");
   dry->add_option("--effect", args.effects,
                   "conceal an effect in the simulated rig: ID[:name=value,...] (repeatable; see --list-effects)");
-  dry->add_flag("--list-effects", args.list_effects, "list the effects --effect takes, with their parameters and ranges");
+  dry->add_flag("--list-effects", args.list_effects,
+                "list the effects --effect takes, with their parameters and ranges");
   dry->add_option("--live-port", args.live_port, "serve the live page on http://127.0.0.1:PORT/ (0 = any free port)");
   dry->callback([] { dryrun_command(args); });
 

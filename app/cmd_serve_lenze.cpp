@@ -69,8 +69,10 @@ void add_serve_lenze_command(CLI::App& serve) {
   cmd->add_option("--profile", args->profile, "rig profile file or id")->capture_default_str();
   cmd->add_option("--load-Nm", args->load_Nm, "constant load torque at the cell shaft, N m")->capture_default_str();
   cmd->add_option("--watchdog-ms", args->watchdog_ms, "silence before CE0 once C0126 turns monitoring on");
-  cmd->add_option("--slip-compensation", args->slip_compensation, "C0021 = 100 % (true) or 0 (false); default: the profile's");
-  cmd->add_option("--slip-factor", args->slip_factor, "true rated slip / nameplate rated slip (warm rotor)")->capture_default_str();
+  cmd->add_option("--slip-compensation", args->slip_compensation,
+                  "C0021 = 100 % (true) or 0 (false); default: the profile's");
+  cmd->add_option("--slip-factor", args->slip_factor, "true rated slip / nameplate rated slip (warm rotor)")
+      ->capture_default_str();
   cmd->add_option("--parity-errors", args->parity_errors, "answer the first N telegrams as if a parity error was seen");
   cmd->add_option("--overcurrent-A", args->overcurrent_A, "TRIP OC3/OC5 above this current (default 2 x rated)");
   cmd->add_option("--reply-delay-ms", args->reply_delay_ms, "reply turnaround")->capture_default_str();

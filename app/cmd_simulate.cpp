@@ -34,8 +34,7 @@ struct SimulateArgs {
   sim::ConfigOverrides overrides;
 };
 
-sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source,
-                                   profile::RigProfile& rig) {
+sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source, profile::RigProfile& rig) {
   sim::SimulationConfig config;
   rig = profile::resolve_profile(args.profile);
   source = "command line";
@@ -48,8 +47,9 @@ sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source
   if (config.cell.strip_length_mm <= 0) config.cell.strip_length_mm = M_PI * rig.geometry.mean_diameter_mm / 10;
   for (std::size_t k = 0; k < args.rates.size(); ++k)
     if (!(args.rates[k] > 0) || !std::isfinite(args.rates[k]))
-      throw InputError({"command line", 0, "--rates"},
-                       fmt::format("expected positive shear rates in 1/s, got {} at position {}", args.rates[k], k + 1));
+      throw InputError(
+          {"command line", 0, "--rates"},
+          fmt::format("expected positive shear rates in 1/s, got {} at position {}", args.rates[k], k + 1));
   if (args.rates.empty()) throw InputError({"command line", 0, "--rates"}, "expected at least one rate");
   sim::validate(config, source);
   return config;
@@ -77,8 +77,10 @@ void run_simulate(const SimulateArgs& args) {
     if (!args.quiet) std::cerr << line << "\n";
   };
   if (kappa < config.numerics.kappa_min)
-    std::cerr << fmt::format("rheo: warning: kappa = {:.0f} is below the rigid limit {:.0f} (--force given): "
-                             "the curve may depend on the stiffness\n", kappa, config.numerics.kappa_min);
+    std::cerr << fmt::format(
+        "rheo: warning: kappa = {:.0f} is below the rigid limit {:.0f} (--force given): "
+        "the curve may depend on the stiffness\n",
+        kappa, config.numerics.kappa_min);
   if (!args.lammps_dir.empty()) {
     sim::ShearCell cell(config, source);
     cell.settle();
@@ -96,15 +98,22 @@ void run_simulate(const SimulateArgs& args) {
     const auto particles = cell.flow_particles() + cell.wall_particles();
     const double rate = static_cast<double>(*args.steps) * static_cast<double>(particles) / wall_s;
     const double per_cpu_s = static_cast<double>(*args.steps) * static_cast<double>(particles) / timing.cpu_s;
-    nlohmann::json j = {{"steps", *args.steps}, {"wall_s", wall_s}, {"particle_steps_per_s", rate},
-                        {"cpu_s", timing.cpu_s}, {"particle_steps_per_cpu_s", per_cpu_s},
-                        {"particles", particles}, {"flow_particles", cell.flow_particles()},
-                        {"threads", config.numerics.threads}, {"kappa", kappa},
-                        {"time_step_s", cell.time_step_s()}, {"gamma_dot_per_s", args.rates.front()},
+    nlohmann::json j = {{"steps", *args.steps},
+                        {"wall_s", wall_s},
+                        {"particle_steps_per_s", rate},
+                        {"cpu_s", timing.cpu_s},
+                        {"particle_steps_per_cpu_s", per_cpu_s},
+                        {"particles", particles},
+                        {"flow_particles", cell.flow_particles()},
+                        {"threads", config.numerics.threads},
+                        {"kappa", kappa},
+                        {"time_step_s", cell.time_step_s()},
+                        {"gamma_dot_per_s", args.rates.front()},
                         {"software_version", software_version()}};
-    std::cout << fmt::format("{} steps of {} particles in {:.3f} s wall, {:.3f} s CPU: {:.4g} particle-steps/s "
-                             "({:.4g} per CPU second) on {} thread(s)\n",
-                             *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads);
+    std::cout << fmt::format(
+        "{} steps of {} particles in {:.3f} s wall, {:.3f} s CPU: {:.4g} particle-steps/s "
+        "({:.4g} per CPU second) on {} thread(s)\n",
+        *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads);
     if (!args.json_path.empty()) write_json(args.json_path, j);
     return;
   }
@@ -112,8 +121,8 @@ void run_simulate(const SimulateArgs& args) {
                   config.cell.particles, config.cell.strip_length_mm, kappa, config.numerics.stiffness_scale,
                   config.numerics.seed));
   const sim::Curve curve = sim::run_curve(config, args.rates, say);
-  std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n",
-                           rig.id, software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
+  std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n", rig.id,
+                           software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
                            config.numerics.seed);
   // "± SE": the standard error of tau/sigma from blocking the recording window (sim/block_average.hpp);
   // "blocks" its effective number of independent blocks, marked * where the blocking criterion did
@@ -123,12 +132,12 @@ void run_simulate(const SimulateArgs& args) {
                            "tau/sig", "± SE", "blocks", "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps",
                            "steady", target ? " SE_target" : "");
   for (const auto& p : curve.points)
-    std::cout << fmt::format("{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "
-                             "{:>9} {}{}\n",
-                             p.gamma_dot_per_s, p.ratio, p.ratio_se, p.independent_blocks, p.se_plateau ? " " : "*",
-                             p.sigma_Pa, p.tau_Pa, p.solid_fraction, p.inertial_number, p.band_width_mm,
-                             p.coordination, p.steps, p.steady ? "yes" : "NO",
-                             target ? (p.target_se_met ? " met" : " NOT met (max-strain)") : "");
+    std::cout << fmt::format(
+        "{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "
+        "{:>9} {}{}\n",
+        p.gamma_dot_per_s, p.ratio, p.ratio_se, p.independent_blocks, p.se_plateau ? " " : "*", p.sigma_Pa, p.tau_Pa,
+        p.solid_fraction, p.inertial_number, p.band_width_mm, p.coordination, p.steps, p.steady ? "yes" : "NO",
+        target ? (p.target_se_met ? " met" : " NOT met (max-strain)") : "");
   std::cout << fmt::format("# preparation {:.1f} s, shear {:.1f} s (wall clock, {} thread(s))\n",
                            curve.preparation_wall_s, curve.shear_wall_s, config.numerics.threads);
   nlohmann::json j = sim::curve_json(config, curve);
@@ -166,12 +175,12 @@ void run_compare(const std::string& measured_path, const std::string& simulated_
   const auto measured = sim::measured_points(read_json_file(measured_path), measured_path);
   const auto simulated = sim::simulated_points(read_json_file(simulated_path), simulated_path);
   const auto c = sim::compare(measured, simulated);
-  std::cout << fmt::format("{:>12} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "material", "moist_%", "rate_1/s",
-                           "measured", "simulated", "residual");
+  std::cout << fmt::format("{:>12} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "material", "moist_%", "rate_1/s", "measured",
+                           "simulated", "residual");
   for (const auto& p : c.points)
     std::cout << fmt::format("{:>12} {:>8.1f} {:>10.4g} {:>10.4f} {:>10.4f} {:>+10.4f}\n", p.measured.material,
-                             p.measured.moisture_pct, p.measured.gamma_dot_per_s, p.measured.ratio,
-                             p.simulated_ratio, p.residual);
+                             p.measured.moisture_pct, p.measured.gamma_dot_per_s, p.measured.ratio, p.simulated_ratio,
+                             p.residual);
   std::cout << fmt::format("R^2 = {:.4f}, RMSE = {:.4f} over {} points ({} outside the simulated rates, left out)\n",
                            c.r_squared, c.rmse, c.points.size(), c.outside_range);
   if (c.points.empty()) throw std::runtime_error("no measured rate lies inside the simulated range");
@@ -184,14 +193,18 @@ void run_compare(const std::string& measured_path, const std::string& simulated_
 void add_simulate_commands(CLI::App& rheo) {
   auto args = std::make_shared<SimulateArgs>();
   auto* simulate = rheo.add_subcommand("simulate", "predict the tau/sigma curve with the bundled 2D DEM shear cell");
-  simulate->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")->capture_default_str();
+  simulate->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")
+      ->capture_default_str();
   simulate->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
-  simulate->add_option("--rates", args->rates, "nominal shear rates, 1/s (v_x / gap)")->delimiter(',')->capture_default_str();
+  simulate->add_option("--rates", args->rates, "nominal shear rates, 1/s (v_x / gap)")
+      ->delimiter(',')
+      ->capture_default_str();
   simulate->add_option("--json", args->json_path, "write the curve (or the benchmark) as JSON; - = stdout");
   simulate->add_option("--plot", args->plot_path, "write the curve as a gnuplot figure (PNG and SVG)");
   simulate->add_option("--db", args->db_path, "store the run (parameters, seed, software version) in this database");
   simulate->add_option("--steps", args->steps, "benchmark: exactly N shear steps at the first rate after preparation");
-  simulate->add_option("--lammps", args->lammps_dir, "write LAMMPS inputs of the prepared strip into this folder and stop");
+  simulate->add_option("--lammps", args->lammps_dir,
+                       "write LAMMPS inputs of the prepared strip into this folder and stop");
   simulate->add_option("--kappa", args->overrides.kappa, "choose the stiffness scale that gives this kappa");
   simulate->add_option("--target-se", args->overrides.target_se,
                        "continue each rate (beyond the steady criterion) until the relative standard error of "
@@ -210,9 +223,9 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_flag("--force", args->overrides.force, "accept a stiffness scale below the rigid limit");
   simulate->add_flag("--quiet", args->quiet, "no progress lines");
   for (const auto& option : sim::number_options()) {
-    simulate->add_option_function<double>(option.name, [args, name = std::string(option.name)](const double& v) {
-      args->overrides.numbers[name] = v;
-    }, option.help);
+    simulate->add_option_function<double>(
+        option.name, [args, name = std::string(option.name)](const double& v) { args->overrides.numbers[name] = v; },
+        option.help);
   }
   simulate->callback([args] { run_simulate(*args); });
 

@@ -98,7 +98,8 @@ void probe() {
   fmt::print("maker     {}\ntype      {}\nserial    {}\nfirmware  {}\n", id.maker, id.type, id.serial, id.firmware);
   fmt::print("link      {}\n", link->describe());
   fmt::print("channels\n");
-  for (const auto& [channel, type] : amp.modules()) fmt::print("  {:>2}  {}  {}\n", channel, type, s8::describe_module(type));
+  for (const auto& [channel, type] : amp.modules())
+    fmt::print("  {:>2}  {}  {}\n", channel, type, s8::describe_module(type));
 }
 
 void read(CLI::App& cmd) {

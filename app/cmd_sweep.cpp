@@ -88,9 +88,10 @@ void run_sweep_command(const SweepArgs& a) {
   const bool same = fingerprint == plan_fingerprint(*plan);
   if (!ranks.all_ok(same)) {
     if (!same)
-      std::cerr << fmt::format("rheo: error (rank {}): this rank planned a different sweep from rank 0's (different "
-                               "design, material or rheo version on this node?)\n",
-                               ranks.rank());
+      std::cerr << fmt::format(
+          "rheo: error (rank {}): this rank planned a different sweep from rank 0's (different "
+          "design, material or rheo version on this node?)\n",
+          ranks.rank());
     throw CLI::RuntimeError(1);
   }
   if (a.list) {
@@ -110,9 +111,10 @@ void run_sweep_command(const SweepArgs& a) {
     std::cerr << "rheo: error: " << e.what() << "\n";
     ranks.abort(1);  // the workers wait for runs that will not come
   }
-  std::cout << fmt::format("sweep {}: {} runs: {} stored before, {} stored now, {} failed; {} on {} rank(s); store {}\n",
-                           plan->design.name, summary.total, summary.already_stored, summary.stored, summary.failed,
-                           sweep::duration_text(summary.wall_s), ranks.size(), a.db_path);
+  std::cout << fmt::format(
+      "sweep {}: {} runs: {} stored before, {} stored now, {} failed; {} on {} rank(s); store {}\n", plan->design.name,
+      summary.total, summary.already_stored, summary.stored, summary.failed, sweep::duration_text(summary.wall_s),
+      ranks.size(), a.db_path);
   if (summary.failed > 0) {
     for (const auto& line : summary.failures) std::cerr << "rheo: failed: " << line << "\n";
     std::cerr << fmt::format("rheo: error: {} of {} runs failed (not stored); running the sweep again retries them\n",
@@ -139,8 +141,9 @@ void run_merge_command(const std::vector<std::string>& sources, const std::strin
 void add_sweep_commands(CLI::App& rheo) {
   auto args = std::make_shared<SweepArgs>();
   auto* sweep = rheo.add_subcommand(
-      "sweep", "DEM runs over a design of free parameters (Sobol, Latin hypercube or points), stored one by one; "
-               "resumable; spread over the ranks of mpirun");
+      "sweep",
+      "DEM runs over a design of free parameters (Sobol, Latin hypercube or points), stored one by one; "
+      "resumable; spread over the ranks of mpirun");
   sweep->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
   sweep->add_option("--design", args->design_file, "TOML design file (docs/sweep.md)")->required();
   sweep->add_option("--db", args->db_path, "store the runs go to (SQLite; created if missing; only rank 0 writes)");
@@ -154,8 +157,9 @@ void add_sweep_commands(CLI::App& rheo) {
   store->require_subcommand(1);
   auto sources = std::make_shared<std::vector<std::string>>();
   auto into = std::make_shared<std::string>();
-  auto* merge = store->add_subcommand("merge", "copy the simulations of several stores (a sweep's shards) into one, "
-                                               "leaving out runs it already holds");
+  auto* merge = store->add_subcommand("merge",
+                                      "copy the simulations of several stores (a sweep's shards) into one, "
+                                      "leaving out runs it already holds");
   merge->add_option("SOURCE", *sources, "stores to copy from")->required()->check(CLI::ExistingFile);
   merge->add_option("--into", *into, "store to copy into (created if missing)")->required();
   merge->callback([sources, into] { run_merge_command(*sources, *into); });

@@ -1,11 +1,11 @@
 #include "app/dem_confirmation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "sim/material_file.hpp"
 #include "sim/moist_parts.hpp"
@@ -137,11 +137,11 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
   const auto& m = material.material;
   const double t_m = material.cell.thickness_mm * 1e-3;
   const double d_m = material.cell.diameter_mean_mm * 1e-3;
-  const double f_v = sim::bridge_volume_fraction(m) > 0 ? sim::bridge_volume_fraction(m) : default_bridge_volume_fraction;
-  const std::string volume_note =
-      sim::bridge_volume_fraction(m) > 0
-          ? fmt::format("bridge volume f_V = {:.4g} from the material", f_v)
-          : fmt::format("bridge volume f_V = {:g} assumed (the material gives none)", f_v);
+  const double f_v =
+      sim::bridge_volume_fraction(m) > 0 ? sim::bridge_volume_fraction(m) : default_bridge_volume_fraction;
+  const std::string volume_note = sim::bridge_volume_fraction(m) > 0
+                                      ? fmt::format("bridge volume f_V = {:.4g} from the material", f_v)
+                                      : fmt::format("bridge volume f_V = {:g} assumed (the material gives none)", f_v);
   if (effect == "capillary_cohesion") {
     const double c = parameter(d, "cohesion_Pa");
     const double cos_theta = std::cos(m.contact_angle_deg * M_PI / 180);
@@ -154,12 +154,14 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
     PartSetting s;
     s.part = "capillary_willett";
     const double gamma_used = std::min(refined_gamma.value_or(gamma), 0.5);
-    s.parameters = {{"surface_tension_N_m", gamma_used}, {"contact_angle_deg", m.contact_angle_deg},
+    s.parameters = {{"surface_tension_N_m", gamma_used},
+                    {"contact_angle_deg", m.contact_angle_deg},
                     {"bridge_volume_fraction", f_v}};
     s.mapping = fmt::format(
         "cohesion c = {:.4g} Pa → surface tension Γ = c t / (μ_eff φ Z cos θ) = {:.4g} N/m by the 2D Rumpf relation "
         "(Love-Weber mean stress of Z bridges per grain, p_c = φ Z F0 / (π d t), c = μ_eff p_c; Willett's F0 = π d Γ "
-        "cos θ; catalogue A1, B8) with the plain DEM's μ_eff = {:.3f}, φ = {:.3f}, Z = {:.2f}, t = {:.3g} mm, θ = {:g}°, "
+        "cos θ; catalogue A1, B8) with the plain DEM's μ_eff = {:.3f}, φ = {:.3f}, Z = {:.2f}, t = {:.3g} mm, θ = "
+        "{:g}°, "
         "{}",
         c, gamma, plain.ratio, plain.solid_fraction, plain.coordination, t_m * 1e3, m.contact_angle_deg, volume_note);
     if (gamma > 0.5) s.mapping += "; beyond the part's range of Γ (0.5 N/m): run at 0.5";
@@ -173,9 +175,10 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
       // F (1 − exp(−t_c/τ_f))); γ̇* is the DEM's rate at the recordings' σ, mapped by I.
       tau_f = contact_lifetime_strains / (gamma_star * std::log(2.0));
       s.parameters["formation_time_s"] = tau_f;
-      s.mapping += fmt::format("; cohesion lost about γ̇* = {:.4g} 1/s → formation time τ_f = k_t / (γ̇* ln 2) = {:.4g} s, "
-                               "k_t = {:g} [unverified] the contact lifetime in strains (catalogue A1)",
-                               gamma_star, tau_f, contact_lifetime_strains);
+      s.mapping += fmt::format(
+          "; cohesion lost about γ̇* = {:.4g} 1/s → formation time τ_f = k_t / (γ̇* ln 2) = {:.4g} s, "
+          "k_t = {:g} [unverified] the contact lifetime in strains (catalogue A1)",
+          gamma_star, tau_f, contact_lifetime_strains);
     }
     s.set = [gamma_used, f_v, tau_f](sim::SimulationConfig& config) {
       config.material.extra_parts.push_back("capillary_willett");
@@ -190,14 +193,16 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
     const double eta = beta / boyer_slope;
     PartSetting s;
     s.part = "bridge_viscous";
-    s.parameters = {{"viscosity_Pa_s", eta}, {"bridge_volume_fraction", f_v},
-                    {"lubrication_min_gap_m", m.lubrication_min_gap_m}};
-    s.mapping = fmt::format("viscous coefficient β = {:.4g} Pa s (Δτ = β γ̇) → liquid viscosity η = β / 76 = {:.4g} Pa s "
-                            "(Boyer, Guazzelli & Pouliquen 2011: small-J slope (μ_2 − μ_1)/J_0 = 0.38/0.005, as the "
-                            "candidate states; a suspension's law, not a pendular bed's [unverified here]), {}, h_min = "
-                            "{:g} m from the material",
-                            beta, eta, volume_note, m.lubrication_min_gap_m);
-    if (d.parameters.contains("friction_rise")) s.mapping += "; the saturation (friction_rise) has no counterpart and is left out";
+    s.parameters = {
+        {"viscosity_Pa_s", eta}, {"bridge_volume_fraction", f_v}, {"lubrication_min_gap_m", m.lubrication_min_gap_m}};
+    s.mapping = fmt::format(
+        "viscous coefficient β = {:.4g} Pa s (Δτ = β γ̇) → liquid viscosity η = β / 76 = {:.4g} Pa s "
+        "(Boyer, Guazzelli & Pouliquen 2011: small-J slope (μ_2 − μ_1)/J_0 = 0.38/0.005, as the "
+        "candidate states; a suspension's law, not a pendular bed's [unverified here]), {}, h_min = "
+        "{:g} m from the material",
+        beta, eta, volume_note, m.lubrication_min_gap_m);
+    if (d.parameters.contains("friction_rise"))
+      s.mapping += "; the saturation (friction_rise) has no counterpart and is left out";
     s.set = [eta, f_v](sim::SimulationConfig& c) {
       c.material.extra_parts.push_back("bridge_viscous");
       c.material.viscosity_Pa_s = eta;
@@ -240,7 +245,8 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
     s.part = "softening";
     s.parameters = {{"gordon_taylor_k", k}, {"softening_width_K", width_K}, {"friction_ratio_rubbery", ratio}};
     s.mapping = fmt::format(
-        "threshold X* = {:.4g} % → Gordon-Taylor k = w_s (T_g,s − T) / (w_w (T − T_g,w)) = {:.4g} so that T_g(X*) = T = "
+        "threshold X* = {:.4g} % → Gordon-Taylor k = w_s (T_g,s − T) / (w_w (T − T_g,w)) = {:.4g} so that T_g(X*) = T "
+        "= "
         "{:g} K (catalogue A5); the candidate's width of 0.5 % moisture → a_T = {:.3g} K; a drop of τ/σ by {:.4g} → "
         "friction ratio μ_r/μ_g = 1 − Δ / (∂(τ/σ)/∂μ · μ) = {:.3g} with ∂(τ/σ)/∂μ = {:g} [unverified]; the stiffness "
         "ratio stays the material's ({:g})",
@@ -260,8 +266,9 @@ std::string why_no_part(const std::string& effect) {
   if (effect == "rolling_resistance")
     return "rolling_resistance has DEM parts (rolling_eq16, rolling_a, rolling_c), but the diagnosis cannot fit it (it "
            "shows in the bed height, not in τ/σ): there is no fitted parameter to map";
-  return effect + " is not particle-scale physics: the DEM has no contact part for it (DEM counterparts exist for "
-                  "capillary_cohesion, bridge_lubrication, rate_dependent_friction and grain_softening)";
+  return effect +
+         " is not particle-scale physics: the DEM has no contact part for it (DEM counterparts exist for "
+         "capillary_cohesion, bridge_lubrication, rate_dependent_friction and grain_softening)";
 }
 
 }  // namespace
@@ -326,9 +333,8 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   sim::SimulationConfig material;
   sim::apply_material_file(base.material_file, material);
   out.levels = levels_of(visits);
-  const double visit_scatter_sd = d.baseline.contains("calibration")
-                                      ? d.baseline["calibration"].value("visit_scatter_sd", 0.01)
-                                      : 0.01;
+  const double visit_scatter_sd =
+      d.baseline.contains("calibration") ? d.baseline["calibration"].value("visit_scatter_sd", 0.01) : 0.01;
 
   auto request_at = [&](const DemLevel& level, std::function<void(sim::SimulationConfig&)> part) {
     DemRequest r = base;
@@ -407,8 +413,10 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
           " Γ = {:.4g} N/m gave the strip a cohesion of {:.4g} Pa (the mean of Δ(τ/σ)·σ over its points) against the "
           "fitted {:.4g} Pa (RMSE {:.4f} with it): Γ was scaled by {:.3f} and the DEM run again.",
           gamma_first, c_dem, c_fit, first.rmse, c_fit / c_dem);
-      out.parameters["first_pass"] = {{"surface_tension_N_m", gamma_first}, {"cohesion_dem_Pa", c_dem},
-                                      {"rmse_after", first.rmse}, {"r_squared_after", first.r_squared}};
+      out.parameters["first_pass"] = {{"surface_tension_N_m", gamma_first},
+                                      {"cohesion_dem_Pa", c_dem},
+                                      {"rmse_after", first.rmse},
+                                      {"r_squared_after", first.r_squared}};
     } else {
       out.parameters["first_pass"] = {{"surface_tension_N_m", gamma_first}, {"cohesion_dem_Pa", c_dem}};
     }
@@ -435,14 +443,16 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
       out.effect, out.part, out.mapping, refinement, conditions, base.rates, out.before.rmse, out.before.r_squared,
       out.after.rmse, out.after.r_squared, out.curve_level_rmse_after);
   if (!std::isfinite(out.gap_closed))
-    out.text += "the plain DEM already meets the recording as well as the curve-level model, there is nothing to close.";
+    out.text +=
+        "the plain DEM already meets the recording as well as the curve-level model, there is nothing to close.";
   else if (out.reproduces)
     out.text += fmt::format("the part closes {:.0f} % of the gap. The DEM with {} reproduces the recording.",
                             100 * out.gap_closed, out.part);
   else
-    out.text += fmt::format("the part closes only {:.0f} % of the gap. The DEM with {} at these parameters does NOT "
-                            "reproduce the recording: the curve-level law fits, the mechanism as mapped does not.",
-                            100 * out.gap_closed, out.part);
+    out.text += fmt::format(
+        "the part closes only {:.0f} % of the gap. The DEM with {} at these parameters does NOT "
+        "reproduce the recording: the curve-level law fits, the mechanism as mapped does not.",
+        100 * out.gap_closed, out.part);
   return out;
 }
 

@@ -7,11 +7,10 @@
 // curves are set against the recording, calibrated as the diagnosis calibrates its simulation.
 // The DEM side lives here, in the app: diagnose/ does not link sim/.
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "app/diagnose_curves.hpp"
 #include "diagnose/diagnosis.hpp"
@@ -37,18 +36,18 @@ struct DemFit {
 };
 
 struct DemConfirmation {
-  std::string effect;             // the diagnosis's named effect that was confirmed (or not)
-  std::string part;               // its DEM contact part; empty when there is none
-  std::string why_not;            // when no DEM was run: why
-  nlohmann::json parameters;      // the part's parameters as run (name -> value, SI units in the names)
-  std::string mapping;            // how they follow from the curve-level parameters, with sources
+  std::string effect;         // the diagnosis's named effect that was confirmed (or not)
+  std::string part;           // its DEM contact part; empty when there is none
+  std::string why_not;        // when no DEM was run: why
+  nlohmann::json parameters;  // the part's parameters as run (name -> value, SI units in the names)
+  std::string mapping;        // how they follow from the curve-level parameters, with sources
   std::vector<DemLevel> levels;
-  DemFit before, after;           // the DEM without and with the part
-  double curve_level_rmse_after = 0;  // the diagnosis's own fit with the curve-level term
-  double gap_closed = 0;          // (before − after) / (before − curve-level after)
-  bool reproduces = false;        // the part closes at least half of that gap
-  std::vector<std::string> curve_sources;  // store ids or hashes of the DEM curves
-  std::string text;               // the paragraph
+  DemFit before, after;                                   // the DEM without and with the part
+  double curve_level_rmse_after = 0;                      // the diagnosis's own fit with the curve-level term
+  double gap_closed = 0;                                  // (before − after) / (before − curve-level after)
+  bool reproduces = false;                                // the part closes at least half of that gap
+  std::vector<std::string> curve_sources;                 // store ids or hashes of the DEM curves
+  std::string text;                                       // the paragraph
   std::vector<double> simulated_before, simulated_after;  // raw DEM τ/σ per visit
 };
 

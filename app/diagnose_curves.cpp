@@ -1,10 +1,10 @@
 #include "app/diagnose_curves.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "core/sha256.hpp"
 #include "profile/rig_profile.hpp"
@@ -45,8 +45,7 @@ nlohmann::json dem_curve_json(const DemRequest& r, store::Store* db,
   // Log-spaced rates a little beyond the range, so that interpolation never extrapolates.
   std::vector<double> rates;
   const double lo = r.rate_low_per_s / 1.15, hi = r.rate_high_per_s * 1.15;
-  for (int k = 0; k < r.rates; ++k)
-    rates.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / (r.rates - 1)));
+  for (int k = 0; k < r.rates; ++k) rates.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / (r.rates - 1)));
   nlohmann::json key = {{"parameters", sim::parameters_json(config)}, {"rates", rates}};
   const std::string hash = sha256_hex(key.dump());
   if (db) {
@@ -55,7 +54,8 @@ nlohmann::json dem_curve_json(const DemRequest& r, store::Store* db,
       if (rec.kind != "dem-curve-for-diagnosis") continue;
       const auto p = nlohmann::json::parse(rec.parameters_json);
       if (p.value("cache_key", "") != hash) continue;
-      say(fmt::format("rheo diagnose: the DEM curve for these parameters is stored (simulation {}), not run again", id));
+      say(fmt::format("rheo diagnose: the DEM curve for these parameters is stored (simulation {}), not run again",
+                      id));
       auto j = nlohmann::json::parse(rec.result_json);
       j["cache"] = {{"source", fmt::format("{} simulation {}", db->file().string(), id)}, {"hash", hash}};
       return j;
@@ -63,7 +63,9 @@ nlohmann::json dem_curve_json(const DemRequest& r, store::Store* db,
   }
   say(fmt::format("rheo diagnose: running the DEM ({} grains, {} rates from {:.3g} to {:.3g} 1/s at σ {:.0f} Pa{})",
                   config.cell.particles, rates.size(), rates.front(), rates.back(), r.sigma_Pa,
-                  config.material.extra_parts.empty() ? "" : fmt::format(", with {}", fmt::join(config.material.extra_parts, ", "))));
+                  config.material.extra_parts.empty()
+                      ? ""
+                      : fmt::format(", with {}", fmt::join(config.material.extra_parts, ", "))));
   const sim::Curve curve = sim::run_curve(config, rates, say);
   nlohmann::json j = sim::curve_json(config, curve);
   if (db) {

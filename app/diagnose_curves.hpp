@@ -17,8 +17,8 @@ std::vector<diagnose::SimulatedCurve> curves_from_files(const std::vector<std::s
 
 struct DemRequest {
   std::string material_file;
-  std::string profile;              // rig profile id or file (strip length)
-  double sigma_Pa = 0;              // the normal stress to simulate at
+  std::string profile;                             // rig profile id or file (strip length)
+  double sigma_Pa = 0;                             // the normal stress to simulate at
   double rate_low_per_s = 0, rate_high_per_s = 0;  // the range the curve must cover (mapped)
   int rates = 6;
   std::optional<int> particles, threads;

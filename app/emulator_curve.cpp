@@ -1,10 +1,10 @@
 #include "app/emulator_curve.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "sim/material_file.hpp"
 
@@ -56,8 +56,8 @@ std::map<std::string, double> parameters_from_calibration(const std::string& pat
     throw std::runtime_error(fmt::format("{}: not JSON: {}", path, e.what()));
   }
   if (!j.is_object() || !j.contains("parameters") || !j["parameters"].is_object())
-    throw std::runtime_error(fmt::format("{}: expected the JSON of rheo calibrate --json (an object with \"parameters\")",
-                                         path));
+    throw std::runtime_error(
+        fmt::format("{}: expected the JSON of rheo calibrate --json (an object with \"parameters\")", path));
   std::map<std::string, double> out;
   for (const auto& [name, p] : j["parameters"].items()) {
     if (!p.contains("value") || !p["value"].is_number())

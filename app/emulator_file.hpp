@@ -1,9 +1,9 @@
 #pragma once
 // Reading and writing an emulator file (rheo-emulator/1 JSON), with errors naming the file.
+#include <fmt/format.h>
+
 #include <fstream>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "emulator/emulator.hpp"
 

@@ -1,7 +1,6 @@
 // rheo: the command line of the powder rheometer. Errors go to standard error and give a
 // non-zero exit status; results go to standard output or the files named.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -29,9 +28,8 @@ int main(int argc, char** argv) {
   // The old name, hidden: says where the command went instead of a puzzling parse error.
   auto* renamed = rheo.add_subcommand("sim", "")->group("");
   renamed->allow_extras();
-  renamed->callback([] {
-    throw std::runtime_error("`rheo sim` is now `rheo serve spider8|lenze` (`rheo simulate` is the DEM)");
-  });
+  renamed->callback(
+      [] { throw std::runtime_error("`rheo sim` is now `rheo serve spider8|lenze` (`rheo simulate` is the DEM)"); });
   rheo::app::add_simulate_commands(rheo);
   rheo::app::add_live_demo_command(rheo);
   rheo::app::add_diagnose_command(rheo);

@@ -9,17 +9,17 @@
 //   pty          the same over a pty (kernel round trip, the simulator's turnaround set to 0)
 //   wire         the time the characters alone take on a real line at B baud, 7E1 (10 bits each)
 // Each line gives the mean and the 99th percentile of N reads.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
 
-#include "daq/lenze/driver.hpp"
 #include "daq/lenze/device_server.hpp"
+#include "daq/lenze/driver.hpp"
 #include "daq/lenze/simulated_device.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
@@ -84,12 +84,13 @@ int main(int argc, char** argv) {
   }
   {
     auto pty = rheo::daq::open_device_endpoint("pty");
-    auto host = rheo::daq::open_transport(pty->address(), rheo::daq::SerialSettings{9600, 8, rheo::daq::Parity::even, 1});
+    auto host =
+        rheo::daq::open_transport(pty->address(), rheo::daq::SerialSettings{9600, 8, rheo::daq::Parity::even, 1});
     report("pty", time_reads(*pty, *host, reads));
   }
   // RECEIVE of C0050 is 6 characters, the reply "STX 5 0 2 5 . 3 ETX BCC" 9; 7E1 = 10 bits each.
   double wire_us = (6 + 9) * 10 / baud * 1e6;
-  fmt::print("{:<9} {:9.1f} us for a 15-character read at {} baud 7E1 ({:.0f} reads/s at most)\n", "wire", wire_us, baud,
-             1e6 / wire_us);
+  fmt::print("{:<9} {:9.1f} us for a 15-character read at {} baud 7E1 ({:.0f} reads/s at most)\n", "wire", wire_us,
+             baud, 1e6 / wire_us);
   return 0;
 }

@@ -22,8 +22,8 @@
 
 #include <CLI/CLI.hpp>
 #include <bit>
-#include <cstdint>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -99,9 +99,9 @@ std::size_t parse_rows(const std::string& path) {
 }
 
 rheo::reduction::LogReduction stream(const std::string& path) {
-  return rheo::reduction::reduce_forcelog_file(path, [](const rheo::forcelog::ForceLog& header) {
-           return rheo::profile::resolve_profile(header.rig);
-         }).reduction;
+  return rheo::reduction::reduce_forcelog_file(
+             path, [](const rheo::forcelog::ForceLog& header) { return rheo::profile::resolve_profile(header.rig); })
+      .reduction;
 }
 
 // The numbers of two reductions, bit for bit (every repetition's stresses and every point's τ).
@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
   int repeat = 3;
   app.add_option("LOG", path, "a rheo-forcelog/1 file (make one with bench/run_reduction_bench.sh)")->required();
   app.add_option("--repeat", repeat, "runs per stage; the best is reported")->capture_default_str();
-  app.add_option("--only", only, "run one stage alone (for a profiler)")->check(CLI::IsMember({"parse", "reduce", "parse_rows", "stream"}));
+  app.add_option("--only", only, "run one stage alone (for a profiler)")
+      ->check(CLI::IsMember({"parse", "reduce", "parse_rows", "stream"}));
   CLI11_PARSE(app, argc, argv);
   try {
     const std::string load_before = load_average();

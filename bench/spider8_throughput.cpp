@@ -6,17 +6,17 @@
 //   spider8_throughput --duration-s 1800 --baud 76800 --channels 1
 //   spider8_throughput --duration-s 15 --rate 4800   # faster than the link: measures the link
 //                                                    # itself until the device buffer overruns
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <map>
 #include <thread>
 
 #include "daq/spider8/capabilities.hpp"
-#include "daq/spider8/driver.hpp"
 #include "daq/spider8/device_server.hpp"
+#include "daq/spider8/driver.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/serial_transport.hpp"
 
@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const rheo::daq::SerialSettings link{baud, 8, rheo::daq::Parity::even, 1};
-  const auto rate = forced_rate_hz > 0 ? std::optional<double>(forced_rate_hz) : s8::highest_sustainable_rate_hz(link, channels);
+  const auto rate =
+      forced_rate_hz > 0 ? std::optional<double>(forced_rate_hz) : s8::highest_sustainable_rate_hz(link, channels);
   if (!rate) {
     fmt::print(stderr, "no ICR rate fits {} channels on {}\n", channels, to_string(link));
     return 1;
@@ -113,9 +114,11 @@ int main(int argc, char** argv) {
   const auto count = [&](s8::DriverEvent::Kind k) {
     return std::count_if(ev.begin(), ev.end(), [&](const auto& e) { return e.kind == k; });
   };
-  fmt::print("link                 {} ({:.1f} characters/s)\n", to_string(link), rheo::daq::characters_per_second(link));
-  fmt::print("configuration        {} channel(s) at {} /s ({})\n", channels, *rate,
-             forced_rate_hz > 0 ? "forced: faster than the link can carry" : "highest ICR rate within 95 % of the link");
+  fmt::print("link                 {} ({:.1f} characters/s)\n", to_string(link),
+             rheo::daq::characters_per_second(link));
+  fmt::print(
+      "configuration        {} channel(s) at {} /s ({})\n", channels, *rate,
+      forced_rate_hz > 0 ? "forced: faster than the link can carry" : "highest ICR rate within 95 % of the link");
   fmt::print("duration             {:.1f} s\n", elapsed);
   fmt::print("rows                 {} in {} blocks after the first ({:.0f} rows/block)\n", rows, blocks - 1,
              static_cast<double>(rows) / static_cast<double>(std::max<std::uint64_t>(1, blocks - 1)));

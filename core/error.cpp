@@ -10,8 +10,6 @@ std::string format_location(const InputLocation& where) {
 }
 
 InputError::InputError(InputLocation where, const std::string& problem)
-    : std::runtime_error(format_location(where) + ": " + problem),
-      where_(std::move(where)),
-      problem_(problem) {}
+    : std::runtime_error(format_location(where) + ": " + problem), where_(std::move(where)), problem_(problem) {}
 
 }  // namespace rheo

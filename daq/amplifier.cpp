@@ -9,13 +9,20 @@ namespace rheo::daq {
 std::string_view to_string(AmplifierIncident::Kind kind) {
   using Kind = AmplifierIncident::Kind;
   switch (kind) {
-    case Kind::warning: return "warning";
-    case Kind::resync: return "resync";
-    case Kind::reread: return "reread";
-    case Kind::link_lost: return "link_lost";
-    case Kind::link_restored: return "link_restored";
-    case Kind::gap: return "gap";
-    case Kind::overrun: return "overrun";
+    case Kind::warning:
+      return "warning";
+    case Kind::resync:
+      return "resync";
+    case Kind::reread:
+      return "reread";
+    case Kind::link_lost:
+      return "link_lost";
+    case Kind::link_restored:
+      return "link_restored";
+    case Kind::gap:
+      return "gap";
+    case Kind::overrun:
+      return "overrun";
   }
   return "?";
 }

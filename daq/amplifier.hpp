@@ -16,13 +16,13 @@ namespace rheo::daq {
 // "amplifier_<kind>".
 struct AmplifierIncident {
   enum class Kind {
-    warning,        // a command was carried out with a warning
-    resync,         // garbage or a corrupted reply was dropped and the command repeated
-    reread,         // a corrupted block was read again: nothing lost
+    warning,  // a command was carried out with a warning
+    resync,   // garbage or a corrupted reply was dropped and the command repeated
+    reread,   // a corrupted block was read again: nothing lost
     link_lost,
     link_restored,
-    gap,            // samples that could not be recovered: [at_sample, at_sample + lost_samples)
-    overrun,        // the device buffer overflowed: samples were lost in the device
+    gap,      // samples that could not be recovered: [at_sample, at_sample + lost_samples)
+    overrun,  // the device buffer overflowed: samples were lost in the device
   };
   Kind kind = Kind::warning;
   std::string message;
@@ -35,7 +35,7 @@ std::string_view to_string(AmplifierIncident::Kind kind);
 struct AmplifierBlock {
   std::uint64_t first_sample = 0;  // index of row 0 on the run's sample clock
   double rate_hz = 0;
-  std::vector<int> channels;       // amplifier channel numbers, one column each
+  std::vector<int> channels;  // amplifier channel numbers, one column each
   std::size_t rows = 0;
   // Row-major, rows x channels.size(): the digits as the device sent them, and the physical value
   // through the channel's calibration.
@@ -45,7 +45,9 @@ struct AmplifierBlock {
   std::vector<AmplifierIncident> incidents;
 
   double time_s(std::size_t row) const { return static_cast<double>(first_sample + row) / rate_hz; }
-  std::size_t at(std::size_t row, std::size_t channel_position) const { return row * channels.size() + channel_position; }
+  std::size_t at(std::size_t row, std::size_t channel_position) const {
+    return row * channels.size() + channel_position;
+  }
   // The column of an amplifier channel; throws std::runtime_error when the block has none.
   std::size_t position_of(int channel) const;
 };

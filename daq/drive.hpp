@@ -15,16 +15,16 @@ struct DriveFault {
 
 // One poll of the drive.
 struct DrivePoll {
-  double cell_rpm = 0;             // the drive's estimate at the cell
-  double output_frequency_hz = 0;  // what the inverter puts out
-  bool at_setpoint = false;        // the drive's ramp generator reports the setpoint reached
-  std::optional<DriveFault> fault; // the drive tripped
+  double cell_rpm = 0;              // the drive's estimate at the cell
+  double output_frequency_hz = 0;   // what the inverter puts out
+  bool at_setpoint = false;         // the drive's ramp generator reports the setpoint reached
+  std::optional<DriveFault> fault;  // the drive tripped
 };
 
 struct DriveStopOutcome {
-  bool acknowledged = false;   // the drive confirmed the inhibit
-  bool broadcast_sent = false; // a fallback inhibit went to every drive on the bus
-  std::string problem;         // why the addressed inhibit failed
+  bool acknowledged = false;    // the drive confirmed the inhibit
+  bool broadcast_sent = false;  // a fallback inhibit went to every drive on the bus
+  std::string problem;          // why the addressed inhibit failed
 };
 
 class Drive {

@@ -1,11 +1,11 @@
 #include "diagnose/baseline.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace rheo::diagnose {
 
@@ -17,10 +17,12 @@ Baseline::Baseline(std::vector<SimulatedCurve> curves, std::vector<std::size_t> 
       rho_(visits.particle_density_kg_m3) {
   if (curves_.empty()) throw std::runtime_error("diagnosis: no simulated curve");
   for (auto& c : curves_) {
-    if (c.points.size() < 2) throw std::runtime_error(fmt::format("{}: a simulated curve needs at least two points", c.source));
+    if (c.points.size() < 2)
+      throw std::runtime_error(fmt::format("{}: a simulated curve needs at least two points", c.source));
     std::sort(c.points.begin(), c.points.end(),
               [](const SimulatedPoint& a, const SimulatedPoint& b) { return a.gamma_dot_per_s < b.gamma_dot_per_s; });
-    if (!(c.sigma_Pa > 0)) throw std::runtime_error(fmt::format("{}: the curve's normal stress is not known", c.source));
+    if (!(c.sigma_Pa > 0))
+      throw std::runtime_error(fmt::format("{}: the curve's normal stress is not known", c.source));
   }
   for (std::size_t i = 0; i < visits.size(); ++i) {
     log_of_visit_.push_back(static_cast<std::size_t>(visits.log[i]));
@@ -47,8 +49,8 @@ double Baseline::ratio_at(std::size_t visit, double gamma_dot_per_s) const {
   const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
                                    [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
   const auto lo = hi - 1;
-  const double w = (std::log(g) - std::log(lo->gamma_dot_per_s)) /
-                   (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
+  const double w =
+      (std::log(g) - std::log(lo->gamma_dot_per_s)) / (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
   return lo->ratio + w * (hi->ratio - lo->ratio);
 }
 
@@ -62,8 +64,8 @@ double Baseline::solid_fraction_at(std::size_t visit, double gamma_dot_per_s) co
   const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
                                    [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
   const auto lo = hi - 1;
-  const double w = (std::log(g) - std::log(lo->gamma_dot_per_s)) /
-                   (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
+  const double w =
+      (std::log(g) - std::log(lo->gamma_dot_per_s)) / (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
   return lo->solid_fraction + w * (hi->solid_fraction - lo->solid_fraction);
 }
 
@@ -92,7 +94,8 @@ void Baseline::check_coverage(const VisitColumns& visits) const {
       if (I >= quasi_static_inertial_number) {
         throw std::runtime_error(fmt::format(
             "{}: the visit at {:.0f} rpm maps to {:.2f} 1/s, below the lowest simulated rate {:.2f} 1/s of {}, and its "
-            "inertial number {:.1e} is not quasi-static (< {:.0e}), so the plateau cannot be held there: simulate lower "
+            "inertial number {:.1e} is not quasi-static (< {:.0e}), so the plateau cannot be held there: simulate "
+            "lower "
             "rates",
             visits.log_sources[visits.log[i]], visits.setpoint_rpm[i], g, bottom, c.source, I,
             quasi_static_inertial_number));
@@ -103,8 +106,9 @@ void Baseline::check_coverage(const VisitColumns& visits) const {
 
 nlohmann::json Baseline::describe() const {
   nlohmann::json j;
-  j["mapping"] = "a curve simulated at σ_sim predicts a visit at σ_n at the same inertial number: γ̇ ↦ γ̇ √(σ_sim/σ_n) "
-                 "(GDR MiDi 2004); linear in log γ̇ between points; held below the lowest point only where I < 1e-3";
+  j["mapping"] =
+      "a curve simulated at σ_sim predicts a visit at σ_n at the same inertial number: γ̇ ↦ γ̇ √(σ_sim/σ_n) "
+      "(GDR MiDi 2004); linear in log γ̇ between points; held below the lowest point only where I < 1e-3";
   j["particle_d_mm"] = d_m_ * 1e3;
   j["particle_density_kg_m3"] = rho_;
   j["curves"] = nlohmann::json::array();

@@ -5,9 +5,8 @@
 // log γ̇; below its lowest point it is held there only in the quasi-static regime (I < 1e-3),
 // and it is never extrapolated above its highest point.
 #include <cstddef>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "diagnose/data.hpp"
 

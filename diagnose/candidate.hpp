@@ -14,8 +14,8 @@
 namespace rheo::diagnose {
 
 struct ParameterSpec {
-  std::string name;   // "cohesion_Pa"
-  std::string unit;   // "Pa"
+  std::string name;  // "cohesion_Pa"
+  std::string unit;  // "Pa"
   double low = 0, high = 1;
   bool log_scale = false;
 };
@@ -31,8 +31,8 @@ class Candidate {
  public:
   virtual ~Candidate() = default;
   virtual std::string id() const = 0;
-  virtual std::string catalogue_entry() const = 0;     // "A1"
-  virtual std::string signature() const = 0;           // how it shows in the data, one sentence
+  virtual std::string catalogue_entry() const = 0;         // "A1"
+  virtual std::string signature() const = 0;               // how it shows in the data, one sentence
   virtual std::string separating_measurement() const = 0;  // what would tell it from its look-alikes
   // The measurement that separates it, as a change to the test plan (run/plan.hpp keys), used by
   // --suggest-plan: "sigma_series", "bed_heights", "repeat_reference", "temperature", "tare_every_speed".

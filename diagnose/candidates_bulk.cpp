@@ -1,8 +1,8 @@
 // Bulk-rheology candidates (physics catalogue §B): what the strip's flow may lack or add.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "diagnose/described_candidate.hpp"
 
@@ -21,7 +21,10 @@ CandidatePtr inertial_rheology() {
             return std::vector<Variant>{{"μ(I)", {{"mu_rise", "", -0.3, 0.8, false}, {"I_0", "", 1e-4, 1.0, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"bridge_lubrication"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_normal_stress(v) ? std::vector<std::string>{"bridge_lubrication"} : std::vector<std::string>{};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // μ(I) = μ_s + (μ_2 − μ_s)/(1 + I_0/I) (Jop, Forterre & Pouliquen 2006), the part the DEM misses.
@@ -57,7 +60,11 @@ CandidatePtr cohesive_rheology() {
                 {"fading with I", {{"cohesion_Pa", "Pa", 1, 5000, true}, {"I_c", "", I_lo * 0.7, I_hi, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"capillary_cohesion","rate_dependent_friction"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_normal_stress(v) ? std::vector<std::string>{"capillary_cohesion", "rate_dependent_friction"}
+                                        : std::vector<std::string>{};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // μ_eff = μ(I) + Δμ_c g(I), Δμ_c = c/σ (Mohr–Coulomb limit, catalogue B8), g = 1/(1 + (I/I_c)²).
@@ -97,10 +104,8 @@ CandidatePtr shear_localisation() {
             // γ̇_true = π D n / w_eff, w_eff = min(δ, w_b) (catalogue B9).
             for (std::size_t i = 0; i < v.size(); ++i) p.rate_factor[i] *= std::max(1.0, v.delta_mm[i] / th[0]);
           },
-      .describe =
-          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
-            return "a shear band " + with_error(th[0], hw[0], "mm") + " wide";
-          },
+      .describe = [](std::size_t, std::span<const double> th,
+                     std::span<const double> hw) { return "a shear band " + with_error(th[0], hw[0], "mm") + " wide"; },
   });
 }
 
@@ -115,8 +120,7 @@ CandidatePtr dilatancy() {
           [](const VisitColumns&) {
             return std::vector<Variant>{{"φ falling with I", {{"dphi_dI", "", 0.01, 3.0, true}}}};
           },
-      .cannot_constrain =
-          [](const VisitColumns& v) -> std::optional<std::string> {
+      .cannot_constrain = [](const VisitColumns& v) -> std::optional<std::string> {
         // Eq. 4 takes the measured height, so τ/σ(γ̇) does not show dilatancy; only the bed height can.
         if (!v.curves_give_solid_fraction)
           return "dilatancy moves the bed height, and Eq. 4 already takes the measured height, so τ/σ(γ̇) does not "
@@ -128,7 +132,8 @@ CandidatePtr dilatancy() {
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // φ = φ_c − Δφ·I beyond the simulation's own, so a bed of fixed mass stands at δ ∝ 1/φ (catalogue B10).
-            for (std::size_t i = 0; i < v.size(); ++i) p.phi_shift[i] += th[0] * b.inertial_number(i, v.gamma_dot_per_s[i]);
+            for (std::size_t i = 0; i < v.size(); ++i)
+              p.phi_shift[i] += th[0] * b.inertial_number(i, v.gamma_dot_per_s[i]);
           },
       .describe =
           [](std::size_t, std::span<const double> th, std::span<const double> hw) {

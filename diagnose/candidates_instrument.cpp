@@ -1,9 +1,9 @@
 // Instrument candidates (physics catalogue §C): what the rig adds to, or hides from, the bed.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "diagnose/described_candidate.hpp"
 
@@ -47,8 +47,9 @@ CandidatePtr seal_friction() {
   return make_candidate({
       .id = "seal_friction",
       .entry = "C12",
-      .signature = "a Stribeck step in speed n left by the seal: its load part (μ_s K σ A_s) is never in a lifted-plate "
-                   "tare, and its speed part is missed where the tare was interpolated between speeds",
+      .signature =
+          "a Stribeck step in speed n left by the seal: its load part (μ_s K σ A_s) is never in a lifted-plate "
+          "tare, and its speed part is missed where the tare was interpolated between speeds",
       .separating = "two bed heights (a seal follows n, bulk friction γ̇), a lifted-plate tare at every speed, a "
                     "reference powder",
       .plan = "bed_heights",
@@ -105,7 +106,10 @@ CandidatePtr wall_slip() {
             return std::vector<Variant>{{"cap", {{"cap_fraction", "", 0.0, 1.0, false}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction"} : std::vector<std::string>{};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
             // τ capped at μ_w σ (catalogue C13): here the cap sits a fraction of the way up the simulated
@@ -135,7 +139,10 @@ CandidatePtr radial_rate_variation() {
                    "weighted by r²",
       .separating = "a narrower annulus",
       .plan = "none",
-      .variants = [](const VisitColumns&) { return std::vector<Variant>{{"annulus", {}}}; },
+      .variants =
+          [](const VisitColumns&) {
+            return std::vector<Variant>{{"annulus", {}}};
+          },
       .cannot_constrain = {},
       .look_alikes = {},
       .apply =
@@ -176,8 +183,7 @@ CandidatePtr load_cell_drift() {
           [](const VisitColumns&) {
             return std::vector<Variant>{{"linear zero drift", {{"drift_N_per_h", "N/h", -3, 3, false}}}};
           },
-      .cannot_constrain =
-          [](const VisitColumns& v) -> std::optional<std::string> {
+      .cannot_constrain = [](const VisitColumns& v) -> std::optional<std::string> {
         const auto [lo, hi] = std::minmax_element(v.tare_gap_s.begin(), v.tare_gap_s.end());
         if (*hi - *lo < 30)
           return "every visit was recorded equally long before or after its tare, so a zero drift is a constant "
@@ -242,9 +248,8 @@ CandidatePtr moisture_loss() {
       .plan = "repeat_reference",
       .variants =
           [](const VisitColumns&) {
-            return std::vector<Variant>{{"Lewis drying",
-                                         {{"ratio_change", "", -0.3, 0.3, false},
-                                          {"drying_time_s", "s", 300, 1e5, true}}}};
+            return std::vector<Variant>{
+                {"Lewis drying", {{"ratio_change", "", -0.3, 0.3, false}, {"drying_time_s", "s", 300, 1e5, true}}}};
           },
       .cannot_constrain = {},
       .look_alikes =
@@ -255,8 +260,7 @@ CandidatePtr moisture_loss() {
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {
             // Lewis: dX/dt = −k_d (X − X_e), so X − X_0 ∝ −(1 − e^(−t/τ_d)) (catalogue C17).
-            for (std::size_t i = 0; i < v.size(); ++i)
-              p.delta[i] -= th[0] * (1.0 - std::exp(-v.elapsed_s[i] / th[1]));
+            for (std::size_t i = 0; i < v.size(); ++i) p.delta[i] -= th[0] * (1.0 - std::exp(-v.elapsed_s[i] / th[1]));
           },
       .describe =
           [](std::size_t, std::span<const double> th, std::span<const double> hw) {

@@ -1,9 +1,9 @@
 // Particle-scale candidates (physics catalogue §A): what the contact law of the simulation may
 // lack. Each is the curve-level form of its mechanism, fitted on the calibrated baseline.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "diagnose/described_candidate.hpp"
 
@@ -38,17 +38,20 @@ CandidatePtr capillary_cohesion() {
       .variants =
           [](const VisitColumns& v) {
             const auto r = rate_range(v);
-            return std::vector<Variant>{
-                {"static", {{"cohesion_Pa", "Pa", 1, 5000, true}}},
-                {"lost above a rate",
-                 {{"cohesion_Pa", "Pa", 1, 5000, true},
-                  {"gamma_star_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}},
-                {"lost gradually with rate",
-                 {{"cohesion_Pa", "Pa", 1, 5000, true},
-                  {"gamma_star_per_s", "1/s", r.low_per_s * 0.3, r.high_per_s * 3, true}}}};
+            return std::vector<Variant>{{"static", {{"cohesion_Pa", "Pa", 1, 5000, true}}},
+                                        {"lost above a rate",
+                                         {{"cohesion_Pa", "Pa", 1, 5000, true},
+                                          {"gamma_star_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}},
+                                        {"lost gradually with rate",
+                                         {{"cohesion_Pa", "Pa", 1, 5000, true},
+                                          {"gamma_star_per_s", "1/s", r.low_per_s * 0.3, r.high_per_s * 3, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"rate_dependent_friction","cohesive_rheology"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_normal_stress(v) ? std::vector<std::string>{"rate_dependent_friction", "cohesive_rheology"}
+                                        : std::vector<std::string>{};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
             for (std::size_t i = 0; i < v.size(); ++i) {
@@ -81,13 +84,16 @@ CandidatePtr bridge_lubrication() {
       .plan = "sigma_series",
       .variants =
           [](const VisitColumns&) {
-            return std::vector<Variant>{{"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}},
-                                        {"saturating in J",
-                                         {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true},
-                                          {"friction_rise", "", 0.005, 0.6, true}}}};
+            return std::vector<Variant>{
+                {"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}},
+                {"saturating in J",
+                 {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}, {"friction_rise", "", 0.005, 0.6, true}}}};
           },
       .cannot_constrain = {},
-      .look_alikes = [](const VisitColumns& v) { return one_normal_stress(v) ? std::vector<std::string>{"inertial_rheology"} : std::vector<std::string>{}; },
+      .look_alikes =
+          [](const VisitColumns& v) {
+            return one_normal_stress(v) ? std::vector<std::string>{"inertial_rheology"} : std::vector<std::string>{};
+          },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
             // μ(J) ≈ μ_1 + k J at small J (Boyer, Guazzelli & Pouliquen 2011), J = ηγ̇/σ: Δ = β γ̇/σ, β = k η;
@@ -117,10 +123,9 @@ CandidatePtr rate_dependent_friction() {
       .variants =
           [](const VisitColumns& v) {
             const auto r = rate_range(v);
-            return std::vector<Variant>{
-                {"Stribeck",
-                 {{"friction_drop", "", -0.5, 0.5, false},
-                  {"gamma_c_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
+            return std::vector<Variant>{{"Stribeck",
+                                         {{"friction_drop", "", -0.5, 0.5, false},
+                                          {"gamma_c_per_s", "1/s", r.low_per_s * 0.7, r.high_per_s * 1.5, true}}}};
           },
       .cannot_constrain = {},
       .look_alikes =
@@ -155,8 +160,7 @@ CandidatePtr rolling_resistance() {
       .separating = "the bed height against the simulated solid fraction, or the angle of repose",
       .plan = "none",
       .variants = [](const VisitColumns&) { return std::vector<Variant>{}; },
-      .cannot_constrain =
-          [](const VisitColumns&) -> std::optional<std::string> {
+      .cannot_constrain = [](const VisitColumns&) -> std::optional<std::string> {
         return "rolling resistance raises τ/σ at every rate alike, which the calibration of the simulation's free "
                "parameters (μ_rol, or the level) absorbs by construction; it shows in the bed height against the "
                "simulated solid fraction, which this diagnosis does not fit";
@@ -183,8 +187,7 @@ CandidatePtr grain_softening() {
                 {"threshold in moisture",
                  {{"friction_drop", "", -0.4, 0.4, false}, {"moisture_threshold_pct", "%", lo, hi, false}}}};
           },
-      .cannot_constrain =
-          [](const VisitColumns& v) -> std::optional<std::string> {
+      .cannot_constrain = [](const VisitColumns& v) -> std::optional<std::string> {
         if (!moisture_varies(v))
           return "one moisture level: a softened grain lowers τ/σ at every rate, which the calibration absorbs; a "
                  "moisture series is needed";

@@ -16,10 +16,10 @@ struct VisitColumns {
 
   std::vector<double> ratio, ratio_se;  // measured τ/σ_n and its window standard error
   std::vector<double> gamma_dot_per_s, sigma_Pa, tau_Pa, n_rpm, delta_mm, Ft_N, Fn_N;
-  std::vector<double> delta_se_mm;      // the bed height's window standard error
-  std::vector<double> moisture_pct;     // the log's moisture (NaN when unknown)
+  std::vector<double> delta_se_mm;   // the bed height's window standard error
+  std::vector<double> moisture_pct;  // the log's moisture (NaN when unknown)
   std::vector<double> elapsed_s, strain;
-  std::vector<double> tare_gap_s;       // window centre minus the matched tare's centre
+  std::vector<double> tare_gap_s;                      // window centre minus the matched tare's centre
   std::vector<double> tare_lower_rpm, tare_upper_rpm;  // the tares the match used (equal: same setpoint)
   std::vector<double> Ft_variance_N2;
   std::vector<int> log, fill, leg, rep;  // leg: 0 up, 1 down, 2 single; fill = (log, rep)
@@ -28,11 +28,12 @@ struct VisitColumns {
   std::size_t fills = 0, logs = 0;
   std::vector<std::string> log_sources;
   std::vector<std::optional<double>> moisture_after_pct;  // per log
-  bool curves_give_solid_fraction = false;  // every simulated point has φ: the bed height can be fitted
+  bool curves_give_solid_fraction = false;                // every simulated point has φ: the bed height can be fitted
 
   // Geometry and grains, for the inertial number and the mean radius.
   double particle_d_mm = 0.3, particle_density_kg_m3 = 1450;
-  double inner_radius_mm = 40, outer_radius_mm = 55, mean_radius_mm = 47.5, area_m2 = 2.089e-3, torque_factor_Pa_per_N = 0;  // τ per N of F_t
+  double inner_radius_mm = 40, outer_radius_mm = 55, mean_radius_mm = 47.5, area_m2 = 2.089e-3,
+         torque_factor_Pa_per_N = 0;  // τ per N of F_t
 };
 
 // Distinct values of a column (sorted), and how far apart the extremes are relative to the mean.

@@ -1,11 +1,11 @@
 // The diagnosis pipeline: visits → baseline → locate → candidates → selection → verdict → text.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "diagnose/baseline.hpp"
 #include "diagnose/candidate.hpp"
@@ -48,10 +48,11 @@ VisitColumns columns(const DiagnosisInput& in) {
   if (in.rigs.empty()) throw std::runtime_error("diagnosis: no rig profile");
   for (std::size_t k = 1; k < in.rigs.size(); ++k) {
     if (in.rigs[k].id != in.rigs[0].id) {
-      throw std::runtime_error(fmt::format("{}: recorded on rig '{}', but {} was recorded on '{}'; diagnose logs of one "
-                                           "rig together",
-                                           k < in.log_sources.size() ? in.log_sources[k] : "log", in.rigs[k].id,
-                                           in.log_sources.empty() ? "the first log" : in.log_sources[0], in.rigs[0].id));
+      throw std::runtime_error(
+          fmt::format("{}: recorded on rig '{}', but {} was recorded on '{}'; diagnose logs of one "
+                      "rig together",
+                      k < in.log_sources.size() ? in.log_sources[k] : "log", in.rigs[k].id,
+                      in.log_sources.empty() ? "the first log" : in.log_sources[0], in.rigs[0].id));
     }
   }
   VisitColumns c;
@@ -174,10 +175,11 @@ std::vector<char> screen_outliers(const VisitColumns& v, std::vector<std::string
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (std::abs(dev[i]) > outlier_robust_sd * scale) {
       use[i] = 0;
-      notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
-                                  "robust SDs from its repetitions)",
-                                  v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
-                                  v.ratio[i], std::abs(dev[i]) / scale));
+      notes.push_back(
+          fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                      "robust SDs from its repetitions)",
+                      v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i], v.ratio[i],
+                      std::abs(dev[i]) / scale));
     }
   }
   return use;
@@ -209,10 +211,11 @@ void screen_isolated_outliers(const VisitColumns& v, const GlsFit& base, std::ve
     }
     if (!siblings || sibling_agrees) continue;
     use[i] = 0;
-    notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
-                                "robust SDs from the calibrated simulation, its repetitions are not)",
-                                v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
-                                v.ratio[i], std::abs(r[i]) / scale));
+    notes.push_back(
+        fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                    "robust SDs from the calibrated simulation, its repetitions are not)",
+                    v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i], v.ratio[i],
+                    std::abs(r[i]) / scale));
   }
 }
 
@@ -250,7 +253,7 @@ struct Tried {
   bool constrained = true;
   std::string why_not;
   double delta_bic = 0;
-  double footprint = 0;  // RMS change of the calibrated prediction, τ/σ
+  double footprint = 0;            // RMS change of the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // RMS change of the predicted bed height
   double height_heldout_mm = 0;
   bool supported = false;
@@ -348,9 +351,10 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
   // would only be fitting the noise harder).
   if (!supported.empty() && !supported.front()->material()) {
-    notes.push_back(fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
-                                "below the {:.3f} that a fill-to-fill repeatability allows: not named",
-                                supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
+    notes.push_back(
+        fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
+                    "below the {:.3f} that a fill-to-fill repeatability allows: not named",
+                    supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
     for (auto* t : supported) t->supported = false;
     supported.clear();
   }
@@ -459,8 +463,9 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   d.baseline = baseline.describe();
   d.baseline["calibration"] = {
       {"form", "τ/σ = a + b (τ/σ)_sim, one level a per simulated curve and one scale b (prior N(1, 0.3²))"},
-      {"rationale", "a 2D strip calibrated by hand never meets the 3D bed's level exactly, and the paper's free "
-                    "parameters (μ, μ_rol, damping) move mostly the level; a calibration offset is not missing physics"},
+      {"rationale",
+       "a 2D strip calibrated by hand never meets the 3D bed's level exactly, and the paper's free "
+       "parameters (μ, μ_rol, damping) move mostly the level; a calibration offset is not missing physics"},
       {"levels", base.gls.level},
       {"scale", base.gls.slope},
       {"visit_scatter_sd", base.noise.sigma_r},
@@ -480,14 +485,21 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       d.axis_label = a.unit.empty() ? a.label : a.label + " (" + a.unit + ")";
     }
     const auto& ax = d.mismatch->axis;
-    const std::map<std::string, const std::vector<double>*> columns_by_name = {
-        {"gamma_dot_per_s", &v.gamma_dot_per_s}, {"n_rpm", &v.n_rpm}, {"sigma_Pa", &v.sigma_Pa},
-        {"delta_mm", &v.delta_mm}, {"moisture_pct", &v.moisture_pct}, {"elapsed_s", &v.elapsed_s},
-        {"strain", &v.strain}};
-    if (const auto it = columns_by_name.find(ax); it != columns_by_name.end()) d.visit_axis = *it->second;
-    else if (v.channels.contains(ax)) d.visit_axis = v.channels.at(ax);
-    else if (ax == "leg") d.visit_axis.assign(v.leg.begin(), v.leg.end());
-    else if (ax == "rep") d.visit_axis.assign(v.rep.begin(), v.rep.end());
+    const std::map<std::string, const std::vector<double>*> columns_by_name = {{"gamma_dot_per_s", &v.gamma_dot_per_s},
+                                                                               {"n_rpm", &v.n_rpm},
+                                                                               {"sigma_Pa", &v.sigma_Pa},
+                                                                               {"delta_mm", &v.delta_mm},
+                                                                               {"moisture_pct", &v.moisture_pct},
+                                                                               {"elapsed_s", &v.elapsed_s},
+                                                                               {"strain", &v.strain}};
+    if (const auto it = columns_by_name.find(ax); it != columns_by_name.end())
+      d.visit_axis = *it->second;
+    else if (v.channels.contains(ax))
+      d.visit_axis = v.channels.at(ax);
+    else if (ax == "leg")
+      d.visit_axis.assign(v.leg.begin(), v.leg.end());
+    else if (ax == "rep")
+      d.visit_axis.assign(v.rep.begin(), v.rep.end());
   }
   d.predicted_before.resize(v.size());
   d.predicted_after.resize(v.size());
@@ -502,10 +514,13 @@ Diagnosis diagnose(const DiagnosisInput& input) {
                                  baseline.curves(), baseline.curves() == 1 ? "" : "s");
   text += fmt::format("Calibrated, the simulation gives RMSE {:.4f} in τ/σ (R² {:.3f}). ", d.fit_before.rmse,
                       d.fit_before.r_squared);
-  text += d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
+  text +=
+      d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
   if (d.verdict == "none") {
-    text += "No candidate effect earns its parameters (ΔBIC ≤ −14, a better held-out error and a footprint above the rig's repeatability): the calibrated "
-            "simulation explains these recordings.";
+    text +=
+        "No candidate effect earns its parameters (ΔBIC ≤ −14, a better held-out error and a footprint above the rig's "
+        "repeatability): the calibrated "
+        "simulation explains these recordings.";
   } else {
     std::vector<std::string> described;
     std::size_t offset = 0;
@@ -513,22 +528,24 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       const std::size_t k = term.candidate->variants(v).at(term.variant).parameters.size();
       const auto theta = std::span<const double>(after.theta).subspan(offset, k);
       const auto hw = half_widths(after);
-      described.push_back(term.candidate->id() + " (" +
-                          term.candidate->describe(term.variant, theta, std::span<const double>(hw).subspan(offset, k)) +
-                          ")");
+      described.push_back(
+          term.candidate->id() + " (" +
+          term.candidate->describe(term.variant, theta, std::span<const double>(hw).subspan(offset, k)) + ")");
       offset += k;
     }
     if (d.verdict == "effect") {
       text += fmt::format("Named: {}. ", join(described, " and "));
     } else {
-      text += fmt::format("The best candidates fit about equally well and these data cannot tell them apart: {}. To "
-                          "separate them: {}. ",
-                          join(d.effects, ", "), d.separating_measurement);
+      text += fmt::format(
+          "The best candidates fit about equally well and these data cannot tell them apart: {}. To "
+          "separate them: {}. ",
+          join(d.effects, ", "), d.separating_measurement);
     }
-    text += fmt::format("With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
-                        "against {:.4f}.",
-                        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic,
-                        d.fit_after.heldout_rmse, d.fit_before.heldout_rmse);
+    text += fmt::format(
+        "With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
+        "against {:.4f}.",
+        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic, d.fit_after.heldout_rmse,
+        d.fit_before.heldout_rmse);
   }
   std::vector<std::string> unconstrained;
   for (const auto& t : tried)

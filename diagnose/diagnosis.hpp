@@ -4,11 +4,10 @@
 //   visits + simulated curves -> calibrated baseline -> residuals -> locate -> every candidate
 //   effect fitted -> selection by ΔBIC and held-out error -> verdict none | effect | unidentifiable
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "reduction/visits.hpp"
 
@@ -18,26 +17,26 @@ namespace rheo::diagnose {
 struct SimulatedPoint {
   double gamma_dot_per_s = 0;
   double ratio = 0;
-  double ratio_se = 0;          // 0 when the curve has no standard errors
-  double solid_fraction = 0;    // 0 when unknown
+  double ratio_se = 0;        // 0 when the curve has no standard errors
+  double solid_fraction = 0;  // 0 when unknown
 };
 
 struct SimulatedCurve {
-  std::string source;           // file, or "dem run <hash>"
-  double sigma_Pa = 0;          // the normal stress the curve was simulated at
+  std::string source;                  // file, or "dem run <hash>"
+  double sigma_Pa = 0;                 // the normal stress the curve was simulated at
   std::optional<double> moisture_pct;  // the material's moisture, when the curve says
-  double particle_d_mm = 0;     // grain size and density, for the inertial number (0 = unknown)
+  double particle_d_mm = 0;            // grain size and density, for the inertial number (0 = unknown)
   double particle_density_kg_m3 = 0;
   std::vector<SimulatedPoint> points;  // sorted by rate
 };
 
 struct DiagnosisInput {
   reduction::VisitTable visits;
-  std::vector<SimulatedCurve> curves;  // one for all logs, or one per log (matched by moisture)
+  std::vector<SimulatedCurve> curves;     // one for all logs, or one per log (matched by moisture)
   std::vector<profile::RigProfile> rigs;  // one per log
   std::vector<std::string> log_sources;
   std::map<std::string, std::string> log_metadata_moisture_after;  // log source -> moisture_after_pct
-  std::uint64_t seed = 1;              // multi-start seed
+  std::uint64_t seed = 1;                                          // multi-start seed
 };
 
 struct FitSummary {
@@ -55,35 +54,35 @@ struct ParameterEstimate {
 
 struct CandidateResult {
   std::string id;
-  bool constrained = true;      // false: the data cannot constrain it (see `why_not`)
+  bool constrained = true;  // false: the data cannot constrain it (see `why_not`)
   std::string why_not;
-  double delta_bic = 0;         // candidate BIC - baseline BIC (negative: better)
+  double delta_bic = 0;  // candidate BIC - baseline BIC (negative: better)
   double heldout_rmse = 0;
-  double footprint = 0;         // RMS change it makes to the calibrated prediction, τ/σ
+  double footprint = 0;            // RMS change it makes to the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // ... and to the predicted bed height, mm (0 when heights are not fitted)
   double height_heldout_mm = 0;    // held-out RMSE of the bed height (visits left out within fills), mm
-  bool supported = false;       // earned its place (ΔBIC, held-out error, footprint)
+  bool supported = false;          // earned its place (ΔBIC, held-out error, footprint)
   std::map<std::string, double> parameters;
 };
 
 struct Mismatch {
-  std::string axis;             // "gamma_dot_per_s", "n_rpm", "sigma_Pa", "elapsed_s", ...
-  double from = 0, to = 0;      // range on that axis where the residual sits
-  double size = 0;              // mean residual of τ/σ there
-  double p_value = 1;           // of structure along that axis
+  std::string axis;         // "gamma_dot_per_s", "n_rpm", "sigma_Pa", "elapsed_s", ...
+  double from = 0, to = 0;  // range on that axis where the residual sits
+  double size = 0;          // mean residual of τ/σ there
+  double p_value = 1;       // of structure along that axis
   std::string text;
 };
 
 struct Diagnosis {
-  std::string verdict;          // "none" | "effect" | "unidentifiable"
+  std::string verdict;               // "none" | "effect" | "unidentifiable"
   std::vector<std::string> effects;  // best first; empty for none
   std::optional<Mismatch> mismatch;
   FitSummary fit_before, fit_after;
   std::map<std::string, ParameterEstimate> parameters;
   std::vector<CandidateResult> candidates;
   std::string separating_measurement;  // when unidentifiable
-  nlohmann::json baseline;      // how the simulation was mapped and calibrated
-  std::string text;             // a paragraph a lab scientist can read
+  nlohmann::json baseline;             // how the simulation was mapped and calibrated
+  std::string text;                    // a paragraph a lab scientist can read
   // For figures: per visit, measured, baseline and extended predictions, the rate, the log, and
   // the value on the mismatch's axis (the rate when there is no mismatch).
   std::vector<double> measured, predicted_before, predicted_after;

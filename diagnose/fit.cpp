@@ -1,12 +1,11 @@
 #include "diagnose/fit.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
-
-#include <Eigen/Dense>
 #include <nlopt.hpp>
+#include <random>
 
 namespace rheo::diagnose {
 namespace {
@@ -194,8 +193,9 @@ void laplace_intervals(const Model& model, ModelFit& fit, const std::vector<char
   }
   Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
   const bool ok = ldlt.info() == Eigen::Success && ldlt.isPositive();
-  const Eigen::MatrixXd cov = ok ? Eigen::MatrixXd(ldlt.solve(Eigen::MatrixXd::Identity(H.rows(), H.cols())))
-                                 : Eigen::MatrixXd::Constant(H.rows(), H.cols(), std::numeric_limits<double>::infinity());
+  const Eigen::MatrixXd cov =
+      ok ? Eigen::MatrixXd(ldlt.solve(Eigen::MatrixXd::Identity(H.rows(), H.cols())))
+         : Eigen::MatrixXd::Constant(H.rows(), H.cols(), std::numeric_limits<double>::infinity());
   for (std::size_t j = 0; j < k; ++j) {
     const double var = cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j));
     const double half = (ok && var > 0) ? 1.959964 * std::sqrt(var) : std::numeric_limits<double>::infinity();

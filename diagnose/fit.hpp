@@ -20,7 +20,7 @@ struct Term {
 struct ModelFit {
   std::vector<Term> terms;
   std::vector<ParameterSpec> specs;  // of all terms, in order
-  std::vector<double> theta;          // physical units
+  std::vector<double> theta;         // physical units
   std::vector<double> ci_low, ci_high;
   Noise noise;
   GlsFit gls;

@@ -1,9 +1,9 @@
 // The diagnosis as JSON, and simulated curves read from `rheo simulate --json`.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "diagnose/diagnosis.hpp"
 
@@ -32,12 +32,8 @@ nlohmann::json to_json(const Diagnosis& d) {
   j["verdict"] = d.verdict;
   j["effects"] = d.effects;
   if (d.mismatch) {
-    j["mismatch"] = {{"axis", d.mismatch->axis},
-                     {"from", d.mismatch->from},
-                     {"to", d.mismatch->to},
-                     {"size", d.mismatch->size},
-                     {"p_value", d.mismatch->p_value},
-                     {"text", d.mismatch->text}};
+    j["mismatch"] = {{"axis", d.mismatch->axis}, {"from", d.mismatch->from},       {"to", d.mismatch->to},
+                     {"size", d.mismatch->size}, {"p_value", d.mismatch->p_value}, {"text", d.mismatch->text}};
   } else {
     j["mismatch"] = nullptr;
   }
@@ -45,7 +41,8 @@ nlohmann::json to_json(const Diagnosis& d) {
   j["fit_after"] = fit_json(d.fit_after);
   j["parameters"] = nlohmann::json::object();
   for (const auto& [name, p] : d.parameters)
-    j["parameters"][name] = {{"value", p.value}, {"ci95_low", p.ci95_low}, {"ci95_high", p.ci95_high}, {"unit", p.unit}};
+    j["parameters"][name] = {
+        {"value", p.value}, {"ci95_low", p.ci95_low}, {"ci95_high", p.ci95_high}, {"unit", p.unit}};
   j["candidates"] = nlohmann::json::array();
   for (const auto& c : d.candidates) {
     nlohmann::json cj = {{"id", c.id}, {"constrained", c.constrained}};
@@ -77,9 +74,10 @@ SimulatedCurve simulated_curve_from_json(const nlohmann::json& j, const std::str
   if (j.is_object() && j.contains("points")) points = &j["points"];
   if (j.is_array()) points = &j;
   if (!points || !points->is_array())
-    throw std::runtime_error(fmt::format("{}: not a simulated curve (expected the JSON of `rheo simulate --json`: an "
-                                         "object with \"points\")",
-                                         source));
+    throw std::runtime_error(
+        fmt::format("{}: not a simulated curve (expected the JSON of `rheo simulate --json`: an "
+                    "object with \"points\")",
+                    source));
   double sigma_sum = 0;
   std::size_t k = 0;
   for (const auto& p : *points) {
@@ -90,11 +88,13 @@ SimulatedCurve simulated_curve_from_json(const nlohmann::json& j, const std::str
     if (!(s.gamma_dot_per_s > 0) || !(s.ratio > 0))
       throw std::runtime_error(fmt::format("{}: {} has a rate or ratio that is not positive", source, where));
     if (p.contains("ratio_se") && p["ratio_se"].is_number()) s.ratio_se = p["ratio_se"].get<double>();
-    if (p.contains("solid_fraction") && p["solid_fraction"].is_number()) s.solid_fraction = p["solid_fraction"].get<double>();
+    if (p.contains("solid_fraction") && p["solid_fraction"].is_number())
+      s.solid_fraction = p["solid_fraction"].get<double>();
     if (p.contains("sigma_Pa") && p["sigma_Pa"].is_number()) sigma_sum += p["sigma_Pa"].get<double>();
     c.points.push_back(s);
   }
-  if (c.points.size() < 2) throw std::runtime_error(fmt::format("{}: a simulated curve needs at least two points", source));
+  if (c.points.size() < 2)
+    throw std::runtime_error(fmt::format("{}: a simulated curve needs at least two points", source));
   // rheo simulate writes its rates in the order it ran them (often downwards): sorted here, once.
   std::sort(c.points.begin(), c.points.end(),
             [](const SimulatedPoint& a, const SimulatedPoint& b) { return a.gamma_dot_per_s < b.gamma_dot_per_s; });
@@ -111,9 +111,10 @@ SimulatedCurve simulated_curve_from_json(const nlohmann::json& j, const std::str
   if (j.is_object() && j.contains("sigma_Pa") && j["sigma_Pa"].is_number()) c.sigma_Pa = j["sigma_Pa"].get<double>();
   if (!(c.sigma_Pa > 0) && sigma_sum > 0) c.sigma_Pa = sigma_sum / static_cast<double>(c.points.size());
   if (!(c.sigma_Pa > 0))
-    throw std::runtime_error(fmt::format("{}: the curve does not say its normal stress (parameters.cell.normal-stress-Pa "
-                                         "or sigma_Pa)",
-                                         source));
+    throw std::runtime_error(
+        fmt::format("{}: the curve does not say its normal stress (parameters.cell.normal-stress-Pa "
+                    "or sigma_Pa)",
+                    source));
   if (j.is_object() && j.contains("moisture_pct") && j["moisture_pct"].is_number())
     c.moisture_pct = j["moisture_pct"].get<double>();
   return c;

@@ -1,12 +1,11 @@
 #include "diagnose/locate.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <numeric>
-
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <boost/math/special_functions/gamma.hpp>
+#include <cmath>
+#include <numeric>
 
 namespace rheo::diagnose {
 namespace {
@@ -36,7 +35,8 @@ std::vector<Axis> axes_of(const VisitColumns& v) {
 
 // Bins along an axis: each distinct value when there are few, else quantile bins of about equal
 // counts. Returns the bin of every used visit (-1 unused).
-std::vector<int> bins_of(const std::vector<double>& x, const std::vector<char>& use, bool categorical, std::size_t& count) {
+std::vector<int> bins_of(const std::vector<double>& x, const std::vector<char>& use, bool categorical,
+                         std::size_t& count) {
   std::vector<double> used;
   for (std::size_t i = 0; i < x.size(); ++i)
     if (use[i] && std::isfinite(x[i])) used.push_back(x[i]);
@@ -192,7 +192,8 @@ Location locate(const VisitColumns& v, const ModelFit& baseline, const std::vect
     }
     out.axes.push_back(t);
   }
-  std::sort(out.axes.begin(), out.axes.end(), [](const AxisTest& a, const AxisTest& b) { return a.p_value < b.p_value; });
+  std::sort(out.axes.begin(), out.axes.end(),
+            [](const AxisTest& a, const AxisTest& b) { return a.p_value < b.p_value; });
   if (!out.axes.empty() && out.axes.front().p_value * static_cast<double>(out.axes.size()) < 0.01) {
     const auto& t = out.axes.front();
     Mismatch m;
@@ -201,9 +202,7 @@ Location locate(const VisitColumns& v, const ModelFit& baseline, const std::vect
     m.to = t.to;
     m.size = t.size;
     m.p_value = t.p_value;
-    auto num = [](double x) {
-      return std::abs(x) >= 1000 ? fmt::format("{:.0f}", x) : fmt::format("{:.4g}", x);
-    };
+    auto num = [](double x) { return std::abs(x) >= 1000 ? fmt::format("{:.0f}", x) : fmt::format("{:.4g}", x); };
     const auto range = std::abs(t.to - t.from) <= 0.01 * std::max(std::abs(t.to), std::abs(t.from))
                            ? fmt::format("at {} ≈ {} {}", t.label, num(0.5 * (t.from + t.to)), t.unit)
                            : fmt::format("for {} from {} to {} {}", t.label, num(t.from), num(t.to), t.unit);

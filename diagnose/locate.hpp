@@ -12,11 +12,11 @@
 namespace rheo::diagnose {
 
 struct AxisTest {
-  std::string axis;      // column name, e.g. "gamma_dot_per_s"
-  std::string label;     // "γ̇", for text
+  std::string axis;   // column name, e.g. "gamma_dot_per_s"
+  std::string label;  // "γ̇", for text
   std::string unit;
   std::size_t bins = 0;
-  double chi2 = 0;       // of the bin means about zero, against the visits' own scatter
+  double chi2 = 0;  // of the bin means about zero, against the visits' own scatter
   double p_value = 1;
   double from = 0, to = 0, size = 0;  // the run of bins where the residual sits
 };

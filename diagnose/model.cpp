@@ -1,10 +1,9 @@
 #include "diagnose/model.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Dense>
 
 namespace rheo::diagnose {
 
@@ -42,8 +41,10 @@ Model::Model(const VisitColumns& visits, const Baseline& baseline) : v_(visits),
     const double g = 0.5 * (3 - std::sqrt(5.0));
     for (int k = 0; k < 60; ++k) {
       const double a = lo + g * (hi - lo), b = hi - g * (hi - lo);
-      if (height_loglik(p, std::exp(a), all, nullptr) > height_loglik(p, std::exp(b), all, nullptr)) hi = b;
-      else lo = a;
+      if (height_loglik(p, std::exp(a), all, nullptr) > height_loglik(p, std::exp(b), all, nullptr))
+        hi = b;
+      else
+        lo = a;
     }
     height_scatter_mm_ = std::exp(0.5 * (lo + hi));
   }

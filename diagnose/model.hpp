@@ -42,16 +42,16 @@ struct Noise {
 inline constexpr double height_scatter_floor_mm = 0.003;
 
 struct GlsFit {
-  double loglik = 0;                 // including the calibration slope's prior
-  double chi2 = 0;                   // rᵀ Σ⁻¹ r of the used visits
-  std::vector<double> level;         // a_c per curve
-  double slope = 1;                  // b
-  std::vector<double> fitted;        // a_c + b s_i + Δ_i for every visit (no fill offset)
-  std::vector<double> fill_offset;   // best linear unbiased prediction of u_f from the used visits
-  std::vector<double> sim;           // s_i as evaluated
+  double loglik = 0;                // including the calibration slope's prior
+  double chi2 = 0;                  // rᵀ Σ⁻¹ r of the used visits
+  std::vector<double> level;        // a_c per curve
+  double slope = 1;                 // b
+  std::vector<double> fitted;       // a_c + b s_i + Δ_i for every visit (no fill offset)
+  std::vector<double> fill_offset;  // best linear unbiased prediction of u_f from the used visits
+  std::vector<double> sim;          // s_i as evaluated
   std::size_t used = 0;
-  double loglik_height = 0;          // the bed-height part of loglik (0 when heights are not fitted)
-  std::vector<double> height_fitted; // δ̂_i with its fill's level, mm (empty when heights are not fitted)
+  double loglik_height = 0;           // the bed-height part of loglik (0 when heights are not fitted)
+  std::vector<double> height_fitted;  // δ̂_i with its fill's level, mm (empty when heights are not fitted)
 };
 
 // The calibration scale b has a weak prior N(1, 0.3²): a simulation that gets the rate

@@ -1,9 +1,9 @@
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "diagnose/described_candidate.hpp"
 

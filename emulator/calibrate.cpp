@@ -1,14 +1,14 @@
 #include "emulator/calibrate.hpp"
-#include <functional>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <nlopt.hpp>
 #include <random>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <nlopt.hpp>
 
 namespace rheo::emulator {
 namespace {
@@ -104,7 +104,8 @@ FitQuality fit_quality(const std::vector<double>& measured, const std::vector<do
   return q;
 }
 
-Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measured, const CalibrationOptions& options) {
+Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measured,
+                      const CalibrationOptions& options) {
   Calibration c;
   std::vector<std::string> names = options.free.empty() ? e.free_parameters() : options.free;
   for (const auto& n : names)
@@ -143,17 +144,21 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
       const auto& rs = e.inputs()[*sigma_index];
       inside = inside && m.sigma_Pa >= rs.low * 0.98 && m.sigma_Pa <= rs.high * 1.02;
     }
-    if (inside) c.points.push_back(p);
-    else ++c.outside_range;
+    if (inside)
+      c.points.push_back(p);
+    else
+      ++c.outside_range;
   }
   if (c.outside_range > 0)
-    c.warnings.push_back(fmt::format("{} measured point(s) lie outside the emulator's range of I ({:.2e} to {:.2e}) "
-                                     "and were left out",
-                                     c.outside_range, std::pow(10, range_i.low), std::pow(10, range_i.high)));
+    c.warnings.push_back(
+        fmt::format("{} measured point(s) lie outside the emulator's range of I ({:.2e} to {:.2e}) "
+                    "and were left out",
+                    c.outside_range, std::pow(10, range_i.low), std::pow(10, range_i.high)));
   if (c.points.size() < names.size())
-    throw std::runtime_error(fmt::format("calibrate: {} measured point(s) inside the emulator's range, fewer than the "
-                                         "{} parameters to fit",
-                                         c.points.size(), names.size()));
+    throw std::runtime_error(
+        fmt::format("calibrate: {} measured point(s) inside the emulator's range, fewer than the "
+                    "{} parameters to fit",
+                    c.points.size(), names.size()));
 
   Likelihood nll(e, c.points, fitted, base);
   const std::size_t p = names.size();
@@ -176,30 +181,30 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
   double best = std::numeric_limits<double>::infinity();
   // Three rounds: weights from the previous optimum (the first from the middle of the range).
   for (int round = 0; round < 3; ++round) {
-  nll.set_variances(raw_of(best_u));
-  best = std::numeric_limits<double>::infinity();
-  const std::vector<double> previous = best_u;
-  for (int start = 0; start < std::max(1, options.starts); ++start) {
-    std::vector<double> u = previous;
-    if (start > 0)
-      for (auto& v : u) v = unit(rng);
-    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
-    opt.set_lower_bounds(std::vector<double>(p, 0.0));
-    opt.set_upper_bounds(std::vector<double>(p, 1.0));
-    opt.set_min_objective(nlopt_function, &objective);
-    opt.set_xtol_abs(1e-6);
-    opt.set_maxeval(600);
-    double value = 0;
-    try {
-      opt.optimize(u, value);
-    } catch (const std::exception&) {
-      value = objective(u);
+    nll.set_variances(raw_of(best_u));
+    best = std::numeric_limits<double>::infinity();
+    const std::vector<double> previous = best_u;
+    for (int start = 0; start < std::max(1, options.starts); ++start) {
+      std::vector<double> u = previous;
+      if (start > 0)
+        for (auto& v : u) v = unit(rng);
+      nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
+      opt.set_lower_bounds(std::vector<double>(p, 0.0));
+      opt.set_upper_bounds(std::vector<double>(p, 1.0));
+      opt.set_min_objective(nlopt_function, &objective);
+      opt.set_xtol_abs(1e-6);
+      opt.set_maxeval(600);
+      double value = 0;
+      try {
+        opt.optimize(u, value);
+      } catch (const std::exception&) {
+        value = objective(u);
+      }
+      if (value < best) {
+        best = value;
+        best_u = u;
+      }
     }
-    if (value < best) {
-      best = value;
-      best_u = u;
-    }
-  }
   }
   nll.set_variances(raw_of(best_u));
   best = objective(best_u);
@@ -236,8 +241,8 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
       const double sd = std::sqrt(cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)));
       if (optimum[k] - 1.96 * sd < low[k] || optimum[k] + 1.96 * sd > high[k]) {
         laplace_ok = false;
-        c.why_mcmc = fmt::format("the Laplace interval of {} reaches beyond the emulator's range [{:g}, {:g}]", names[k],
-                                 low[k], high[k]);
+        c.why_mcmc = fmt::format("the Laplace interval of {} reaches beyond the emulator's range [{:g}, {:g}]",
+                                 names[k], low[k], high[k]);
       }
     }
   }
@@ -293,7 +298,9 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
     for (std::size_t k = 0; k < p; ++k) {
       auto sorted = samples[k];
       std::sort(sorted.begin(), sorted.end());
-      const auto q = [&](double f) { return sorted[static_cast<std::size_t>(f * static_cast<double>(sorted.size() - 1))]; };
+      const auto q = [&](double f) {
+        return sorted[static_cast<std::size_t>(f * static_cast<double>(sorted.size() - 1))];
+      };
       for (Eigen::Index i = 0; i < n; ++i) m(i, static_cast<Eigen::Index>(k)) = samples[k][static_cast<std::size_t>(i)];
       double mean = 0;
       for (const double v : samples[k]) mean += v;
@@ -301,23 +308,26 @@ Calibration calibrate(const Emulator& e, const std::vector<MeasuredPoint>& measu
       double var = 0;
       for (const double v : samples[k]) var += (v - mean) * (v - mean);
       var /= static_cast<double>(samples[k].size() - 1);
-      c.parameters[names[k]] = {optimum[k], std::min(q(0.025), optimum[k]), std::max(q(0.975), optimum[k]), std::sqrt(var)};
+      c.parameters[names[k]] = {optimum[k], std::min(q(0.025), optimum[k]), std::max(q(0.975), optimum[k]),
+                                std::sqrt(var)};
     }
     const Eigen::MatrixXd centred = m.rowwise() - m.colwise().mean();
     c.correlation = correlation_of(centred.transpose() * centred / static_cast<double>(n - 1));
   }
   for (std::size_t k = 0; k < p; ++k)
     if (best_u[k] < 0.005 || best_u[k] > 0.995)
-      c.warnings.push_back(fmt::format("{} = {:.4g} is at the edge of the emulator's range [{:g}, {:g}]: the measurement "
-                                       "may want a value outside the design",
-                                       names[k], optimum[k], low[k], high[k]));
+      c.warnings.push_back(
+          fmt::format("{} = {:.4g} is at the edge of the emulator's range [{:g}, {:g}]: the measurement "
+                      "may want a value outside the design",
+                      names[k], optimum[k], low[k], high[k]));
   for (std::size_t i = 0; i < p; ++i)
     for (std::size_t j = 0; j < i; ++j) {
       const double r = c.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
       if (std::abs(r) > options.trade_off_correlation)
-        c.warnings.push_back(fmt::format("{} and {} trade off (correlation {:+.2f}): this curve cannot tell them apart; "
-                                         "fix one (--free) or add a measurement that moves them differently",
-                                         names[j], names[i], r));
+        c.warnings.push_back(
+            fmt::format("{} and {} trade off (correlation {:+.2f}): this curve cannot tell them apart; "
+                        "fix one (--free) or add a measurement that moves them differently",
+                        names[j], names[i], r));
     }
 
   // The fit at the optimum: emulator mean and SD at each point, R², RMSE, χ².
@@ -348,8 +358,10 @@ std::vector<RateFit> calibrate_per_rate(const Emulator& e, const Calibration& wh
   std::vector<double> base(e.inputs().size());
   for (std::size_t k = 0; k < e.inputs().size(); ++k) {
     const auto& in = e.inputs()[k];
-    if (whole.parameters.count(in.name)) base[k] = whole.parameters.at(in.name).value;
-    else if (whole.held.count(in.name)) base[k] = whole.held.at(in.name);
+    if (whole.parameters.count(in.name))
+      base[k] = whole.parameters.at(in.name).value;
+    else if (whole.held.count(in.name))
+      base[k] = whole.held.at(in.name);
   }
   const auto& range = e.inputs()[index];
   std::vector<std::size_t> fitted{index};
@@ -402,9 +414,12 @@ nlohmann::json calibration_json(const Calibration& c) {
   j["warnings"] = c.warnings;
   j["points"] = nlohmann::json::array();
   for (const auto& p : c.points)
-    j["points"].push_back({{"gamma_dot_per_s", p.measured.gamma_dot_per_s}, {"sigma_Pa", p.measured.sigma_Pa},
-                           {"inertial_number", std::pow(10, p.log10_I)}, {"ratio", p.measured.ratio},
-                           {"ratio_se", p.measured.ratio_se}, {"emulator_ratio", p.emulator_mean},
+    j["points"].push_back({{"gamma_dot_per_s", p.measured.gamma_dot_per_s},
+                           {"sigma_Pa", p.measured.sigma_Pa},
+                           {"inertial_number", std::pow(10, p.log10_I)},
+                           {"ratio", p.measured.ratio},
+                           {"ratio_se", p.measured.ratio_se},
+                           {"emulator_ratio", p.emulator_mean},
                            {"emulator_sd", p.emulator_sd}});
   return j;
 }
@@ -412,8 +427,12 @@ nlohmann::json calibration_json(const Calibration& c) {
 nlohmann::json per_rate_json(const std::vector<RateFit>& fits) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& f : fits)
-    j.push_back({{"gamma_dot_per_s", f.gamma_dot_per_s}, {"parameter", f.name}, {"value", f.value.value},
-                 {"ci95_low", f.value.ci95_low}, {"ci95_high", f.value.ci95_high}, {"at_bound", f.at_bound}});
+    j.push_back({{"gamma_dot_per_s", f.gamma_dot_per_s},
+                 {"parameter", f.name},
+                 {"value", f.value.value},
+                 {"ci95_low", f.value.ci95_low},
+                 {"ci95_high", f.value.ci95_high},
+                 {"at_bound", f.at_bound}});
   return j;
 }
 

@@ -7,12 +7,11 @@
 // priors over the design's range when the Laplace approximation is poor (the optimum on a bound,
 // or a Hessian that is not positive definite). A measured rate is put on the emulator's axis by its
 // inertial number I = γ̇ d √(ρ_p/σ_n) (GDR MiDi 2004), i.e. γ̇ ↦ γ̇ √(σ_sim/σ_n) on a curve made at σ_sim.
+#include <Eigen/Dense>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "emulator/emulator.hpp"
 
@@ -26,11 +25,11 @@ struct MeasuredPoint {
 };
 
 struct CalibrationOptions {
-  std::vector<std::string> free;            // empty: every free parameter of the emulator
-  std::map<std::string, double> fixed;      // the emulator's other free parameters (default: mid-range)
+  std::vector<std::string> free;        // empty: every free parameter of the emulator
+  std::map<std::string, double> fixed;  // the emulator's other free parameters (default: mid-range)
   int starts = 8;
   std::uint64_t seed = 1;
-  double trade_off_correlation = 0.9;       // |ρ| above which two parameters are said to trade off
+  double trade_off_correlation = 0.9;  // |ρ| above which two parameters are said to trade off
   int mcmc_steps = 20000;
 };
 
@@ -45,16 +44,16 @@ struct CalibratedPoint {
 };
 
 struct Calibration {
-  std::vector<std::string> names;                     // fitted parameters, in order
+  std::vector<std::string> names;  // fitted parameters, in order
   std::map<std::string, ParameterInterval> parameters;
-  std::map<std::string, double> held;                 // parameters not fitted, at their value
+  std::map<std::string, double> held;  // parameters not fitted, at their value
   Eigen::MatrixXd correlation;
-  std::vector<std::string> warnings;                  // plain sentences (trade-offs, bounds, outside points)
-  std::string interval_method;                        // "laplace" or "mcmc"
+  std::vector<std::string> warnings;  // plain sentences (trade-offs, bounds, outside points)
+  std::string interval_method;        // "laplace" or "mcmc"
   std::string why_mcmc;
   double r_squared = 0, rmse = 0, chi2 = 0, negative_log_likelihood = 0;
-  std::vector<CalibratedPoint> points;                // inside the emulator's I range
-  std::size_t outside_range = 0;                      // measured points outside it (left out)
+  std::vector<CalibratedPoint> points;  // inside the emulator's I range
+  std::size_t outside_range = 0;        // measured points outside it (left out)
   std::size_t likelihood_evaluations = 0;
 };
 

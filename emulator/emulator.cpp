@@ -1,10 +1,10 @@
 #include "emulator/emulator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace rheo::emulator {
 
@@ -31,8 +31,11 @@ GaussianProcess make_process(const std::vector<std::vector<double>>& scaled, con
 
 nlohmann::json hyper_json(const GaussianProcess& gp) {
   const auto& h = gp.hyperparameters();
-  return {{"kernel", "matern52-ard"}, {"signal_variance", h.signal_variance}, {"length_scales", h.length_scales},
-          {"nugget", h.nugget}, {"nugget_sd", gp.nugget_sd()}};
+  return {{"kernel", "matern52-ard"},
+          {"signal_variance", h.signal_variance},
+          {"length_scales", h.length_scales},
+          {"nugget", h.nugget},
+          {"nugget_sd", gp.nugget_sd()}};
 }
 
 double number(const nlohmann::json& j, const char* key, const std::string& where, const std::string& source) {
@@ -51,7 +54,8 @@ std::vector<double> Emulator::raw_inputs(const TrainingPoint& p) const {
 
 Emulator Emulator::train(const std::vector<TrainingPoint>& points, const std::vector<std::string>& free,
                          const std::map<std::string, double>& fixed, const FitOptions& options) {
-  if (points.size() < 4) throw std::runtime_error(fmt::format("emulator: {} training points, expected at least 4", points.size()));
+  if (points.size() < 4)
+    throw std::runtime_error(fmt::format("emulator: {} training points, expected at least 4", points.size()));
   Emulator e;
   e.free_ = free;
   e.fixed_ = fixed;
@@ -166,9 +170,10 @@ nlohmann::json Emulator::to_json() const {
 
 Emulator Emulator::from_json(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object() || j.value("format", "") != "rheo-emulator/1")
-    throw std::runtime_error(fmt::format("{}: not an emulator (expected \"format\": \"rheo-emulator/1\", from rheo "
-                                         "emulator build)",
-                                         source));
+    throw std::runtime_error(
+        fmt::format("{}: not an emulator (expected \"format\": \"rheo-emulator/1\", from rheo "
+                    "emulator build)",
+                    source));
   Emulator e;
   e.provenance = j.value("provenance", nlohmann::json::object());
   e.free_ = j.at("free_parameters").get<std::vector<std::string>>();
@@ -177,8 +182,8 @@ Emulator Emulator::from_json(const nlohmann::json& j, const std::string& source)
   e.particle_density_kg_m3 = number(j, "particle_density_kg_m3", "", source);
   e.normal_stress_Pa = j.value("normal_stress_Pa", 0.0);
   for (const auto& in : j.at("inputs"))
-    e.inputs_.push_back({in.at("name").get<std::string>(), number(in, "low", "inputs", source),
-                         number(in, "high", "inputs", source)});
+    e.inputs_.push_back(
+        {in.at("name").get<std::string>(), number(in, "low", "inputs", source), number(in, "high", "inputs", source)});
   const auto& t = j.at("training");
   const std::size_t n = t.at("ratio").size();
   auto column = [&](const std::string& name) {

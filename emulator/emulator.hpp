@@ -6,11 +6,10 @@
 // the provenance of its training store.
 #include <array>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emulator/gaussian_process.hpp"
 
@@ -21,7 +20,7 @@ struct TrainingPoint {
   std::map<std::string, double> inputs;
   double ratio = 0, ratio_se = 0;
   double solid_fraction = 0, solid_fraction_se = 0;
-  std::int64_t run = 0;   // store id of the DEM run
+  std::int64_t run = 0;  // store id of the DEM run
   std::uint64_t seed = 0;
 };
 

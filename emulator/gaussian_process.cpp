@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <random>
 #include <stdexcept>
-
-#include <nlopt.hpp>
 
 namespace rheo::emulator {
 namespace {
@@ -45,7 +44,8 @@ double GaussianProcess::log_marginal_likelihood(const std::vector<double>& theta
   const auto d = x_.cols();
   const double s2 = std::exp(theta[0]);
   std::vector<double> inv_l(static_cast<std::size_t>(d));
-  for (Eigen::Index k = 0; k < d; ++k) inv_l[static_cast<std::size_t>(k)] = std::exp(-theta[static_cast<std::size_t>(1 + k)]);
+  for (Eigen::Index k = 0; k < d; ++k)
+    inv_l[static_cast<std::size_t>(k)] = std::exp(-theta[static_cast<std::size_t>(1 + k)]);
   const double nugget = std::exp(theta[static_cast<std::size_t>(1 + d)]);
   Eigen::MatrixXd corr(n, n), decay(n, n);  // Matérn correlation, and (5/3)(1+√5 r)e^{-√5 r} for the gradient
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -194,7 +194,8 @@ void GaussianProcess::condition() {
     for (Eigen::Index j = 0; j <= i; ++j) {
       double r2 = 0;
       for (Eigen::Index k = 0; k < x_.cols(); ++k) {
-        const double t = xrow_[static_cast<std::size_t>(i * x_.cols() + k)] - xrow_[static_cast<std::size_t>(j * x_.cols() + k)];
+        const double t =
+            xrow_[static_cast<std::size_t>(i * x_.cols() + k)] - xrow_[static_cast<std::size_t>(j * x_.cols() + k)];
         r2 += t * t;
       }
       kmat(i, j) = kmat(j, i) = hyper_.signal_variance * matern52(std::sqrt(r2));

@@ -7,18 +7,17 @@
 //
 // Inputs are used as given (the caller scales them, e.g. to [0, 1]); the outputs are centred and
 // scaled to unit variance inside, so that the hyperparameter starts and bounds are generic.
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/Dense>
-
 namespace rheo::emulator {
 
 struct Hyperparameters {
-  double signal_variance = 1;        // of the standardised output
-  std::vector<double> length_scales; // one per input column
-  double nugget = 1e-6;              // variance of the standardised output, added to every diagonal
+  double signal_variance = 1;         // of the standardised output
+  std::vector<double> length_scales;  // one per input column
+  double nugget = 1e-6;               // variance of the standardised output, added to every diagonal
 };
 
 struct Prediction {
@@ -27,11 +26,11 @@ struct Prediction {
 };
 
 struct FitOptions {
-  int starts = 6;               // L-BFGS starts (the first from the data's spread, the others random)
+  int starts = 6;  // L-BFGS starts (the first from the data's spread, the others random)
   std::uint64_t seed = 1;
-  double min_length = 0.02, max_length = 20;  // in the caller's input units
-  double min_nugget = 1e-8, max_nugget = 1.0; // standardised variance
-  bool fit_nugget = true;       // false: the nugget stays at its given value (noise-free tests)
+  double min_length = 0.02, max_length = 20;   // in the caller's input units
+  double min_nugget = 1e-8, max_nugget = 1.0;  // standardised variance
+  bool fit_nugget = true;                      // false: the nugget stays at its given value (noise-free tests)
   double fixed_nugget = 1e-10;
 };
 
@@ -52,8 +51,8 @@ class GaussianProcess {
   // (Rasmussen & Williams Eq. 5.9).
   double log_marginal_likelihood(const std::vector<double>& theta, std::vector<double>* gradient) const;
 
-  Prediction predict(const double* x) const;                // mean and SD
-  double predict_mean(const double* x) const;               // mean only (faster)
+  Prediction predict(const double* x) const;   // mean and SD
+  double predict_mean(const double* x) const;  // mean only (faster)
   // Leave-one-out mean and SD of training point i, in closed form (Rasmussen & Williams Eq. 5.12),
   // including its own noise variance in the SD (what a fresh DEM point would scatter by).
   Prediction leave_one_out(std::size_t i) const;
@@ -76,12 +75,12 @@ class GaussianProcess {
   Eigen::MatrixXd x_;
   Eigen::VectorXd y_, point_variance_;
   double y_offset_ = 0, y_scale_ = 1;
-  Eigen::VectorXd z_;        // standardised y
-  Eigen::VectorXd zvar_;     // standardised point variances
+  Eigen::VectorXd z_;     // standardised y
+  Eigen::VectorXd zvar_;  // standardised point variances
   Hyperparameters hyper_;
   std::vector<double> inverse_length_;
   Eigen::LLT<Eigen::MatrixXd> cholesky_;
-  Eigen::VectorXd alpha_;    // K⁻¹ z
+  Eigen::VectorXd alpha_;              // K⁻¹ z
   mutable Eigen::MatrixXd k_inverse_;  // computed on the first leave-one-out
   std::vector<double> xrow_;           // inputs / length scales, row-major
 };

@@ -1,11 +1,11 @@
 #include "emulator/training.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "store/store.hpp"
 
@@ -45,21 +45,23 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
       run.parameters[name] = parameter(par, name, where);
       values[name].insert(run.parameters[name]);
     }
-    if (par.contains("numerics") && par["numerics"].contains("seed")) run.seed = par["numerics"]["seed"].get<std::uint64_t>();
+    if (par.contains("numerics") && par["numerics"].contains("seed"))
+      run.seed = par["numerics"]["seed"].get<std::uint64_t>();
     const double d = parameter(par, "diameter-mean-mm", where), rho = parameter(par, "density", where);
     if (t.runs == 0) {
       t.particle_d_mm = d;
       t.particle_density_kg_m3 = rho;
     } else if (std::abs(d - t.particle_d_mm) > 1e-9 * d || std::abs(rho - t.particle_density_kg_m3) > 1e-9 * rho) {
-      throw std::runtime_error(fmt::format("{}: grains of d {} mm and ρ {} kg/m³, but the first run has {} mm and {} kg/m³: "
-                                           "one emulator is one material",
-                                           where, d, rho, t.particle_d_mm, t.particle_density_kg_m3));
+      throw std::runtime_error(
+          fmt::format("{}: grains of d {} mm and ρ {} kg/m³, but the first run has {} mm and {} kg/m³: "
+                      "one emulator is one material",
+                      where, d, rho, t.particle_d_mm, t.particle_density_kg_m3));
     }
     if (par.contains("sweep") && par["sweep"].is_object()) {
       const auto& s = par["sweep"];
-      const std::string name = s.contains("name") && s["name"].is_string() ? s["name"].get<std::string>()
+      const std::string name = s.contains("name") && s["name"].is_string()       ? s["name"].get<std::string>()
                                : s.contains("design") && s["design"].is_string() ? s["design"].get<std::string>()
-                                                                                  : "";
+                                                                                 : "";
       if (!name.empty() && t.design.find(name) == std::string::npos) t.design += (t.design.empty() ? "" : ", ") + name;
     }
     if (!result.contains("points") || !result["points"].is_array())
@@ -79,13 +81,16 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
     ++t.runs;
   }
   for (const auto& name : candidate_parameters()) {
-    if (values[name].size() > 1) t.free.push_back(name);
-    else if (!values[name].empty()) t.fixed[name] = *values[name].begin();
+    if (values[name].size() > 1)
+      t.free.push_back(name);
+    else if (!values[name].empty())
+      t.fixed[name] = *values[name].begin();
   }
   std::set<double> rates;
   for (const auto& run : runs)
     for (const auto& p : (*run.result)["points"])
-      if (p.contains("gamma_dot_per_s") && p["gamma_dot_per_s"].is_number()) rates.insert(p["gamma_dot_per_s"].get<double>());
+      if (p.contains("gamma_dot_per_s") && p["gamma_dot_per_s"].is_number())
+        rates.insert(p["gamma_dot_per_s"].get<double>());
   t.rates_per_s.assign(rates.begin(), rates.end());
   t.normal_stresses_Pa.assign(values["normal-stress-Pa"].begin(), values["normal-stress-Pa"].end());
   // Pooled seed-to-seed SD: points of runs with identical parameters, grouped by rate.
@@ -156,9 +161,10 @@ TrainingSet read_training(const std::string& db_path) {
     ids.push_back(id);
   }
   if (records.empty())
-    throw std::runtime_error(fmt::format("{}: no DEM run (kind \"dem-shear-cell-2d\", from rheo simulate --db or rheo "
-                                         "sweep) to train on",
-                                         db_path));
+    throw std::runtime_error(
+        fmt::format("{}: no DEM run (kind \"dem-shear-cell-2d\", from rheo simulate --db or rheo "
+                    "sweep) to train on",
+                    db_path));
   return training_from_records(records, ids, db_path);
 }
 

@@ -1,9 +1,9 @@
 // examples/generate_forcelog: writes the bundled example force logs from the stated bed model of
 // examples/synthetic_rheometer.hpp. The files in examples/ are its output with the defaults
 // below (a test regenerates them and compares byte for byte).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "examples/synthetic_rheometer.hpp"

@@ -1,4 +1,3 @@
-#include "forcelog/write.hpp"
 #include "examples/synthetic_rheometer.hpp"
 
 #include <charconv>
@@ -7,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "forcelog/write.hpp"
 #include "reduction/equations.hpp"
 
 namespace rheo::examples {
@@ -88,7 +88,8 @@ forcelog::ForceLog generate_log(const profile::RigProfile& rig, const PowderMode
       log.setpoint_rpm.push_back(target_rpm);
       log.rep.push_back(rep);
       // Inverter frequency for the motor speed, ignoring slip: f = p n_motor / 60 (lecom-protocol.md §5).
-      drive_freq.push_back(forcelog::number_text(std::round(rig.drive.motor_pole_pairs * speed * rig.drive.gear_ratio / 60.0 * 100) / 100));
+      drive_freq.push_back(forcelog::number_text(
+          std::round(rig.drive.motor_pole_pairs * speed * rig.drive.gear_ratio / 60.0 * 100) / 100));
     }
   };
 

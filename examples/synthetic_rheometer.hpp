@@ -14,16 +14,16 @@ namespace rheo::examples {
 
 using plant::PowderModel;
 using plant::SealFriction;
-using plant::SteadyTruth;
 using plant::steady_truth;
+using plant::SteadyTruth;
 
 struct TestPlan {
   std::vector<double> speeds_rpm = {5, 10, 20, 30, 50, 75, 100, 125, 150, 200, 250, 300};
   int repetitions = 3;
   double work_dwell_s = 45;
   double tare_dwell_s = 30;
-  double ramp_s = 3;          // idle while the drive ramps between speeds
-  double plate_move_s = 10;   // idle while the plate is lifted or lowered
+  double ramp_s = 3;         // idle while the drive ramps between speeds
+  double plate_move_s = 10;  // idle while the plate is lifted or lowered
   double sample_rate_hz = 5;
   double settle_time_constant_s = 4;  // first-order approach of the forces after a speed change
   double force_noise_N = 0.02;

@@ -37,7 +37,7 @@ enum class Kind : std::uint8_t {
 
 // The typed columns of doubles, in the order of RowBlock's spans.
 enum class Channel : std::uint8_t { t_s, Fn_N, Ft_N, delta_mm, n_rpm, setpoint_rpm, none };
-inline constexpr std::array<std::string_view, 6> channel_names{"t_s",   "Fn_N",  "Ft_N",
+inline constexpr std::array<std::string_view, 6> channel_names{"t_s",      "Fn_N",  "Ft_N",
                                                                "delta_mm", "n_rpm", "setpoint_rpm"};
 
 struct Column {

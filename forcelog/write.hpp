@@ -2,8 +2,8 @@
 // Writer of rheo-forcelog/1. Numbers are written in the shortest form that reads back to the same
 // double (std::to_chars), so file -> ForceLog -> file -> ForceLog is bit-identical.
 #include <filesystem>
-#include <string>
 #include <ostream>
+#include <string>
 
 #include "forcelog/force_log.hpp"
 

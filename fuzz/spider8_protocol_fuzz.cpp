@@ -14,11 +14,26 @@ namespace s8 = rheo::daq::spider8;
 namespace {
 
 void parse_replies(std::string_view text) {
-  try { (void)s8::parse_setup_reply(text); } catch (const s8::ProtocolError&) {}
-  try { (void)s8::parse_numbers(text); } catch (const s8::ProtocolError&) {}
-  try { (void)s8::parse_msv_status(text); } catch (const s8::ProtocolError&) {}
-  try { (void)s8::parse_aid(text); } catch (const s8::ProtocolError&) {}
-  try { (void)s8::parse_identity(text); } catch (const s8::ProtocolError&) {}
+  try {
+    (void)s8::parse_setup_reply(text);
+  } catch (const s8::ProtocolError&) {
+  }
+  try {
+    (void)s8::parse_numbers(text);
+  } catch (const s8::ProtocolError&) {
+  }
+  try {
+    (void)s8::parse_msv_status(text);
+  } catch (const s8::ProtocolError&) {
+  }
+  try {
+    (void)s8::parse_aid(text);
+  } catch (const s8::ProtocolError&) {
+  }
+  try {
+    (void)s8::parse_identity(text);
+  } catch (const s8::ProtocolError&) {
+  }
 }
 
 }  // namespace

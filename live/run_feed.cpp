@@ -1,6 +1,7 @@
 #include "live/run_feed.hpp"
 
 #include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 #include "reduction/equations.hpp"
@@ -43,8 +44,10 @@ void RunFeed::on_segment(const std::string& phase, double setpoint_rpm, int rep,
                          double delta_mm, double n_rpm) {
   if (phase == "work") {
     const Work work{Fn_N, Ft_N, delta_mm, n_rpm};
-    if (with_tare_) waiting_for_tare_[{rep, setpoint_rpm}] = work;
-    else publish_point(setpoint_rpm, rep, work, 0, 0);
+    if (with_tare_)
+      waiting_for_tare_[{rep, setpoint_rpm}] = work;
+    else
+      publish_point(setpoint_rpm, rep, work, 0, 0);
     return;
   }
   if (phase != "tare") return;
@@ -97,14 +100,15 @@ std::string describe_event(run::EventKind kind, const std::string& payload_json)
       }
       case EventKind::speed_estimate: {
         const auto e = p.get<event::SpeedEstimate>();
-        return fmt::format("the drive's speed estimate is {:.1f} rpm at a setpoint of {:g} rpm ({:+.1f} %)", e.estimate_rpm,
-                           e.setpoint_rpm, e.error_pct);
+        return fmt::format("the drive's speed estimate is {:.1f} rpm at a setpoint of {:g} rpm ({:+.1f} %)",
+                           e.estimate_rpm, e.setpoint_rpm, e.error_pct);
       }
       case EventKind::drive_fault: {
         const auto e = p.get<event::DriveFault>();
         return fmt::format("drive fault {}: {}", e.fault, e.meaning);
       }
-      case EventKind::drive_enabled: return fmt::format("drive enabled (address {})", p.get<event::DriveEnabled>().address);
+      case EventKind::drive_enabled:
+        return fmt::format("drive enabled (address {})", p.get<event::DriveEnabled>().address);
       case EventKind::drive_stopped:
         return fmt::format("drive stopped and inhibited ({})",
                            p.get<event::DriveStopped>().acknowledged ? "acknowledged" : "broadcast, not acknowledged");
@@ -113,9 +117,11 @@ std::string describe_event(run::EventKind kind, const std::string& payload_json)
         return fmt::format("amplifier {} at {:g} Hz", e.identity, e.rate_hz);
       }
       case EventKind::drive_inhibited:
-        if (p.contains("reason") && p["reason"].is_string()) return "drive inhibited: " + p.get<event::DriveInhibited>().reason;
+        if (p.contains("reason") && p["reason"].is_string())
+          return "drive inhibited: " + p.get<event::DriveInhibited>().reason;
         break;
-      default: break;
+      default:
+        break;
     }
   } catch (const json::exception&) {
     // A payload of another shape (a store written by another version): shown as it is below.

@@ -13,7 +13,6 @@ double Ft_for_tau(const profile::Geometry& g, double tau_Pa) {
   return tau_Pa * 2 * std::numbers::pi * (ro * ro * ro - ri * ri * ri) / (3 * arm);  // Eq. 3 solved for F_t
 }
 
-
 double cell_torque_Nm(const profile::Geometry& g, double Ft_N) {
   return Ft_N * g.moment_arm_mm * 1e-3;  // torque balance at the moment arm (Opalinski et al. 2016, Eq. 3)
 }

@@ -17,15 +17,15 @@ namespace rheo::plant {
 
 // The bed and the rig as an effect sees them at one instant.
 struct BedConditions {
-  double cell_rpm = 0;            // the cell's actual speed (after the drive's slip)
-  double gamma_dot_per_s = 0;     // nominal shear rate π D_m n / (60 δ) (Eq. 2)
-  double sigma_Pa = 0;            // normal stress on the bed
-  double bed_height_mm = 0;       // δ now
-  double moisture_pct = 0;        // wet basis, now
+  double cell_rpm = 0;         // the cell's actual speed (after the drive's slip)
+  double gamma_dot_per_s = 0;  // nominal shear rate π D_m n / (60 δ) (Eq. 2)
+  double sigma_Pa = 0;         // normal stress on the bed
+  double bed_height_mm = 0;    // δ now
+  double moisture_pct = 0;     // wet basis, now
   double moisture_at_fill_pct = 0;
-  double temperature_C = 22;      // the bed now (plant thermal state)
+  double temperature_C = 22;  // the bed now (plant thermal state)
   double ambient_C = 22;
-  double time_s = 0;              // since the plant started
+  double time_s = 0;  // since the plant started
   double time_since_fill_s = 0;
   double particle_d_mm = 0.3;
   double particle_density_kg_m3 = 1450;

@@ -66,28 +66,29 @@ EffectSpec parse_effect_spec(const std::string& text, const std::string& option)
   std::size_t start = 0;
   while (start <= rest.size()) {
     const auto comma = rest.find(',', start);
-    const std::string item = trimmed(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    const std::string item =
+        trimmed(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     start = comma == std::string::npos ? rest.size() + 1 : comma + 1;
     if (item.empty()) continue;
     const auto eq = item.find('=');
     if (eq == std::string::npos)
       throw InputError({option, 0, ""}, fmt::format("{}: expected name=value, got '{}'; {} takes {}", spec.id, item,
-                                                     spec.id, parameter_list(type)));
+                                                    spec.id, parameter_list(type)));
     const std::string name = trimmed(item.substr(0, eq)), value_text = trimmed(item.substr(eq + 1));
     const EffectParameter* parameter = nullptr;
     for (const auto& p : type.parameters)
       if (p.name == name) parameter = &p;
     if (parameter == nullptr)
       throw InputError({option, 0, ""}, fmt::format("{}: unknown parameter '{}'; {} takes {}", spec.id, name, spec.id,
-                                                     parameter_list(type)));
+                                                    parameter_list(type)));
     double value = 0;
     const auto [end, ec] = std::from_chars(value_text.data(), value_text.data() + value_text.size(), value);
     if (ec != std::errc{} || end != value_text.data() + value_text.size() || !std::isfinite(value))
-      throw InputError({option, 0, ""},
-                       fmt::format("{}: {} must be a number ({}), got '{}'", spec.id, name, range_text(*parameter), value_text));
+      throw InputError({option, 0, ""}, fmt::format("{}: {} must be a number ({}), got '{}'", spec.id, name,
+                                                    range_text(*parameter), value_text));
     if (value < parameter->min || value > parameter->max)
       throw InputError({option, 0, ""}, fmt::format("{}: {} = {} is outside its physical range {}", spec.id, name,
-                                                     value_text, range_text(*parameter)));
+                                                    value_text, range_text(*parameter)));
     spec.values[name] = value;
   }
   return spec;

@@ -143,10 +143,11 @@ void RigPlant::advance(double t_s, double cell_speed_rpm) {
   state_.delta_mm += (aim.delta_mm - state_.delta_mm) * k;
   // The bed's heat balance (BedThermal), exact over the interval at constant power: P = τ A v at
   // the mean diameter, v = π D_m n / 60.
-  const double power_W = goal.bed_tau_Pa * reduction::annulus_area_m2(rig_.geometry) * std::numbers::pi * rig_.geometry.mean_diameter_mm * 1e-3 *
-                         std::max(0.0, cell_speed_rpm) / 60;
+  const double power_W = goal.bed_tau_Pa * reduction::annulus_area_m2(rig_.geometry) * std::numbers::pi *
+                         rig_.geometry.mean_diameter_mm * 1e-3 * std::max(0.0, cell_speed_rpm) / 60;
   const double equilibrium_C = thermal_.ambient_C + power_W / thermal_.heat_loss_W_K;
-  temperature_C_ += (equilibrium_C - temperature_C_) * (1 - std::exp(-thermal_.heat_loss_W_K * dt / thermal_.heat_capacity_J_K));
+  temperature_C_ +=
+      (equilibrium_C - temperature_C_) * (1 - std::exp(-thermal_.heat_loss_W_K * dt / thermal_.heat_capacity_J_K));
   for (const auto& e : effects_) moisture_pct_ += dt * e->moisture_rate_pct_per_s(goal.conditions);
   moisture_pct_ = std::max(0.0, moisture_pct_);
   ++steps_;
@@ -171,7 +172,8 @@ PlantReadings RigPlant::read(std::uint64_t sample_index) const {
     const double sd = e->Ft_noise_sd_N(now_);
     extra_variance += sd * sd;
   }
-  const double extra_Ft = extra_variance > 0 ? std::sqrt(extra_variance) * gaussian(seed_, effect_noise_channel, sample_index) : 0.0;
+  const double extra_Ft =
+      extra_variance > 0 ? std::sqrt(extra_variance) * gaussian(seed_, effect_noise_channel, sample_index) : 0.0;
   return {state_.Fn_N + drift + offsets.Fn_N + noise_.force_sd_N * gaussian(seed_, 0, sample_index),
           state_.Ft_N + drift + offsets.Ft_N + extra_Ft + noise_.force_sd_N * gaussian(seed_, 1, sample_index),
           state_.delta_mm + noise_.height_sd_mm * gaussian(seed_, 2, sample_index)};

@@ -51,9 +51,9 @@ struct FillScatter {
 };
 
 struct BedFill {
-  int number = 0;              // 1 = the first fill; 0 = the nominal bed (no fill drawn yet)
+  int number = 0;                // 1 = the first fill; 0 = the nominal bed (no fill drawn yet)
   double packing_deviation = 0;  // ε
-  PowderModel powder;          // the nominal powder with this fill's μ_s and bed height
+  PowderModel powder;            // the nominal powder with this fill's μ_s and bed height
 };
 
 // Fill `number` (1, 2, ...) of `nominal` under `scatter`, seeded by `seed`.
@@ -107,7 +107,7 @@ class RigPlant {
   profile::RigProfile rig_;
   PowderModel powder_;  // nominal
   FillScatter fill_scatter_;
-  BedFill fill_;         // the bed in the cell
+  BedFill fill_;  // the bed in the cell
   SealFriction seal_;
   TransducerNoise noise_;
   std::uint64_t seed_;

@@ -36,9 +36,7 @@ class TableReader {
     if (auto v = node->value_exact<int64_t>()) return static_cast<double>(*v);
     fail(key, "expected a number");
   }
-  double number_or(std::string_view key, double fallback) const {
-    return table_.get(key) ? number(key) : fallback;
-  }
+  double number_or(std::string_view key, double fallback) const { return table_.get(key) ? number(key) : fallback; }
   double positive(std::string_view key) const {
     double v = number(key);
     if (!(v > 0)) fail(key, "expected a positive number, got " + format(v));
@@ -54,8 +52,8 @@ class TableReader {
     auto v = node->value_exact<int64_t>();
     if (!v) fail(key, "expected an integer");
     if (*v < lo || *v > hi)
-      fail(key, "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                    ", got " + std::to_string(*v));
+      fail(key, "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                    std::to_string(*v));
     return static_cast<long>(*v);
   }
   std::string text(std::string_view key) const {
@@ -140,7 +138,8 @@ Channel parse_channel(const TableReader& channels, std::string_view role, std::s
   c.range_mV_per_V = t.positive("range_mV_per_V");
   c.nominal_value = t.positive("nominal_value");
   c.unit = t.text("unit");
-  if (c.unit != unit) t.fail("unit", "expected \"" + std::string(unit) + "\" for " + std::string(role) + ", got \"" + c.unit + "\"");
+  if (c.unit != unit)
+    t.fail("unit", "expected \"" + std::string(unit) + "\" for " + std::string(role) + ", got \"" + c.unit + "\"");
   c.sensitivity_mV_per_V = t.positive("sensitivity_mV_per_V");
   c.zero_mV_per_V = t.number_or("zero_mV_per_V", 0.0);
   c.accuracy_class_pct = t.number_or("accuracy_class_pct", 0.0);
@@ -188,8 +187,8 @@ RigProfile parse_profile(std::string_view toml_text, const std::string& source_n
   p.geometry.moment_arm_mm = g.positive("moment_arm_mm");
   p.geometry.plate_weight_N = g.non_negative("plate_weight_N");
   if (p.geometry.inner_radius_mm >= p.geometry.outer_radius_mm)
-    g.fail("inner_radius_mm", "expected inner_radius_mm < outer_radius_mm (" +
-                                  std::to_string(p.geometry.outer_radius_mm) + ")");
+    g.fail("inner_radius_mm",
+           "expected inner_radius_mm < outer_radius_mm (" + std::to_string(p.geometry.outer_radius_mm) + ")");
   const double d = p.geometry.mean_diameter_mm;
   if (d < 2 * p.geometry.inner_radius_mm || d > 2 * p.geometry.outer_radius_mm)
     g.fail("mean_diameter_mm", "expected a diameter between 2*inner_radius_mm and 2*outer_radius_mm");
@@ -205,7 +204,8 @@ RigProfile parse_profile(std::string_view toml_text, const std::string& source_n
   p.amplifier.filter_cutoff_hz = a.positive("filter_cutoff_hz");
   if (a.has("assumptions")) {
     TableReader assumptions = a.table("assumptions");
-    for (const auto& [key, node] : assumptions.raw()) p.amplifier.assumptions[std::string(key.str())] = assumptions.number(key.str());
+    for (const auto& [key, node] : assumptions.raw())
+      p.amplifier.assumptions[std::string(key.str())] = assumptions.number(key.str());
   }
 
   TableReader ch = top.table("channels");
@@ -216,14 +216,16 @@ RigProfile parse_profile(std::string_view toml_text, const std::string& source_n
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j)
       if (all[i]->amplifier_channel == all[j]->amplifier_channel)
-        ch.table(all[j]->role).fail("amplifier_channel", "channel " + std::to_string(all[j]->amplifier_channel) +
-                                                             " is already used by " + all[i]->role);
+        ch.table(all[j]->role)
+            .fail("amplifier_channel",
+                  "channel " + std::to_string(all[j]->amplifier_channel) + " is already used by " + all[i]->role);
 
   TableReader dr = top.table("drive");
   p.drive.model = dr.text("model");
   p.drive.link = parse_link(dr);
   p.drive.address = static_cast<int>(dr.integer("address", 1, 99));
-  if (p.drive.address % 10 == 0) dr.fail("address", "expected a single LECOM address (01-99, not a multiple of 10: those are group addresses)");
+  if (p.drive.address % 10 == 0)
+    dr.fail("address", "expected a single LECOM address (01-99, not a multiple of 10: those are group addresses)");
   p.drive.motor_pole_pairs = static_cast<int>(dr.integer("motor_pole_pairs", 1, 12));
   p.drive.rated_slip_rpm = dr.non_negative("rated_slip_rpm");
   p.drive.rated_torque_Nm = dr.positive("rated_torque_Nm");
@@ -254,13 +256,13 @@ RigProfile parse_profile(std::string_view toml_text, const std::string& source_n
   p.steady_state.window_s = ss.positive("window_s");
   p.steady_state.max_drift_N = ss.positive("max_drift_N");
   p.steady_state.max_drift_rel = ss.non_negative("max_drift_rel");
-  if (ss.has("drift_z")) p.steady_state.drift_z = ss.non_negative("drift_z");  // optional: profiles before it keep working
+  if (ss.has("drift_z"))
+    p.steady_state.drift_z = ss.non_negative("drift_z");  // optional: profiles before it keep working
   p.steady_state.max_sd_N = ss.positive("max_sd_N");
   p.steady_state.max_sd_rel = ss.non_negative("max_sd_rel");
   p.steady_state.min_dwell_s = ss.non_negative("min_dwell_s");
   p.steady_state.max_dwell_s = ss.positive("max_dwell_s");
-  if (p.steady_state.max_dwell_s <= p.steady_state.window_s)
-    ss.fail("max_dwell_s", "expected max_dwell_s > window_s");
+  if (p.steady_state.max_dwell_s <= p.steady_state.window_s) ss.fail("max_dwell_s", "expected max_dwell_s > window_s");
   return p;
 }
 
@@ -308,18 +310,24 @@ RigProfile resolve_profile(const std::string& file_or_id) {
 
 std::string_view to_string(Parity parity) {
   switch (parity) {
-    case Parity::none: return "none";
-    case Parity::even: return "even";
-    case Parity::odd: return "odd";
+    case Parity::none:
+      return "none";
+    case Parity::even:
+      return "even";
+    case Parity::odd:
+      return "odd";
   }
   return "?";
 }
 
 std::string_view to_string(Bridge bridge) {
   switch (bridge) {
-    case Bridge::full: return "full";
-    case Bridge::half: return "half";
-    case Bridge::quarter: return "quarter";
+    case Bridge::full:
+      return "full";
+    case Bridge::half:
+      return "half";
+    case Bridge::quarter:
+      return "quarter";
   }
   return "?";
 }

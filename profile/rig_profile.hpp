@@ -16,14 +16,14 @@ struct Geometry {
   double inner_radius_mm = 0;   // R_i
   double mean_diameter_mm = 0;  // d in Eq. 4 (u = π d n)
   double annulus_depth_mm = 0;
-  double moment_arm_mm = 0;     // L in Eq. 3
-  double plate_weight_N = 0;    // W in Eqs. 1-2
+  double moment_arm_mm = 0;   // L in Eq. 3
+  double plate_weight_N = 0;  // W in Eqs. 1-2
 };
 
 enum class Parity { none, even, odd };
 
 struct SerialLink {
-  std::string port;          // "/dev/ttyS0", "tcp:HOST:PORT", or a pty path
+  std::string port;  // "/dev/ttyS0", "tcp:HOST:PORT", or a pty path
   unsigned baud = 9600;
   unsigned data_bits = 8;
   Parity parity = Parity::even;
@@ -35,9 +35,9 @@ enum class Bridge { full, half, quarter };
 // One transducer on one amplifier channel. physical = nominal_value * (reading_mV_per_V -
 // zero_mV_per_V) / sensitivity_mV_per_V: the linear calibration of a bridge transducer.
 struct Channel {
-  std::string role;                 // "normal_force", "tangential_force", "bed_height"
-  std::string transducer;           // "HBM U9B 200 N"
-  int amplifier_channel = 0;        // SPIDER8 channel 0..7 (+10 per chained device)
+  std::string role;           // "normal_force", "tangential_force", "bed_height"
+  std::string transducer;     // "HBM U9B 200 N"
+  int amplifier_channel = 0;  // SPIDER8 channel 0..7 (+10 per chained device)
   Bridge bridge = Bridge::full;
   double range_mV_per_V = 3;        // amplifier measuring range
   double nominal_value = 0;         // rated force or displacement, in `unit`
@@ -48,11 +48,11 @@ struct Channel {
 };
 
 struct Amplifier {
-  std::string model;                 // "HBM SPIDER8"
-  SerialLink link;                   // power-on settings (9600 8E1 always works)
-  unsigned operating_baud = 9600;    // switched to with BDR after EST?
+  std::string model;               // "HBM SPIDER8"
+  SerialLink link;                 // power-on settings (9600 8E1 always works)
+  unsigned operating_baud = 9600;  // switched to with BDR after EST?
   double sample_rate_hz = 50;
-  std::string filter = "bessel";     // "mean", "butterworth", "bessel"
+  std::string filter = "bessel";  // "mean", "butterworth", "bessel"
   double filter_cutoff_hz = 5;
   // Overrides of the amplifier's unverified protocol assumptions (daq/spider8/assumptions.hpp),
   // [amplifier.assumptions] name = number; the driver names the key of an unknown one.
@@ -60,21 +60,21 @@ struct Amplifier {
 };
 
 struct Drive {
-  std::string model;                  // "Lenze 8200 vector"
+  std::string model;  // "Lenze 8200 vector"
   SerialLink link;
-  int address = 1;                    // LECOM C0009
+  int address = 1;  // LECOM C0009
   int motor_pole_pairs = 2;
-  double rated_slip_rpm = 0;          // motor-shaft slip at rated torque
-  double rated_torque_Nm = 0;         // motor-shaft rated torque (slip model)
-  double gear_ratio = 1;              // motor rpm / cell rpm (i on the nameplate)
-  double max_frequency_hz = 50;       // C0011
-  double accel_time_s = 1;            // C0012
-  double decel_time_s = 1;            // C0013
-  bool slip_compensation = false;     // drive compensates slip (C0021 set) or host estimates it
-  double comm_timeout_ms = 100;       // reply timeout per telegram
+  double rated_slip_rpm = 0;       // motor-shaft slip at rated torque
+  double rated_torque_Nm = 0;      // motor-shaft rated torque (slip model)
+  double gear_ratio = 1;           // motor rpm / cell rpm (i on the nameplate)
+  double max_frequency_hz = 50;    // C0011
+  double accel_time_s = 1;         // C0012
+  double decel_time_s = 1;         // C0013
+  bool slip_compensation = false;  // drive compensates slip (C0021 set) or host estimates it
+  double comm_timeout_ms = 100;    // reply timeout per telegram
   unsigned retries = 2;
-  double watchdog_s = 0;              // communication monitoring on the drive; 0 = off
-  std::map<std::string, int> codes;   // overrides of the LECOM code table, name -> code number
+  double watchdog_s = 0;             // communication monitoring on the drive; 0 = off
+  std::map<std::string, int> codes;  // overrides of the LECOM code table, name -> code number
 };
 
 struct Speed {
@@ -92,17 +92,17 @@ struct SteadyState {
   double window_s = 10;
   double max_drift_N = 0.05;
   double max_drift_rel = 0.01;
-  double drift_z = 4.0;       // 0: any drift above the floor is unsteady (the fixed threshold of old)
+  double drift_z = 4.0;  // 0: any drift above the floor is unsteady (the fixed threshold of old)
   double max_sd_N = 0.10;
   double max_sd_rel = 0.02;
-  double min_dwell_s = 20;    // never call a segment steady before this
-  double max_dwell_s = 120;   // a live run gives up (and says so) after this
+  double min_dwell_s = 20;   // never call a segment steady before this
+  double max_dwell_s = 120;  // a live run gives up (and says so) after this
 };
 
 struct RigProfile {
-  std::string id;          // file name without extension
+  std::string id;  // file name without extension
   std::string name;
-  std::string reference;   // where the numbers come from
+  std::string reference;  // where the numbers come from
   bool hypothetical = false;
   Geometry geometry;
   Amplifier amplifier;

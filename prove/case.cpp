@@ -1,13 +1,12 @@
 #include "prove/case.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <tuple>
-
-#include <Eigen/Dense>
 
 #include "forcelog/write.hpp"
 #include "prove/random.hpp"
@@ -66,8 +65,9 @@ Design design_of(const std::string& name) {
       l.repetitions = 2;
       d.logs.push_back(l);
     }
-    d.text = "σ series: three logs with 0, 12 and 30 N added on the plate (σ ≈ 7.6, 13.3, 22 kPa), 14 % moisture, "
-             "δ = 3 mm, 8 speeds up, 2 fills each, tare at every speed";
+    d.text =
+        "σ series: three logs with 0, 12 and 30 N added on the plate (σ ≈ 7.6, 13.3, 22 kPa), 14 % moisture, "
+        "δ = 3 mm, 8 speeds up, 2 fills each, tare at every speed";
   } else if (name == "sigma_series_current") {
     for (double load : {0.0, 30.0}) {
       auto l = base_log();
@@ -76,8 +76,9 @@ Design design_of(const std::string& name) {
       l.current_channel = true;
       d.logs.push_back(l);
     }
-    d.text = "two logs with 0 and 30 N added (σ ≈ 7.6, 22 kPa), inverter current recorded, δ = 3 mm, 8 speeds up, "
-             "2 fills each";
+    d.text =
+        "two logs with 0 and 30 N added (σ ≈ 7.6, 22 kPa), inverter current recorded, δ = 3 mm, 8 speeds up, "
+        "2 fills each";
   } else if (name == "two_heights" || name == "two_heights_tare_first_last") {
     for (double height : {3.0, 5.0}) {
       auto l = base_log();
@@ -96,13 +97,15 @@ Design design_of(const std::string& name) {
       l.temp_channel = true;
       d.logs.push_back(l);
     }
-    d.text = "moisture series: 11, 14 and 17 % at the plate only, δ = 3 mm, bed thermocouple, 8 speeds up, 2 fills each";
+    d.text =
+        "moisture series: 11, 14 and 17 % at the plate only, δ = 3 mm, bed thermocouple, 8 speeds up, 2 fills each";
   } else if (name == "drift_check") {
     auto l = base_log();
     l.speeds_rpm = up_down(true);
     d.logs = {l};
-    d.text = "one log, up-down sweep with the 40 rpm reference speed repeated at the start, the top and the end, 3 fills, "
-             "tare at every speed, moisture measured after the run";
+    d.text =
+        "one log, up-down sweep with the 40 rpm reference speed repeated at the start, the top and the end, 3 fills, "
+        "tare at every speed, moisture measured after the run";
   } else if (name == "heating_check") {
     auto l = base_log();
     l.speeds_rpm = up_down(true);
@@ -121,10 +124,9 @@ using Strings = std::vector<std::string>;
 }  // namespace
 
 const std::vector<std::string>& design_names() {
-  static const std::vector<std::string> names = {"standard",        "standard_tare_first_last", "single_rep_up",
-                                                 "sigma_series",    "sigma_series_current",     "two_heights",
-                                                 "two_heights_tare_first_last", "moisture_series", "drift_check",
-                                                 "heating_check"};
+  static const std::vector<std::string> names = {
+      "standard",    "standard_tare_first_last",    "single_rep_up",   "sigma_series", "sigma_series_current",
+      "two_heights", "two_heights_tare_first_last", "moisture_series", "drift_check",  "heating_check"};
   return names;
 }
 
@@ -139,7 +141,8 @@ const std::vector<EffectInfo>& effect_catalogue() {
        "viscous excess of Boyer's μ(J), J = η γ̇/σ"},
       {"rate_dependent_friction", "friction_drop", "1", 0.01, 0.3, "sigma_series", "standard",
        Strings{"rate_dependent_friction", "capillary_cohesion", "wall_slip", "frictional_heating"},
-       "contact friction μ∞ + (μ0−μ∞)/(1+(v/v_c)^m) in v = c_v γ̇ d, half of it in the bulk; stick-slip noise below v_c"},
+       "contact friction μ∞ + (μ0−μ∞)/(1+(v/v_c)^m) in v = c_v γ̇ d, half of it in the bulk; stick-slip noise below "
+       "v_c"},
       {"rolling_resistance", "mu_r", "1", 0.005, 0.15, "standard", "standard",
        Strings{"rolling_resistance", "seal_friction"},
        "rate-independent rise of τ/σ ≈ μ_r and a looser sheared bed: a level change the calibration absorbs"},
@@ -155,9 +158,9 @@ const std::vector<EffectInfo>& effect_catalogue() {
       {"shear_localisation", "band_width_mm", "mm", 1.0, 2.8, "two_heights", "standard",
        Strings{"shear_localisation", "wall_slip", "motor_slip", "radial_rate_variation"},
        "a shear band of width w_b < δ: the true rate is γ̇ δ/w_b"},
-      {"dilatancy", "dphi_dI", "1", 0.05, 0.6, "sigma_series", "",
-       Strings{"dilatancy"},
-       "φ(I) = φ_DEM − Δφ I beyond the DEM's own, δ ∝ 1/φ; LVDT transients over a strain γ_c with Taylor's dilatancy stress"},
+      {"dilatancy", "dphi_dI", "1", 0.05, 0.6, "sigma_series", "", Strings{"dilatancy"},
+       "φ(I) = φ_DEM − Δφ I beyond the DEM's own, δ ∝ 1/φ; LVDT transients over a strain γ_c with Taylor's dilatancy "
+       "stress"},
       {"motor_slip", "slip_rpm_per_N", "rpm/N", 0.03, 1.0, "sigma_series_current", "standard",
        Strings{"motor_slip", "shear_localisation", "wall_slip"},
        "uncompensated slip: the cell turns slower by k F_t while n_rpm keeps the setpoint; current ∝ torque"},
@@ -234,16 +237,18 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
   };
   std::vector<VisitPair> pairs;
   for (std::size_t k = 0; k < logs.size(); ++k) {
-    const auto ra = reduction::reduce_log(record_log(logs[k], a, cal, curve, rig, splitmix64(seed_a + 1 + k), recording).log, rig, options);
-    const auto rb = reduction::reduce_log(record_log(logs[k], b, cal, curve, rig, splitmix64(seed_b + 1 + k), recording).log, rig, options);
+    const auto ra = reduction::reduce_log(
+        record_log(logs[k], a, cal, curve, rig, splitmix64(seed_a + 1 + k), recording).log, rig, options);
+    const auto rb = reduction::reduce_log(
+        record_log(logs[k], b, cal, curve, rig, splitmix64(seed_b + 1 + k), recording).log, rig, options);
     const auto kb = keys(rb);
     for (const auto& [key, i] : keys(ra)) {
       const auto it = kb.find(key);
       if (it == kb.end()) continue;
       const auto& va = ra.repetitions[i];
       const auto& vb = rb.repetitions[it->second];
-      pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio, ra.segments[va.segment_index].delta_mm.mean,
-                       rb.segments[vb.segment_index].delta_mm.mean});
+      pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio,
+                       ra.segments[va.segment_index].delta_mm.mean, rb.segments[vb.segment_index].delta_mm.mean});
     }
   }
   return pairs;
@@ -251,7 +256,8 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
 
 // Residuals of y after least squares on one level per fill and, when given, a common slope on x:
 // what no calibration (a level per curve, a scale) and no fill offset can take up.
-std::vector<double> beyond_fills(const std::vector<VisitPair>& pairs, const std::vector<double>& y, const std::vector<double>* x) {
+std::vector<double> beyond_fills(const std::vector<VisitPair>& pairs, const std::vector<double>& y,
+                                 const std::vector<double>* x) {
   std::map<int, int> column;
   for (const auto& p : pairs) column.emplace(p.fill, static_cast<int>(column.size()));
   const auto n = static_cast<Eigen::Index>(pairs.size());
@@ -276,7 +282,8 @@ struct VisitNoise {
 
 VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
                        const profile::RigProfile& rig, std::uint64_t seed) {
-  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed1), splitmix64(seed ^ 0x5eed2), {});
+  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed1),
+                                   splitmix64(seed ^ 0x5eed2), {});
   std::vector<double> dr, dd;
   for (const auto& p : pairs) dr.push_back(p.ratio_a - p.ratio_b), dd.push_back(p.delta_a_mm - p.delta_b_mm);
   auto robust_sd = [&](const std::vector<double>& d) {
@@ -294,7 +301,8 @@ VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& ca
 // the fills' own levels take up. `ratio` is the largest τ/σ difference after the least-squares
 // calibration e ≈ a + b n (b held to 0.8-1.3); `noncentrality` is Σ(r/σ_visit)² over τ/σ and δ.
 Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, const Calibration& cal,
-                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed, const VisitNoise& noise) {
+                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed,
+                     const VisitNoise& noise) {
   LogRecordingOptions clean;
   clean.force_noise_N = 0;
   clean.height_noise_mm = 0;
@@ -326,7 +334,8 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, c
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < with.size(); ++i) mx += without[i] / m, my += with[i] / m;
   double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < with.size(); ++i) sxx += (without[i] - mx) * (without[i] - mx), sxy += (without[i] - mx) * (with[i] - my);
+  for (std::size_t i = 0; i < with.size(); ++i)
+    sxx += (without[i] - mx) * (without[i] - mx), sxy += (without[i] - mx) * (with[i] - my);
   const double b = std::clamp(sxx > 1e-12 ? sxy / sxx : 1.0, 0.8, 1.3);
   const double a = my - b * mx;
   for (std::size_t i = 0; i < with.size(); ++i) s.ratio = std::max(s.ratio, std::abs(with[i] - a - b * without[i]));
@@ -354,7 +363,8 @@ std::vector<CaseSpec> draw_cases(int n, std::uint64_t seed, const std::vector<st
   for (int k = 0; k < n - nulls; ++k) {
     if (order.empty()) {
       order = ids;
-      for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
+      for (std::size_t i = order.size(); i > 1; --i)
+        std::swap(order[i - 1], order[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
     }
     CaseSpec s;
     s.effect = order.back();
@@ -372,7 +382,8 @@ std::vector<CaseSpec> draw_cases(int n, std::uint64_t seed, const std::vector<st
     s.design = design_names()[static_cast<std::size_t>(rng.below(static_cast<int>(design_names().size())))];
     specs.push_back(s);
   }
-  for (std::size_t i = specs.size(); i > 1; --i) std::swap(specs[i - 1], specs[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
+  for (std::size_t i = specs.size(); i > 1; --i)
+    std::swap(specs[i - 1], specs[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
   for (auto& s : specs) s.seed = splitmix64(rng.bits());
   return specs;
 }
@@ -404,7 +415,8 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   truth.seed = spec.seed;
 
   const double x_ref = design.logs.front().moisture_pct;
-  const double sigma_ref = (rig.geometry.plate_weight_N + design.logs.front().added_load_N) / reduction::annulus_area_m2(rig.geometry);
+  const double sigma_ref =
+      (rig.geometry.plate_weight_N + design.logs.front().added_load_N) / reduction::annulus_area_m2(rig.geometry);
   const std::string& e = spec.effect;
   // The hidden mechanism at size `s`; its secondary draws come from a copy of the case's stream so
   // that every trial size of the detection-limit search sees the same ones.
@@ -417,8 +429,11 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       h.wet_contact_share = s / capillary_cohesion_Pa(material, x_ref, 1);
       const bool limited = r.uniform() < 0.5;
       h.formation_time_s = limited ? h.contact_time_k / r.log_uniform(30, 300) : 1e-5;
-      p = {{"cohesion_Pa", s}, {"wet_contact_share", h.wet_contact_share}, {"formation_time_s", h.formation_time_s},
-           {"contact_time_k", h.contact_time_k}, {"moisture_pct", x_ref}};
+      p = {{"cohesion_Pa", s},
+           {"wet_contact_share", h.wet_contact_share},
+           {"formation_time_s", h.formation_time_s},
+           {"contact_time_k", h.contact_time_k},
+           {"moisture_pct", x_ref}};
     } else if (e == "bridge_lubrication") {
       h.eta_Pa_s = s;
       p = {{"eta_Pa_s", s}};
@@ -427,8 +442,11 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       const double gd_c = r.log_uniform(15, 250);
       h.slip_speed_c_m_s = h.slip_speed_factor * gd_c * material.d_mm * 1e-3;
       h.stribeck_exponent = r.uniform(2, 4);
-      p = {{"friction_drop", s}, {"slip_speed_c_m_s", h.slip_speed_c_m_s}, {"transition_rate_per_s", gd_c},
-           {"stribeck_exponent", h.stribeck_exponent}, {"slip_speed_factor", h.slip_speed_factor}};
+      p = {{"friction_drop", s},
+           {"slip_speed_c_m_s", h.slip_speed_c_m_s},
+           {"transition_rate_per_s", gd_c},
+           {"stribeck_exponent", h.stribeck_exponent},
+           {"slip_speed_factor", h.slip_speed_factor}};
     } else if (e == "rolling_resistance") {
       h.mu_r = s;
       p = {{"mu_r", s}};
@@ -458,13 +476,16 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       h.seal_load_N_per_kPa = s;
       h.seal_stribeck_N = 10 * s;
       h.seal_stribeck_rpm = r.log_uniform(15, 80);
-      p = {{"seal_load_N_per_kPa", s}, {"seal_stribeck_N", h.seal_stribeck_N}, {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
+      p = {{"seal_load_N_per_kPa", s},
+           {"seal_stribeck_N", h.seal_stribeck_N},
+           {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
     } else if (e == "wall_slip") {
       // μ_w below the bulk's highest τ/σ on this design's first log by the drawn deficit.
       double bulk_max = 0;
       for (double rpm : sweep_rpm) {
         const double gd = reduction::shear_rate_per_s(rig.geometry, rpm, design.logs.front().bed_height_mm);
-        bulk_max = std::max(bulk_max, bed_ratio(Hidden{}, cal, curve, material, gd, sigma_ref, x_ref, material.ambient_C, x_ref));
+        bulk_max = std::max(bulk_max,
+                            bed_ratio(Hidden{}, cal, curve, material, gd, sigma_ref, x_ref, material.ambient_C, x_ref));
       }
       h.mu_w = (1 - s) * bulk_max;
       h.mu_w_clog_rise = r.uniform(0, 0.08);
@@ -492,7 +513,8 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   double size = spec.size;
   const VisitNoise noise = null_case ? VisitNoise{} : visit_noise(design.logs, cal, curve, rig, spec.seed);
   if (!null_case && spec.above_detection_limit) {
-    const double u = std::clamp(std::log(spec.size / info->size_min) / std::log(info->size_max / info->size_min), 0.0, 1.0);
+    const double u =
+        std::clamp(std::log(spec.size / info->size_min) / std::log(info->size_max / info->size_min), 0.0, 1.0);
     std::map<std::string, double> scratch;
     auto visible = [&](double trial) {
       const Signal sg = effect_signal(design.logs, hidden_at(trial, scratch), cal, curve, rig, spec.seed, noise);
@@ -522,7 +544,8 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   } else {
     truth.size_parameter = info->size_parameter;
     truth.size_unit = info->unit;
-    truth.design_separates = !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
+    truth.design_separates =
+        !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
     const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed, noise);
     truth.signal_noncentrality = signal.noncentrality;
     truth.visit_noise_ratio = noise.ratio;
@@ -537,8 +560,10 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       truth.expected.push_back({"unidentifiable", e});
       truth.confusable_with = info->look_alikes;
     }
-    if (!truth.design_separates) truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
-    else truth.design_text += "; this design separates " + e;
+    if (!truth.design_separates)
+      truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
+    else
+      truth.design_text += "; this design separates " + e;
     if (!truth.detectable) {
       truth.expected.push_back({"none", ""});
       truth.design_text += "; too small to see on this design (footprint λ below 25 visit-noise units)";
@@ -555,7 +580,10 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
 }
 
 nlohmann::json to_json(const CaseSpec& s) {
-  return {{"effect", s.effect}, {"size", s.size}, {"design", s.design}, {"seed", s.seed},
+  return {{"effect", s.effect},
+          {"size", s.size},
+          {"design", s.design},
+          {"seed", s.seed},
           {"above_detection_limit", s.above_detection_limit}};
 }
 
@@ -604,7 +632,8 @@ Truth truth_from_json(const nlohmann::json& j) {
   t.design = j.value("design", std::string{});
   t.design_text = j.value("design_text", std::string{});
   if (j.contains("expected"))
-    for (const auto& e : j["expected"]) t.expected.push_back({e.at("verdict").get<std::string>(), e.value("effect", std::string{})});
+    for (const auto& e : j["expected"])
+      t.expected.push_back({e.at("verdict").get<std::string>(), e.value("effect", std::string{})});
   if (j.contains("confusable_with")) t.confusable_with = j["confusable_with"].get<std::vector<std::string>>();
   if (j.contains("parameters")) t.parameters = j["parameters"].get<std::map<std::string, double>>();
   if (j.contains("calibration")) {

@@ -8,10 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "forcelog/force_log.hpp"
 #include "profile/rig_profile.hpp"
@@ -45,22 +44,22 @@ struct ExpectedVerdict {
 struct Truth {
   std::string effect = "none";
   double size = 0;
-  std::string size_parameter;  // the physical main parameter, e.g. "cohesion_Pa"
-  std::string size_unit;       // e.g. "Pa"
-  bool identifiable = true;    // design_separates && detectable
+  std::string size_parameter;    // the physical main parameter, e.g. "cohesion_Pa"
+  std::string size_unit;         // e.g. "Pa"
+  bool identifiable = true;      // design_separates && detectable
   bool design_separates = true;  // the design is the one that tells the effect from its look-alikes
-  bool detectable = true;      // the effect's signal (below) is above what noise and calibration hide
-  double detection_limit = 0;  // the smallest detectable size on this design (0: not searched; size_max: none)
+  bool detectable = true;        // the effect's signal (below) is above what noise and calibration hide
+  double detection_limit = 0;    // the smallest detectable size on this design (0: not searched; size_max: none)
   // Largest change the effect makes to a visit's reduced τ/σ (one work segment with its tare),
   // noise-free, after the best calibration ratio·b + a (b in 0.8-1.3) over all the case's
   // visits; and to a visit's bed height.
   double signal_ratio = 0;
   double signal_noncentrality = 0;  // λ = Σ(r/σ_visit)² of the footprint beyond calibration and fill levels
   double visit_noise_ratio = 0, visit_noise_delta_mm = 0;  // the design's visit noise σ_visit
-  double signal_ratio_raw = 0;  // the same before calibration
+  double signal_ratio_raw = 0;                             // the same before calibration
   double signal_delta_mm = 0;
-  std::string design;          // design name
-  std::string design_text;     // what was run, in a lab's words, and why it does or does not separate
+  std::string design;       // design name
+  std::string design_text;  // what was run, in a lab's words, and why it does or does not separate
   std::vector<ExpectedVerdict> expected;
   std::vector<std::string> confusable_with;  // the look-alikes under this design (incl. the effect)
   std::map<std::string, double> parameters;  // every physical parameter of the hidden effect
@@ -82,9 +81,9 @@ struct EffectInfo {
   std::string id;
   std::string size_parameter;
   std::string unit;
-  double size_min = 0, size_max = 0;  // drawn log-uniformly between these
-  std::string identifying_design;     // the design that separates it from its look-alikes
-  std::string blind_design;           // a design that does not ("" when every design does)
+  double size_min = 0, size_max = 0;     // drawn log-uniformly between these
+  std::string identifying_design;        // the design that separates it from its look-alikes
+  std::string blind_design;              // a design that does not ("" when every design does)
   std::vector<std::string> look_alikes;  // what it is confused with under the blind design
   std::string mechanism;
 };

@@ -41,8 +41,10 @@ double BedCurve::solid_fraction_at(double gamma_dot_per_s) const {
 
 BedCurve bed_curve_from_json(const nlohmann::json& j, const std::string& source) {
   const nlohmann::json* array = nullptr;
-  if (j.is_array()) array = &j;
-  else if (j.is_object() && j.contains("points") && j["points"].is_array()) array = &j["points"];
+  if (j.is_array())
+    array = &j;
+  else if (j.is_object() && j.contains("points") && j["points"].is_array())
+    array = &j["points"];
   if (!array || array->empty())
     throw InputError(InputLocation{source, 0, "points"}, "expected a non-empty array of points or an object with one");
   BedCurve curve;
@@ -55,8 +57,10 @@ BedCurve bed_curve_from_json(const nlohmann::json& j, const std::string& source)
     if (!(c.gamma_dot_per_s > 0))
       throw InputError(InputLocation{source, 0, "points[" + std::to_string(k) + "].gamma_dot_per_s"},
                        "expected a positive shear rate");
-    if (p.contains("solid_fraction") && p["solid_fraction"].is_number()) c.solid_fraction = p["solid_fraction"].get<double>();
-    else all_have_phi = false;
+    if (p.contains("solid_fraction") && p["solid_fraction"].is_number())
+      c.solid_fraction = p["solid_fraction"].get<double>();
+    else
+      all_have_phi = false;
     if (p.contains("sigma_Pa") && p["sigma_Pa"].is_number()) sigmas.push_back(p["sigma_Pa"].get<double>());
     curve.points.push_back(c);
   }
@@ -74,8 +78,9 @@ BedCurve bed_curve_from_json(const nlohmann::json& j, const std::string& source)
     curve.sigma_Pa = j["sigma_Pa"].get<double>();
   }
   if (!(curve.sigma_Pa > 0))
-    throw InputError(InputLocation{source, 0, "sigma_Pa"},
-                     "the curve names no positive normal stress (points' sigma_Pa, parameters.cell.normal-stress-Pa or sigma_Pa)");
+    throw InputError(
+        InputLocation{source, 0, "sigma_Pa"},
+        "the curve names no positive normal stress (points' sigma_Pa, parameters.cell.normal-stress-Pa or sigma_Pa)");
   return curve;
 }
 

@@ -2,10 +2,9 @@
 // The simulated curve a concealed-effect case's bed follows: τ/σ and the solid fraction against
 // γ̇ at the normal stress it was simulated at (`rheo simulate --json`, or any curve of that shape).
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace rheo::prove {
 

@@ -1,4 +1,3 @@
-#include "forcelog/write.hpp"
 #include "prove/recording.hpp"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "forcelog/write.hpp"
 #include "plant/bed_model.hpp"
 #include "prove/physics.hpp"
 #include "prove/random.hpp"
@@ -30,10 +30,10 @@ constexpr double seal_Ft_N = 0.30, seal_Ft_per_rpm_N = 0.0015, seal_Fn_N = 0.05;
 double capillary_cohesion_Pa(const MaterialConstants& m, double moisture_pct, double wet_contact_share) {
   const double d = m.d_mm * 1e-3;
   const double dry_basis = moisture_pct / (100 - moisture_pct);
-  const double volume = physics::bridge_volume_m3(d, m.density_kg_m3, dry_basis, m.bound_water_dry_basis, m.wet_contacts);
-  const double force = physics::willett_bridge_force_N(d / 2, m.surface_tension_N_m,
-                                                       m.contact_angle_deg * std::numbers::pi / 180, volume,
-                                                       m.asperity_gap_um * 1e-6);
+  const double volume =
+      physics::bridge_volume_m3(d, m.density_kg_m3, dry_basis, m.bound_water_dry_basis, m.wet_contacts);
+  const double force = physics::willett_bridge_force_N(
+      d / 2, m.surface_tension_N_m, m.contact_angle_deg * std::numbers::pi / 180, volume, m.asperity_gap_um * 1e-6);
   return wet_contact_share * physics::rumpf_cohesion_Pa(m.porosity, force, d);
 }
 
@@ -55,14 +55,16 @@ double bed_ratio(const Hidden& h, const Calibration& cal, const BedCurve& curve,
   } else if (e == "rate_dependent_friction") {
     constexpr double mu_0 = 0.5;  // the DEM's sliding friction (sim/materials/opalinski-2016-table2.toml)
     const double v = h.slip_speed_factor * gamma_dot * d;  // contact slip speed v = c_v γ̇ d (catalogue A3)
-    const double mu = physics::rate_weakened_friction(v, mu_0, mu_0 - h.friction_drop, h.slip_speed_c_m_s, h.stribeck_exponent);
+    const double mu =
+        physics::rate_weakened_friction(v, mu_0, mu_0 - h.friction_drop, h.slip_speed_c_m_s, h.stribeck_exponent);
     r += m.bulk_per_contact_friction * (mu - mu_0);
   } else if (e == "rolling_resistance") {
     // μ_eff rises about linearly with μ_r for μ_r ≲ 0.15 (Estrada, Taboada & Radjaï 2008, PRE 78:021301) [K].
     r += 1.0 * h.mu_r;
   } else if (e == "grain_softening") {
     const double Tg = physics::gordon_taylor_Tg_C(moisture_pct / 100);
-    r -= m.bulk_per_contact_friction * h.soft_friction_drop * physics::fermi_softened_fraction(temperature_C, Tg, h.soft_width_K);
+    r -= m.bulk_per_contact_friction * h.soft_friction_drop *
+         physics::fermi_softened_fraction(temperature_C, Tg, h.soft_width_K);
   } else if (e == "inertial_rheology") {
     r += physics::jop_excess(I, h.mu2_minus_mus, h.I0);
   } else if (e == "cohesive_rheology") {
@@ -108,8 +110,8 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
                   {"particle_d50_um", forcelog::number_text(m.d_mm * 1000)},
                   {"speed_source", "setpoint"},
                   {"operator", "prove/make_case"},
-                  {"notes", "added load " + forcelog::number_text(design.added_load_N) + " N on the plate; bed height " +
-                                forcelog::number_text(design.bed_height_mm) + " mm"}};
+                  {"notes", "added load " + forcelog::number_text(design.added_load_N) +
+                                " N on the plate; bed height " + forcelog::number_text(design.bed_height_mm) + " mm"}};
   log.columns = {"t_s", "Fn_N", "Ft_N", "delta_mm", "n_rpm", "phase", "setpoint_rpm", "rep", "drive_freq_hz"};
   std::vector<std::string> freq, current, temp;
 
@@ -171,8 +173,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
     return f;
   };
 
-  auto emit = [&](forcelog::Phase phase, double duration_s, double setpoint, bool plate_on, int rep,
-                  double lump) {
+  auto emit = [&](forcelog::Phase phase, double duration_s, double setpoint, bool plate_on, int rep, double lump) {
     const auto rows = static_cast<std::size_t>(std::llround(duration_s * opt.sample_rate_hz));
     const double relax = 1 - std::exp(-dt / opt.settle_time_constant_s);
     const double fast_relax = 1 - std::exp(-dt / opt.load_time_constant_s);
@@ -225,7 +226,8 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
         // Zero drift: a trend plus a random walk, each cell its own (catalogue C15).
         const double hours = dt / 3600;
         drift_t += drift_sign * h.drift_N_per_h * hours + h.drift_walk_N_per_sqrt_h * std::sqrt(hours) * rng.normal();
-        drift_n += 0.5 * drift_sign * h.drift_N_per_h * hours + h.drift_walk_N_per_sqrt_h * std::sqrt(hours) * rng.normal();
+        drift_n +=
+            0.5 * drift_sign * h.drift_N_per_h * hours + h.drift_walk_N_per_sqrt_h * std::sqrt(hours) * rng.normal();
       }
       // AR(1)-coloured transducer noise.
       e_fn = ar * e_fn + ar_innov * opt.force_noise_N * rng.normal();

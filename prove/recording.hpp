@@ -15,15 +15,15 @@ namespace rheo::prove {
 
 // What one log of a design runs.
 struct LogDesign {
-  double moisture_pct = 14;           // wet basis, at filling
-  double added_load_N = 0;            // weight on the plate, read by the normal load cell (Eq. 1)
-  double bed_height_mm = 3;           // δ set at filling
-  std::vector<double> speeds_rpm;     // work visits in the order run (repeats allowed)
+  double moisture_pct = 14;             // wet basis, at filling
+  double added_load_N = 0;              // weight on the plate, read by the normal load cell (Eq. 1)
+  double bed_height_mm = 3;             // δ set at filling
+  std::vector<double> speeds_rpm;       // work visits in the order run (repeats allowed)
   std::vector<double> tare_speeds_rpm;  // lifted-plate tare visits (each once)
-  int repetitions = 3;                // fills of the cell
-  bool temp_channel = false;          // a thermocouple in the bed (temp_c)
-  bool current_channel = false;       // the inverter's current (drive_current_a)
-  bool moisture_after = true;         // the bed weighed / oven-dried after the run
+  int repetitions = 3;                  // fills of the cell
+  bool temp_channel = false;            // a thermocouple in the bed (temp_c)
+  bool current_channel = false;         // the inverter's current (drive_current_a)
+  bool moisture_after = true;           // the bed weighed / oven-dried after the run
   double work_dwell_s = 45;
   double tare_dwell_s = 30;
 };
@@ -33,21 +33,21 @@ struct LogDesign {
 struct Hidden {
   std::string effect = "none";
   // A1 capillary cohesion: Willett bridge -> Rumpf cohesion, times the wet-contact share.
-  double wet_contact_share = 0;     // scales the Rumpf cohesion (availability of free water)
-  double formation_time_s = 0;      // τ_f of rate-limited formation (0: instantaneous)
-  double contact_time_k = 0.5;      // k_t in t_c = k_t/γ̇
+  double wet_contact_share = 0;  // scales the Rumpf cohesion (availability of free water)
+  double formation_time_s = 0;   // τ_f of rate-limited formation (0: instantaneous)
+  double contact_time_k = 0.5;   // k_t in t_c = k_t/γ̇
   // A2 lubrication (Boyer μ(J))
   double eta_Pa_s = 0;
   // A3 rate-dependent contact friction
-  double friction_drop = 0;         // μ0 − μ∞ of the contacts
-  double slip_speed_c_m_s = 0.02;   // v_c
-  double stribeck_exponent = 3;     // m
-  double slip_speed_factor = 0.3;   // c_v in v = c_v γ̇ d
+  double friction_drop = 0;        // μ0 − μ∞ of the contacts
+  double slip_speed_c_m_s = 0.02;  // v_c
+  double stribeck_exponent = 3;    // m
+  double slip_speed_factor = 0.3;  // c_v in v = c_v γ̇ d
   // A4 rolling resistance
   double mu_r = 0;
   // A5 softening
-  double soft_friction_drop = 0;    // glassy − rubbery contact friction
-  double soft_width_K = 8;          // a_T
+  double soft_friction_drop = 0;  // glassy − rubbery contact friction
+  double soft_width_K = 8;        // a_T
   // B6 μ(I) missing from the DEM
   double mu2_minus_mus = 0;
   double I0 = 0.279;
@@ -58,16 +58,16 @@ struct Hidden {
   double band_width_mm = 0;
   // B10 dilatancy beyond the DEM's
   double dphi_dI = 0;
-  double transient_strain = 0.5;    // γ_c of the LVDT start-up transient
+  double transient_strain = 0.5;  // γ_c of the LVDT start-up transient
   // C11 motor slip (uncompensated)
-  double slip_rpm_per_N = 0;        // cell rpm lost per N of tangential load-cell force
+  double slip_rpm_per_N = 0;  // cell rpm lost per N of tangential load-cell force
   // C12 seal friction: load part and Stribeck speed part
   double seal_load_N_per_kPa = 0;
   double seal_stribeck_N = 0;
   double seal_stribeck_rpm = 40;
   // C13 wall slip
-  double mu_w = 0;                  // long-time wall friction (0: no slip)
-  double mu_w_clog_rise = 0.05;     // μ_w starts this fraction higher and clogs down
+  double mu_w = 0;               // long-time wall friction (0: no slip)
+  double mu_w_clog_rise = 0.05;  // μ_w starts this fraction higher and clogs down
   double clog_time_s = 1500;
   // C14 radial variation with a tapered gap
   double taper_mm = 0;
@@ -92,34 +92,34 @@ struct Calibration {
 // Constants of the material and the instrument shared by every case ([K]/[E] values, see the
 // catalogue's section 0).
 struct MaterialConstants {
-  double d_mm = 0.30;               // semolina d50
-  double density_kg_m3 = 1450;      // grain density
+  double d_mm = 0.30;           // semolina d50
+  double density_kg_m3 = 1450;  // grain density
   double porosity = 0.45;
   double surface_tension_N_m = 0.072;
   double contact_angle_deg = 40;
   double asperity_gap_um = 5;
-  double bound_water_dry_basis = 0.118;  // GAB monolayer of semolina (Erbaş et al. 2005)
-  double wet_contacts = 5;          // Z_w in 3D
+  double bound_water_dry_basis = 0.118;    // GAB monolayer of semolina (Erbaş et al. 2005)
+  double wet_contacts = 5;                 // Z_w in 3D
   double bulk_per_contact_friction = 0.5;  // dμ_bulk/dμ_contact of a dense granular flow [K, approx.]
   double ratio_per_moisture_pct = 0.012;   // moisture dependence of τ/σ (plant/bed_model.hpp)
   double ambient_C = 22;
-  double heat_capacity_J_K = 250;   // bed and the trough ring it touches [E]: slow enough to pass the steady detector
-  double heat_loss_W_K = 0.5;       // to the cell and the air [E]
-  double phi_3d_per_2d = 0.75;      // 3D packing over the 2D DEM's solid fraction (bed mass)
+  double heat_capacity_J_K = 250;  // bed and the trough ring it touches [E]: slow enough to pass the steady detector
+  double heat_loss_W_K = 0.5;      // to the cell and the air [E]
+  double phi_3d_per_2d = 0.75;     // 3D packing over the 2D DEM's solid fraction (bed mass)
 };
 
 struct LogRecordingOptions {
   std::string material = "semolina (concealed-effect case)";
   double sample_rate_hz = 5;
-  double settle_time_constant_s = 4;   // the bed's start-up transient after a speed change
-  double load_time_constant_s = 0.5;    // the plate lifted or lowered, a seal-only change
+  double settle_time_constant_s = 4;  // the bed's start-up transient after a speed change
+  double load_time_constant_s = 0.5;  // the plate lifted or lowered, a seal-only change
   double force_noise_N = 0.01;
   double height_noise_mm = 0.004;
   double noise_correlation = 0.5;   // AR(1) coefficient per sample (kept below what trips the steady detector)
   double fill_scatter = 0.004;      // relative SD of τ/σ between fills
   double height_scatter_mm = 0.03;  // SD of the bed height set at filling (held to ±0.09 mm)
   double outlier_probability = 0.03;
-  bool quantise = true;             // 16-bit steps over the transducers' ranges
+  bool quantise = true;  // 16-bit steps over the transducers' ranges
 };
 
 struct RecordedLog {

@@ -13,8 +13,9 @@ std::optional<double> parameter_value(const nlohmann::json& parameters, const st
   // Accept the bare name or "<effect>.<name>" / "<effect>/<name>" keys.
   for (auto it = parameters.begin(); it != parameters.end(); ++it) {
     const std::string& key = it.key();
-    const bool match = key == name || (key.size() > name.size() && key.compare(key.size() - name.size(), name.size(), name) == 0 &&
-                                       (key[key.size() - name.size() - 1] == '.' || key[key.size() - name.size() - 1] == '/'));
+    const bool match =
+        key == name || (key.size() > name.size() && key.compare(key.size() - name.size(), name.size(), name) == 0 &&
+                        (key[key.size() - name.size() - 1] == '.' || key[key.size() - name.size() - 1] == '/'));
     if (!match) continue;
     const auto& v = it.value();
     if (v.is_number()) return v.get<double>();
@@ -35,8 +36,10 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   if (diagnosis.contains("effects") && diagnosis["effects"].is_array())
     for (const auto& e : diagnosis["effects"])
       if (e.is_string()) s.effects.push_back(e.get<std::string>());
-  if (s.verdict == "effect") s.named = s.effects.empty() ? "effect (unnamed)" : s.effects.front();
-  else s.named = s.verdict.empty() ? "(no verdict)" : s.verdict;
+  if (s.verdict == "effect")
+    s.named = s.effects.empty() ? "effect (unnamed)" : s.effects.front();
+  else
+    s.named = s.verdict.empty() ? "(no verdict)" : s.verdict;
 
   if (truth.effect == "none") {
     s.right = s.verdict == "none";
@@ -50,9 +53,12 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   s.signal_ratio = truth.signal_ratio;
   for (const auto& e : truth.expected) {
     if (e.verdict != s.verdict) continue;
-    if (e.verdict == "none") s.acceptable = true;
-    else if (e.verdict == "effect") s.acceptable = !s.effects.empty() && s.effects.front() == e.effect;
-    else s.acceptable = std::find(s.effects.begin(), s.effects.end(), e.effect) != s.effects.end();
+    if (e.verdict == "none")
+      s.acceptable = true;
+    else if (e.verdict == "effect")
+      s.acceptable = !s.effects.empty() && s.effects.front() == e.effect;
+    else
+      s.acceptable = std::find(s.effects.begin(), s.effects.end(), e.effect) != s.effects.end();
     if (s.acceptable) break;
   }
   if (truth.expected.empty()) s.acceptable = s.right;
@@ -93,7 +99,8 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
       int bin = 1;
       try {
         const auto& info = effect_info(s.effect);
-        const double u = (std::log(s.size) - std::log(info.size_min)) / (std::log(info.size_max) - std::log(info.size_min));
+        const double u =
+            (std::log(s.size) - std::log(info.size_min)) / (std::log(info.size_max) - std::log(info.size_min));
         bin = std::clamp(static_cast<int>(u * 3), 0, 2);
       } catch (const std::invalid_argument&) {
       }
@@ -101,10 +108,17 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
       t.bin_right[bin] += s.right;
       if (s.relative_error) t.rel_errors.push_back(*s.relative_error);
     }
-    nlohmann::json c = {{"effect", s.effect},       {"size", s.size},     {"identifiable", s.identifiable}, {"detectable", s.detectable},
-                        {"verdict", s.verdict},     {"effects", s.effects}, {"named", s.named},
-                        {"right", s.right},         {"acceptable", s.acceptable},
-                        {"signal_ratio", s.signal_ratio}, {"design", truths[k].design}};
+    nlohmann::json c = {{"effect", s.effect},
+                        {"size", s.size},
+                        {"identifiable", s.identifiable},
+                        {"detectable", s.detectable},
+                        {"verdict", s.verdict},
+                        {"effects", s.effects},
+                        {"named", s.named},
+                        {"right", s.right},
+                        {"acceptable", s.acceptable},
+                        {"signal_ratio", s.signal_ratio},
+                        {"design", truths[k].design}};
     c["estimate"] = s.estimate ? nlohmann::json(*s.estimate) : nlohmann::json(nullptr);
     c["relative_error"] = s.relative_error ? nlohmann::json(*s.relative_error) : nlohmann::json(nullptr);
     cases.push_back(c);
@@ -124,10 +138,12 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
         bin["size_from"] = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * b / 3.0);
         bin["size_to"] = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * (b + 1) / 3.0);
       }
-      bin["detection_rate"] = t.bin_cases[b] ? nlohmann::json(double(t.bin_right[b]) / t.bin_cases[b]) : nlohmann::json(nullptr);
+      bin["detection_rate"] =
+          t.bin_cases[b] ? nlohmann::json(double(t.bin_right[b]) / t.bin_cases[b]) : nlohmann::json(nullptr);
       bins.push_back(bin);
     }
-    nlohmann::json e = {{"cases", t.cases}, {"right", t.right}, {"detection_rate", double(t.right) / t.cases}, {"by_size", bins}};
+    nlohmann::json e = {
+        {"cases", t.cases}, {"right", t.right}, {"detection_rate", double(t.right) / t.cases}, {"by_size", bins}};
     if (!t.rel_errors.empty()) {
       std::vector<double> sorted = t.rel_errors;
       std::sort(sorted.begin(), sorted.end());
@@ -143,8 +159,10 @@ nlohmann::json score(const std::vector<Truth>& truths, const std::vector<nlohman
   out["format"] = "rheo-prove-score/1";
   out["case_count"] = truths.size();
   out["right"] = right;
-  out["accuracy"] = truths.empty() ? nlohmann::json(nullptr) : nlohmann::json(double(right) / static_cast<double>(truths.size()));
-  out["acceptable_rate"] = truths.empty() ? nlohmann::json(nullptr) : nlohmann::json(double(acceptable) / static_cast<double>(truths.size()));
+  out["accuracy"] =
+      truths.empty() ? nlohmann::json(nullptr) : nlohmann::json(double(right) / static_cast<double>(truths.size()));
+  out["acceptable_rate"] = truths.empty() ? nlohmann::json(nullptr)
+                                          : nlohmann::json(double(acceptable) / static_cast<double>(truths.size()));
   out["null_cases"] = nulls;
   out["null_none_rate"] = nulls ? nlohmann::json(double(null_none) / nulls) : nlohmann::json(nullptr);
   out["confusion"] = confusion;

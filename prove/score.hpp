@@ -3,27 +3,26 @@
 // as the JSON of diagnose::to_json (diagnose/diagnosis.hpp): `verdict` ("none" | "effect" |
 // "unidentifiable"), `effects` (best first) and `parameters` (name -> {value, ...} or a number).
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "prove/case.hpp"
 
 namespace rheo::prove {
 
 struct CaseScore {
-  std::string effect;          // the truth
+  std::string effect;  // the truth
   double size = 0;
   bool identifiable = true;
-  bool detectable = true;      // the effect's footprint reaches the detection limit (case.hpp)
-  std::string verdict;         // the diagnosis
+  bool detectable = true;  // the effect's footprint reaches the detection limit (case.hpp)
+  std::string verdict;     // the diagnosis
   std::vector<std::string> effects;
-  std::string named;           // confusion-matrix column: "none", "unidentifiable" or the first effect
+  std::string named;  // confusion-matrix column: "none", "unidentifiable" or the first effect
   bool right = false;
-  bool acceptable = false;     // the answer is one of the truth's expected verdicts (e.g. none on an undetectable effect)
-  double signal_ratio = 0;     // the truth's footprint of the effect on τ/σ
+  bool acceptable = false;  // the answer is one of the truth's expected verdicts (e.g. none on an undetectable effect)
+  double signal_ratio = 0;  // the truth's footprint of the effect on τ/σ
   std::optional<double> estimate;        // the diagnosis's value of the truth's size parameter
   std::optional<double> relative_error;  // |estimate − size| / size
 };

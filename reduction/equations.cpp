@@ -49,8 +49,6 @@ CellStresses cell_stresses(const profile::Geometry& g, const CellReadings& r) {
   return s;
 }
 
-const char* to_string(NormalStressEquation e) {
-  return e == NormalStressEquation::eq1_compression ? "Eq. 1" : "Eq. 2";
-}
+const char* to_string(NormalStressEquation e) { return e == NormalStressEquation::eq1_compression ? "Eq. 1" : "Eq. 2"; }
 
 }  // namespace rheo::reduction

@@ -1,12 +1,12 @@
 #include "reduction/reduce.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace rheo::reduction {
 namespace {
@@ -18,8 +18,8 @@ ChannelMean mean_sd(std::span<const double> v, std::size_t first, std::size_t en
 
 std::string describe(const std::string& source, const SegmentResult& s) {
   return fmt::format("{}: {} segment at {:g} rpm (rep {}, rows {}-{}, t = {:.1f}-{:.1f} s)", source,
-                     to_string(s.segment.phase), s.segment.setpoint_rpm, s.segment.rep,
-                     s.segment.first_row + 1, s.segment.end_row, s.t_begin_s, s.t_end_s);
+                     to_string(s.segment.phase), s.segment.setpoint_rpm, s.segment.rep, s.segment.first_row + 1,
+                     s.segment.end_row, s.t_begin_s, s.t_end_s);
 }
 
 }  // namespace
@@ -48,9 +48,12 @@ SegmentResult analyse_segment(const SegmentRows& rows, const Segment& seg, const
 
 const char* to_string(forcelog::Phase phase) {
   switch (phase) {
-    case forcelog::Phase::work: return "work";
-    case forcelog::Phase::tare: return "tare";
-    case forcelog::Phase::idle: return "idle";
+    case forcelog::Phase::work:
+      return "work";
+    case forcelog::Phase::tare:
+      return "tare";
+    case forcelog::Phase::idle:
+      return "idle";
   }
   return "?";
 }
@@ -102,7 +105,8 @@ void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const Re
     work_by_setpoint[std::llround(s.segment.setpoint_rpm / rig.speed.resolution_rpm)].push_back(&s);
   }
   if (work_by_setpoint.empty()) throw std::runtime_error(out.source + ": no steady work segment to reduce");
-  if (tares.points().empty()) throw std::runtime_error(out.source + ": no steady tare segment (plate lifted) to correct with");
+  if (tares.points().empty())
+    throw std::runtime_error(out.source + ": no steady tare segment (plate lifted) to correct with");
 
   for (const auto& [key, segs] : work_by_setpoint) {
     const double setpoint = segs.front()->segment.setpoint_rpm;
@@ -110,7 +114,8 @@ void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const Re
     try {
       tare = tares.match(setpoint);
     } catch (const std::domain_error& e) {
-      throw std::runtime_error(fmt::format("{}: cannot correct the work segments at {:g} rpm: {}", out.source, setpoint, e.what()));
+      throw std::runtime_error(
+          fmt::format("{}: cannot correct the work segments at {:g} rpm: {}", out.source, setpoint, e.what()));
     }
     if (tare.interpolated)
       out.warnings.push_back(fmt::format("{}: no tare at {:g} rpm; interpolated between the tares at {:g} and {:g} rpm",
@@ -135,7 +140,8 @@ void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const Re
       rp.tare = rep_tare;
       rp.segment_index = static_cast<std::size_t>(s - out.segments.data());
       if (rp.stresses.sigma_Pa <= 0)
-        out.warnings.push_back(describe(out.source, *s) + fmt::format(": normal stress {:.1f} Pa is not positive", rp.stresses.sigma_Pa));
+        out.warnings.push_back(describe(out.source, *s) +
+                               fmt::format(": normal stress {:.1f} Pa is not positive", rp.stresses.sigma_Pa));
       gd.push_back(rp.stresses.gamma_dot_per_s);
       tau.push_back(rp.stresses.tau_Pa);
       sigma.push_back(rp.stresses.sigma_Pa);
@@ -154,7 +160,8 @@ void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const Re
     point.steady_min_s = *std::min_element(steady.begin(), steady.end());
     point.equation = equations.size() == 1 ? *equations.begin() : "Eq. 1/Eq. 2";
     if (segs.size() < 2)
-      out.warnings.push_back(fmt::format("{}: only one repetition at {:g} rpm: no SD or confidence interval", out.source, setpoint));
+      out.warnings.push_back(
+          fmt::format("{}: only one repetition at {:g} rpm: no SD or confidence interval", out.source, setpoint));
     out.points.push_back(point);
   }
 }

@@ -56,9 +56,9 @@ struct SetpointPoint {
   Summary gamma_dot_per_s, tau_Pa, sigma_Pa, ratio, bed_height_mm;
   double steady_s = 0;  // mean length of the steady windows used
   double steady_min_s = 0;
-  TareMatch tare;       // mean tare at this setpoint (each repetition uses its own where it has one)
-  std::string equation;  // "Eq. 1", "Eq. 2", or "Eq. 1/Eq. 2" when repetitions differ
-  std::optional<double> anova_p_tau;    // across logs at this setpoint
+  TareMatch tare;                     // mean tare at this setpoint (each repetition uses its own where it has one)
+  std::string equation;               // "Eq. 1", "Eq. 2", or "Eq. 1/Eq. 2" when repetitions differ
+  std::optional<double> anova_p_tau;  // across logs at this setpoint
   std::optional<double> anova_p_ratio;
 };
 
@@ -86,7 +86,8 @@ struct Reduction {
 // Throws std::runtime_error naming the log and the segment(s) when the log cannot be reduced
 // (a work segment that never settles without skip_unsteady, a tare that cannot be bracketed,
 // no work segments at all).
-LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile& rig, const ReduceOptions& options = {});
+LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile& rig,
+                        const ReduceOptions& options = {});
 
 // Reduces each log and, across logs (moisture levels), runs a one-way ANOVA of τ and τ/σ_n at
 // every setpoint that two or more logs share.

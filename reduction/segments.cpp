@@ -9,9 +9,12 @@ namespace rheo::reduction {
 
 const char* to_string(Leg leg) {
   switch (leg) {
-    case Leg::up: return "up";
-    case Leg::down: return "down";
-    case Leg::single: return "single";
+    case Leg::up:
+      return "up";
+    case Leg::down:
+      return "down";
+    case Leg::single:
+      return "single";
   }
   return "?";
 }

@@ -17,7 +17,7 @@ enum class Leg { up, down, single };
 struct Segment {
   forcelog::Phase phase = forcelog::Phase::idle;
   double setpoint_rpm = 0;
-  int rep = 0;               // 1-based repetition of this (phase, setpoint)
+  int rep = 0;                // 1-based repetition of this (phase, setpoint)
   std::size_t first_row = 0;  // [first_row, end_row)
   std::size_t end_row = 0;
   // Work and tare segments only (idle: single, 0, 0).

@@ -1,11 +1,11 @@
 #include "reduction/steady_state.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
-
-#include <fmt/format.h>
 
 namespace rheo::reduction {
 namespace {
@@ -89,7 +89,7 @@ class LineFitSums {
  private:
   double t0_, y0_;
   std::unique_ptr<double[]> st_, stt_, sy_, syy_, sty_;  // n + 1 entries: sums of the first k samples
-  std::unique_ptr<double[]> lag_yy_, lag_ty_, lag_tt_;    // n entries: sums of the pairs starting before k
+  std::unique_ptr<double[]> lag_yy_, lag_ty_, lag_tt_;   // n entries: sums of the pairs starting before k
 };
 
 struct Limits {
@@ -120,9 +120,11 @@ std::optional<std::string> judge(const WindowStats& s, const std::string& name, 
   const bool above_floor = std::abs(s.drift) > lim.drift;
   const bool significant = c.drift_z <= 0 || std::abs(s.drift) > c.drift_z * s.drift_se;
   if (above_floor && significant)
-    return fmt::format("{} drifts {:+.3f} N over the last {:.0f} s window (limit {:.3f} N; {:.1f} standard errors of the noise, limit {:g})",
-                       name, s.drift, c.window_s, lim.drift, s.drift_se > 0 ? std::abs(s.drift) / s.drift_se : std::numeric_limits<double>::infinity(),
-                       c.drift_z);
+    return fmt::format(
+        "{} drifts {:+.3f} N over the last {:.0f} s window (limit {:.3f} N; {:.1f} standard errors of the noise, limit "
+        "{:g})",
+        name, s.drift, c.window_s, lim.drift,
+        s.drift_se > 0 ? std::abs(s.drift) / s.drift_se : std::numeric_limits<double>::infinity(), c.drift_z);
   return std::nullopt;
 }
 
@@ -204,8 +206,9 @@ SteadyVerdict find_steady_window(std::span<const double> t_s, const std::vector<
   w.end = n;
   w.length_s = t_s[n - 1] - t_s[w.first];
   if (w.length_s < needed_span) {
-    verdict.reason = fmt::format("settles too late: steady for only the last {:.1f} s, less than the {:.1f} s window ({})",
-                                 w.length_s, criteria.window_s, last_failure);
+    verdict.reason =
+        fmt::format("settles too late: steady for only the last {:.1f} s, less than the {:.1f} s window ({})",
+                    w.length_s, criteria.window_s, last_failure);
     return verdict;
   }
   verdict.window = w;

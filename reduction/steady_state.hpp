@@ -39,8 +39,8 @@ struct SteadyVerdict {
 WindowStats window_stats(std::span<const double> t_s, std::span<const double> y, std::size_t first, std::size_t end);
 
 // Finds the steady window of one segment: the samples after the last unsteady trailing window
-// of `criteria.window_s`, to the end of the segment; refused when that is shorter than a window. `channels` are the signals
-// that must all be steady (F_n and F_t), with names for the messages.
+// of `criteria.window_s`, to the end of the segment; refused when that is shorter than a window. `channels` are the
+// signals that must all be steady (F_n and F_t), with names for the messages.
 SteadyVerdict find_steady_window(std::span<const double> t_s, const std::vector<std::span<const double>>& channels,
                                  const std::vector<std::string>& channel_names, const profile::SteadyState& criteria);
 

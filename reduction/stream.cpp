@@ -33,8 +33,8 @@ class StreamReducer final : public forcelog::RowSink {
     std::size_t from = 0;  // the block's rows [from, i) belong to the splitter's current segment
     for (std::size_t i = 0; i < block.rows; ++i) {
       Segment done;
-      if (splitter_->add(block.first_row + i, block.phase[i], block.n_rpm[i], has_setpoint ? block.setpoint_rpm[i] : 0.0,
-                         has_rep_ ? block.rep[i] : 0, done)) {
+      if (splitter_->add(block.first_row + i, block.phase[i], block.n_rpm[i],
+                         has_setpoint ? block.setpoint_rpm[i] : 0.0, has_rep_ ? block.rep[i] : 0, done)) {
         keep(block, from, i, done.phase);
         segment_ended(done);
         from = i;
@@ -87,7 +87,7 @@ class StreamReducer final : public forcelog::RowSink {
   std::optional<SegmentSplitter> splitter_;
   bool has_rep_ = false;
   std::size_t rows_ = 0;
-  std::vector<Segment> segments_;                            // every segment, idle ones too
+  std::vector<Segment> segments_;                             // every segment, idle ones too
   std::vector<double> t_s_, Fn_N_, Ft_N_, delta_mm_, n_rpm_;  // the rows of the segment at hand
   LogReduction out_;
 };

@@ -1,9 +1,9 @@
 #include "reduction/tare.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "reduction/segments.hpp"
 
@@ -28,7 +28,8 @@ void TareTable::add(double setpoint_rpm, int rep, double Fn_N, double Ft_N, Leg 
     }
   }
   points_.push_back({setpoint_rpm, Fn_N, Ft_N, {{rep, Fn_N, Ft_N, leg, t_mid_s}}});
-  std::sort(points_.begin(), points_.end(), [](const auto& a, const auto& b) { return a.setpoint_rpm < b.setpoint_rpm; });
+  std::sort(points_.begin(), points_.end(),
+            [](const auto& a, const auto& b) { return a.setpoint_rpm < b.setpoint_rpm; });
 }
 
 TareMatch TareTable::match(double setpoint_rpm, int rep, std::optional<Leg> leg) const {
@@ -36,7 +37,8 @@ TareMatch TareTable::match(double setpoint_rpm, int rep, std::optional<Leg> leg)
     if (!same_setpoint(p.setpoint_rpm, setpoint_rpm, resolution_rpm_)) continue;
     if (rep > 0 && leg)
       for (const auto& r : p.readings)
-        if (r.rep == rep && r.leg == *leg) return {r.Fn_N, r.Ft_N, true, false, p.setpoint_rpm, p.setpoint_rpm, r.t_mid_s};
+        if (r.rep == rep && r.leg == *leg)
+          return {r.Fn_N, r.Ft_N, true, false, p.setpoint_rpm, p.setpoint_rpm, r.t_mid_s};
     for (const auto& r : p.readings)
       if (rep > 0 && r.rep == rep) return {r.Fn_N, r.Ft_N, true, false, p.setpoint_rpm, p.setpoint_rpm, r.t_mid_s};
     return {p.Fn_N, p.Ft_N, false, false, p.setpoint_rpm, p.setpoint_rpm, mean_t_mid(p.readings)};
@@ -56,8 +58,13 @@ TareMatch TareTable::match(double setpoint_rpm, int rep, std::optional<Leg> leg)
   const double w = (setpoint_rpm - below->setpoint_rpm) / (above->setpoint_rpm - below->setpoint_rpm);
   std::vector<TareReading> both = below->readings;
   both.insert(both.end(), above->readings.begin(), above->readings.end());
-  return {below->Fn_N + w * (above->Fn_N - below->Fn_N), below->Ft_N + w * (above->Ft_N - below->Ft_N), false, true,
-          below->setpoint_rpm, above->setpoint_rpm, mean_t_mid(both)};
+  return {below->Fn_N + w * (above->Fn_N - below->Fn_N),
+          below->Ft_N + w * (above->Ft_N - below->Ft_N),
+          false,
+          true,
+          below->setpoint_rpm,
+          above->setpoint_rpm,
+          mean_t_mid(both)};
 }
 
 }  // namespace rheo::reduction

@@ -31,7 +31,7 @@ struct TareMatch {
   bool interpolated = false;
   double lower_rpm = 0;  // the tares used (equal when not interpolated)
   double upper_rpm = 0;
-  double t_mid_s = 0;    // centre time of the tare(s) used (the mean when several)
+  double t_mid_s = 0;  // centre time of the tare(s) used (the mean when several)
 };
 
 class TareTable {

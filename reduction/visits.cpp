@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <charconv>
-#include <string_view>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string_view>
 
 namespace rheo::reduction {
 namespace {

@@ -39,31 +39,31 @@ struct RecordedTare {
 };
 
 struct Visit {
-  std::string log;              // the log's source (file)
-  std::size_t log_index = 0;    // position in the list of logs given
+  std::string log;                     // the log's source (file)
+  std::size_t log_index = 0;           // position in the list of logs given
   std::optional<double> moisture_pct;  // the log's metadata
   double setpoint_rpm = 0;
-  int rep = 0;                  // 1-based repetition (fill of the cell)
+  int rep = 0;  // 1-based repetition (fill of the cell)
   Leg leg = Leg::single;
-  int visit_in_leg = 0;         // 0-based order of this visit within its leg
+  int visit_in_leg = 0;           // 0-based order of this visit within its leg
   std::size_t segment_index = 0;  // into LogReduction::segments
 
-  double t_begin_s = 0;         // steady window, log time
+  double t_begin_s = 0;  // steady window, log time
   double t_end_s = 0;
   double t_mid_s = 0;
-  double elapsed_s = 0;         // t_mid_s - time of the log's first row
-  double strain = 0;            // nominal shear strain run since the log's first row, ∫ γ̇ dt (work rows), at t_mid_s
-  double strain_window = 0;     // of which within the steady window
+  double elapsed_s = 0;      // t_mid_s - time of the log's first row
+  double strain = 0;         // nominal shear strain run since the log's first row, ∫ γ̇ dt (work rows), at t_mid_s
+  double strain_window = 0;  // of which within the steady window
 
   WindowChannel Fn_N, Ft_N, delta_mm, n_rpm;
   std::map<std::string, WindowChannel> extra;  // temp_c, drive_current_a, drive_freq_hz, rh_pct, any numeric extra
-  double Ft_variance_N2 = 0;    // variance of F_t about its window mean
+  double Ft_variance_N2 = 0;                   // variance of F_t about its window mean
   double Ft_dominant_hz = 0;    // frequency of the periodogram peak of F_t standing highest above its AR(1) noise
                                 // background (0 = none stands out; see dominant_frequency)
   double Ft_peak_to_noise = 0;  // that peak's height over the background
 
-  TareMatch tare;                      // the tare matched (as reduce_log matched it)
-  double tare_t_mid_s = 0;             // centre time of the matched tare(s) (mean when several)
+  TareMatch tare;                           // the tare matched (as reduce_log matched it)
+  double tare_t_mid_s = 0;                  // centre time of the matched tare(s) (mean when several)
   std::optional<RecordedTare> tare_before;  // nearest tare at this setpoint recorded before the window
   std::optional<RecordedTare> tare_after;   // ... and after it
 
@@ -77,7 +77,7 @@ struct Visit {
 };
 
 struct VisitTable {
-  std::vector<Visit> visits;     // in log order, then time order
+  std::vector<Visit> visits;  // in log order, then time order
   std::vector<std::string> warnings;
 };
 

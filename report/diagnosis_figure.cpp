@@ -1,9 +1,9 @@
 #include "report/diagnosis_figure.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <numeric>
-
-#include <fmt/format.h>
 
 namespace rheo::report {
 
@@ -21,9 +21,11 @@ std::string stem(const std::string& file) {
 }
 }  // namespace
 
-Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names, const DemOverlay* dem) {
+Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::string>& log_names,
+                        const DemOverlay* dem) {
   Figure f;
-  const std::string named = d.effects.empty() ? "nothing named" : fmt::format("{}: {}", d.verdict, words(d.effects.front()));
+  const std::string named =
+      d.effects.empty() ? "nothing named" : fmt::format("{}: {}", d.verdict, words(d.effects.front()));
   f.title = "Diagnosis (" + named + ")";
   Panel curve{"τ/σ against the simulation", "shear rate γ̇ (1/s)", "τ / σ_n (–)", true, {}};
   Panel residual{"residuals", d.axis_label, "measured − model, τ/σ (–)", false, {}};
@@ -35,10 +37,12 @@ Figure diagnosis_figure(const diagnose::Diagnosis& d, const std::vector<std::str
       if (d.visit_log[i] == log) idx.push_back(i);
     std::sort(idx.begin(), idx.end(),
               [&](std::size_t a, std::size_t b) { return d.visit_gamma_dot_per_s[a] < d.visit_gamma_dot_per_s[b]; });
-    const std::string name = log < static_cast<int>(log_names.size()) ? stem(log_names[log]) : fmt::format("log {}", log + 1);
+    const std::string name =
+        log < static_cast<int>(log_names.size()) ? stem(log_names[log]) : fmt::format("log {}", log + 1);
     Series measured{name + " measured", {}, {}, {}, "points"};
     Series before{name + " simulation", {}, {}, {}, "lines"};
-    Series after{name + " + " + (d.effects.empty() ? std::string("nothing") : words(d.effects.front())), {}, {}, {}, "lines"};
+    Series after{
+        name + " + " + (d.effects.empty() ? std::string("nothing") : words(d.effects.front())), {}, {}, {}, "lines"};
     Series r_before{name + " before", {}, {}, {}, "points"}, r_after{name + " after", {}, {}, {}, "points"};
     Series dem_before{name + " DEM re-run", {}, {}, {}, "lines"};
     Series dem_after{name + " DEM + " + (dem ? words(dem->part) : std::string()), {}, {}, {}, "lines"};

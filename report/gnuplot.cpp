@@ -65,9 +65,11 @@ std::string gnuplot_script(const Figure& figure, const std::string& terminal, co
     s << "plot ";
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& ser = panel.series[k];
-      const std::string style = ser.y_error.empty() ? ser.style : (ser.style == "points" ? "yerrorbars" : "yerrorlines");
+      const std::string style =
+          ser.y_error.empty() ? ser.style : (ser.style == "points" ? "yerrorbars" : "yerrorlines");
       s << fmt::format("{}$p{}s{} using 1:2{} with {} lw 1.5 lc {} pt {} title {}", k ? ", \\\n     " : "", p, k,
-                       ser.y_error.empty() ? "" : ":3", style, k + 1, 5 + 2 * static_cast<int>(k % 4), quoted(ser.title));
+                       ser.y_error.empty() ? "" : ":3", style, k + 1, 5 + 2 * static_cast<int>(k % 4),
+                       quoted(ser.title));
     }
     s << "\n";
   }

@@ -10,7 +10,7 @@ namespace rheo::report {
 struct Series {
   std::string title;
   std::vector<double> x, y;
-  std::vector<double> y_error;  // empty: no error bars
+  std::vector<double> y_error;        // empty: no error bars
   std::string style = "linespoints";  // "linespoints", "lines", "points"
 };
 

@@ -7,9 +7,15 @@
 namespace rheo::report {
 namespace {
 
-nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
-nlohmann::ordered_json optional_or_null(const std::optional<double>& v) { return v ? number_or_null(*v) : nlohmann::ordered_json(nullptr); }
-nlohmann::ordered_json sd_or_null(const reduction::Summary& s) { return s.n >= 2 ? nlohmann::ordered_json(s.sd) : nlohmann::ordered_json(nullptr); }
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+nlohmann::ordered_json optional_or_null(const std::optional<double>& v) {
+  return v ? number_or_null(*v) : nlohmann::ordered_json(nullptr);
+}
+nlohmann::ordered_json sd_or_null(const reduction::Summary& s) {
+  return s.n >= 2 ? nlohmann::ordered_json(s.sd) : nlohmann::ordered_json(nullptr);
+}
 
 std::string csv_number(const nlohmann::ordered_json& v) {
   if (v.is_null()) return "";
@@ -18,11 +24,32 @@ std::string csv_number(const nlohmann::ordered_json& v) {
   return v.get<std::string>();
 }
 
-const char* const kColumns[] = {"source", "rig", "material", "moisture_pct", "setpoint_rpm", "gamma_dot_per_s",
-                                "gamma_dot_sd_per_s", "tau_Pa", "tau_sd_Pa", "tau_ci95_Pa", "sigma_Pa", "sigma_sd_Pa",
-                                "sigma_ci95_Pa", "ratio", "ratio_sd", "ratio_ci95", "n_reps", "bed_height_mm",
-                                "steady_s", "steady_min_s", "tare_Fn_N", "tare_Ft_N", "tare_interpolated", "equation",
-                                "anova_p_tau", "anova_p_ratio"};
+const char* const kColumns[] = {"source",
+                                "rig",
+                                "material",
+                                "moisture_pct",
+                                "setpoint_rpm",
+                                "gamma_dot_per_s",
+                                "gamma_dot_sd_per_s",
+                                "tau_Pa",
+                                "tau_sd_Pa",
+                                "tau_ci95_Pa",
+                                "sigma_Pa",
+                                "sigma_sd_Pa",
+                                "sigma_ci95_Pa",
+                                "ratio",
+                                "ratio_sd",
+                                "ratio_ci95",
+                                "n_reps",
+                                "bed_height_mm",
+                                "steady_s",
+                                "steady_min_s",
+                                "tare_Fn_N",
+                                "tare_Ft_N",
+                                "tare_interpolated",
+                                "equation",
+                                "anova_p_tau",
+                                "anova_p_ratio"};
 
 }  // namespace
 
@@ -88,17 +115,18 @@ void write_points_table(const reduction::Reduction& reduction, std::ostream& out
     out << fmt::format("  {:>7} {:>8} {:>17} {:>17} {:>15} {:>2} {:>7} {:>9}\n", "n_rpm", "γ̇_1/s", "τ_Pa ± SD",
                        "σ_n_Pa ± SD", "τ/σ_n ± SD", "n", "steady", "ANOVA p");
     for (const auto& p : log.points) {
-      out << fmt::format("  {:>7g} {:>8.1f} {:>8.0f} ± {:<6.0f} {:>8.0f} ± {:<6.0f} {:>6.3f} ± {:<6.3f} {:>2} {:>6.0f}s {:>9}\n",
-                         p.setpoint_rpm, p.gamma_dot_per_s.mean, p.tau_Pa.mean, p.tau_Pa.sd, p.sigma_Pa.mean,
-                         p.sigma_Pa.sd, p.ratio.mean, p.ratio.sd, p.tau_Pa.n, p.steady_s,
-                         p.anova_p_ratio ? fmt::format("{:.2g}", *p.anova_p_ratio) : "-");
+      out << fmt::format(
+          "  {:>7g} {:>8.1f} {:>8.0f} ± {:<6.0f} {:>8.0f} ± {:<6.0f} {:>6.3f} ± {:<6.3f} {:>2} {:>6.0f}s {:>9}\n",
+          p.setpoint_rpm, p.gamma_dot_per_s.mean, p.tau_Pa.mean, p.tau_Pa.sd, p.sigma_Pa.mean, p.sigma_Pa.sd,
+          p.ratio.mean, p.ratio.sd, p.tau_Pa.n, p.steady_s,
+          p.anova_p_ratio ? fmt::format("{:.2g}", *p.anova_p_ratio) : "-");
     }
   }
 }
 
 nlohmann::ordered_json reduction_parameters_json(const reduction::Reduction& reduction,
-                                         const std::vector<profile::RigProfile>& rigs,
-                                         const reduction::ReduceOptions& options) {
+                                                 const std::vector<profile::RigProfile>& rigs,
+                                                 const reduction::ReduceOptions& options) {
   nlohmann::ordered_json j;
   j["skip_unsteady"] = options.skip_unsteady;
   j["tare_policy"] = "same repetition, else mean at setpoint, else linear interpolation; refuse outside";

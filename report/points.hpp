@@ -3,7 +3,6 @@
 // (whose field names other tools rely on: `rheo compare`, the store, the dry-run report), the
 // CSV table, and the text table printed on the terminal.
 #include <nlohmann/json.hpp>
-
 #include <ostream>
 #include <string>
 
@@ -22,7 +21,7 @@ void write_points_table(const reduction::Reduction& reduction, std::ostream& out
 
 // The reduction's parameters, for provenance: thresholds, policies, rig profile hashes.
 nlohmann::ordered_json reduction_parameters_json(const reduction::Reduction& reduction,
-                                         const std::vector<profile::RigProfile>& rigs,
-                                         const reduction::ReduceOptions& options);
+                                                 const std::vector<profile::RigProfile>& rigs,
+                                                 const reduction::ReduceOptions& options);
 
 }  // namespace rheo::report

@@ -4,7 +4,6 @@
 // CSV (`--visits FILE.csv`). Units are in the names; what is undefined (no tare recorded before
 // the window, an extra channel a log does not have) is null in JSON and empty in CSV.
 #include <nlohmann/json.hpp>
-
 #include <ostream>
 #include <string>
 #include <vector>

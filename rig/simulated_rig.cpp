@@ -27,7 +27,8 @@ struct SimulatedRig::Coupling final : daq::spider8::SignalSource, daq::lenze::Lo
       return c.zero_mV_per_V + value * c.sensitivity_mV_per_V / c.nominal_value;
     };
     if (channel == profile.normal_force.amplifier_channel) return to_mV_per_V(profile.normal_force, readings.Fn_N);
-    if (channel == profile.tangential_force.amplifier_channel) return to_mV_per_V(profile.tangential_force, readings.Ft_N);
+    if (channel == profile.tangential_force.amplifier_channel)
+      return to_mV_per_V(profile.tangential_force, readings.Ft_N);
     if (channel == profile.bed_height.amplifier_channel) return to_mV_per_V(profile.bed_height, readings.delta_mm);
     return 0.0;
   }

@@ -7,8 +7,10 @@ bool AutoOperator::prompt_done(const Step& step, double elapsed_s, double /*bed_
     filled_rep_ = step.rep;
     rig_.fill_cell();
   }
-  if (step.plate_lifted) rig_.lift_plate();
-  else rig_.lower_plate();
+  if (step.plate_lifted)
+    rig_.lift_plate();
+  else
+    rig_.lower_plate();
   ++prompts_seen_;
   return elapsed_s >= seconds_per_prompt_;
 }

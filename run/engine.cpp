@@ -1,11 +1,11 @@
 #include "run/engine.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "daq/lenze/drive.hpp"
@@ -40,9 +40,7 @@ Phase recorded_phase(const std::string& step_phase) {
 struct SegmentReadings {
   std::vector<double> t, Fn, Ft, delta, n;
 
-  void clear() {
-    t.clear(), Fn.clear(), Ft.clear(), delta.clear(), n.clear();
-  }
+  void clear() { t.clear(), Fn.clear(), Ft.clear(), delta.clear(), n.clear(); }
   void add(double t_s, double Fn_N, double Ft_N, double delta_mm, double n_rpm) {
     t.push_back(t_s), Fn.push_back(Fn_N), Ft.push_back(Ft_N), delta.push_back(delta_mm), n.push_back(n_rpm);
   }
@@ -59,13 +57,20 @@ struct SegmentReadings {
 EventKind incident_event_kind(daq::AmplifierIncident::Kind kind) {
   using In = daq::AmplifierIncident::Kind;
   switch (kind) {
-    case In::warning: return EventKind::amplifier_warning;
-    case In::resync: return EventKind::amplifier_resync;
-    case In::reread: return EventKind::amplifier_reread;
-    case In::link_lost: return EventKind::amplifier_link_lost;
-    case In::link_restored: return EventKind::amplifier_link_restored;
-    case In::gap: return EventKind::amplifier_gap;
-    case In::overrun: return EventKind::amplifier_overrun;
+    case In::warning:
+      return EventKind::amplifier_warning;
+    case In::resync:
+      return EventKind::amplifier_resync;
+    case In::reread:
+      return EventKind::amplifier_reread;
+    case In::link_lost:
+      return EventKind::amplifier_link_lost;
+    case In::link_restored:
+      return EventKind::amplifier_link_restored;
+    case In::gap:
+      return EventKind::amplifier_gap;
+    case In::overrun:
+      return EventKind::amplifier_overrun;
   }
   return EventKind::amplifier_warning;
 }
@@ -74,7 +79,13 @@ class Engine {
  public:
   Engine(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amp, daq::Drive& drive, store::Store& store,
          Operator& op, RunObserver* observer, const EngineOptions& options, store::RunId run)
-      : plan_(plan), rig_(rig), op_(op), observer_(observer), options_(options), recorder_(store, run, rig), amp_(amp),
+      : plan_(plan),
+        rig_(rig),
+        op_(op),
+        observer_(observer),
+        options_(options),
+        recorder_(store, run, rig),
+        amp_(amp),
         drive_(drive) {
     amp_.while_waiting([this] { keep_drive_alive(); });
   }
@@ -97,9 +108,15 @@ class Engine {
       const Step& step = steps[i];
       status_.rep = step.rep;
       switch (step.kind) {
-        case StepKind::prompt: run_prompt(step); break;
-        case StepKind::dwell: run_dwell(step); break;
-        case StepKind::pause: run_pause(step); break;
+        case StepKind::prompt:
+          run_prompt(step);
+          break;
+        case StepKind::dwell:
+          run_dwell(step);
+          break;
+        case StepKind::pause:
+          run_pause(step);
+          break;
       }
     }
     set_speed(0);
@@ -154,9 +171,10 @@ class Engine {
       emit(incident_event_kind(e.kind), event::AmplifierIncident{e.message, e.at_sample, e.lost_samples});
     }
     if (link_lost && plan_.stop_on_amplifier_link_loss)
-      throw RunStopped(store::ExitStatus::failed,
-                       "the amplifier link was lost and restored (events amplifier_link_lost, amplifier_gap); the plan says "
-                       "[faults] amplifier_link_lost = \"stop\"");
+      throw RunStopped(
+          store::ExitStatus::failed,
+          "the amplifier link was lost and restored (events amplifier_link_lost, amplifier_gap); the plan says "
+          "[faults] amplifier_link_lost = \"stop\"");
     if (pos_Fn_ == npos) {
       pos_Fn_ = block.position_of(rig_.normal_force.amplifier_channel);
       pos_Ft_ = block.position_of(rig_.tangential_force.amplifier_channel);
@@ -205,9 +223,10 @@ class Engine {
     at_setpoint_ = reading.at_setpoint;
     if (reading.fault) {
       event(event::DriveFault{reading.fault->code, reading.fault->meaning});
-      throw RunStopped(store::ExitStatus::failed, "the drive tripped: " + reading.fault->meaning +
-                                                      ". Check the drive and the cell; reset the trip on the drive (the "
-                                                      "program never resets it itself)");
+      throw RunStopped(store::ExitStatus::failed,
+                       "the drive tripped: " + reading.fault->meaning +
+                           ". Check the drive and the cell; reset the trip on the drive (the "
+                           "program never resets it itself)");
     }
   }
 
@@ -228,7 +247,8 @@ class Engine {
     for (;;) {
       const double t = acquire();
       if (op_.prompt_done(step, t - opened, last_delta_mm_)) break;
-      publish_status(step.show_bed_height ? fmt::format("{} — δ = {:.2f} mm", step.message, last_delta_mm_) : step.message);
+      publish_status(step.show_bed_height ? fmt::format("{} — δ = {:.2f} mm", step.message, last_delta_mm_)
+                                          : step.message);
     }
     event(event::PromptDone{step.message, last_delta_mm_, step.plate_lifted});
     if (step.show_bed_height && std::abs(last_delta_mm_ - plan_.bed_height_mm) > plan_.bed_tolerance_mm)
@@ -263,7 +283,9 @@ class Engine {
     set_speed(step.setpoint_rpm);
     publish_status(fmt::format("ramping to {:g} rpm", step.setpoint_rpm));
     const double ramp_start = now_s_;
-    const auto off_speed = [&] { return std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm; };
+    const auto off_speed = [&] {
+      return std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm;
+    };
     acquire();
     while (!at_setpoint_ && off_speed()) {
       if (acquire() - ramp_start > plan_.ramp_timeout_s) {
@@ -274,7 +296,8 @@ class Engine {
       }
     }
     if (off_speed())
-      event(event::SpeedEstimate{step.setpoint_rpm, cell_rpm_, 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm});
+      event(event::SpeedEstimate{step.setpoint_rpm, cell_rpm_,
+                                 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm});
   }
 
   // The working (or tare) phase: rows of that phase until steady plus the record time, or until
@@ -292,19 +315,22 @@ class Engine {
       const double t = acquire();
       const double elapsed = t - start;
       if (!steady_at && elapsed >= min_dwell &&
-          !reduction::trailing_window_unsteady(segment_.t, {segment_.Fn, segment_.Ft}, {"Fn_N", "Ft_N"}, rig_.steady_state)) {
+          !reduction::trailing_window_unsteady(segment_.t, {segment_.Fn, segment_.Ft}, {"Fn_N", "Ft_N"},
+                                               rig_.steady_state)) {
         steady_at = t;
         event(event::Steady{step.setpoint_rpm, elapsed});
       }
-      status_.time_to_steady_s = steady_at ? std::optional<double>(0.0) : std::optional<double>(std::max(0.0, min_dwell - elapsed));
-      publish_status(steady_at ? fmt::format("steady; recording {:.0f} s more", std::max(0.0, record - (t - *steady_at)))
-                               : fmt::format("waiting for steady state ({:.0f} s)", elapsed));
+      status_.time_to_steady_s =
+          steady_at ? std::optional<double>(0.0) : std::optional<double>(std::max(0.0, min_dwell - elapsed));
+      publish_status(steady_at
+                         ? fmt::format("steady; recording {:.0f} s more", std::max(0.0, record - (t - *steady_at)))
+                         : fmt::format("waiting for steady state ({:.0f} s)", elapsed));
       if (steady_at && t - *steady_at >= record) return steady_at;
       if (!steady_at && elapsed >= max_dwell) {
         event(event::NotSteady{step.setpoint_rpm, elapsed});
         if (plan_.stop_if_unsteady)
-          throw RunStopped(store::ExitStatus::failed,
-                           fmt::format("{} at {:g} rpm not steady after {:g} s", step.phase, step.setpoint_rpm, max_dwell));
+          throw RunStopped(store::ExitStatus::failed, fmt::format("{} at {:g} rpm not steady after {:g} s", step.phase,
+                                                                  step.setpoint_rpm, max_dwell));
         return std::nullopt;
       }
     }
@@ -346,17 +372,18 @@ class Engine {
 
 }  // namespace
 
-std::optional<std::string> disk_space_warning(const Plan& plan, const profile::RigProfile& rig, const std::string& where,
-                                              std::uintmax_t available_bytes) {
+std::optional<std::string> disk_space_warning(const Plan& plan, const profile::RigProfile& rig,
+                                              const std::string& where, std::uintmax_t available_bytes) {
   std::size_t dwells = 0;
   for (const auto& step : expand_plan(plan)) dwells += step.kind == StepKind::dwell;
   const double seconds = static_cast<double>(dwells) * (effective_max_dwell_s(plan, rig) + plan.ramp_timeout_s +
                                                         std::max(plan.record_s, plan.tare_record_s));
   const double bytes_needed = 2 * 110.0 * seconds * rig.amplifier.sample_rate_hz;
   if (static_cast<double>(available_bytes) >= bytes_needed) return std::nullopt;
-  return fmt::format("only {:.1f} MB free where the store is ({}); the plan may record up to {:.1f} MB. The run stops "
-                     "cleanly if the disk fills, but free space first",
-                     static_cast<double>(available_bytes) / 1e6, where, bytes_needed / 1e6);
+  return fmt::format(
+      "only {:.1f} MB free where the store is ({}); the plan may record up to {:.1f} MB. The run stops "
+      "cleanly if the disk fills, but free space first",
+      static_cast<double>(available_bytes) / 1e6, where, bytes_needed / 1e6);
 }
 
 namespace {
@@ -409,7 +436,8 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::A
     if (outcome.status != store::ExitStatus::success) {
       const auto inhibit = engine->inhibit_now();
       try {
-        engine->event(event::DriveInhibited{inhibit.acknowledged, inhibit.broadcast_sent, inhibit.problem, outcome.reason});
+        engine->event(
+            event::DriveInhibited{inhibit.acknowledged, inhibit.broadcast_sent, inhibit.problem, outcome.reason});
       } catch (const std::exception&) {
         // The store itself may be what failed (a full disk): the stop record below says so if it can.
       }
@@ -418,9 +446,11 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::A
     outcome.gaps = engine->gaps();
   }
   try {
-    store.end_run(outcome.run, store::RunStop{outcome.status, outcome.reason.empty() ? "plan complete" : outcome.reason, ""});
+    store.end_run(outcome.run,
+                  store::RunStop{outcome.status, outcome.reason.empty() ? "plan complete" : outcome.reason, ""});
   } catch (const std::exception& e) {
-    outcome.reason += std::string(outcome.reason.empty() ? "" : "; ") + "the stop record could not be written: " + e.what() +
+    outcome.reason += std::string(outcome.reason.empty() ? "" : "; ") +
+                      "the stop record could not be written: " + e.what() +
                       " (the next open of the store marks the run aborted; every committed block is intact)";
   }
   return outcome;

@@ -30,8 +30,8 @@ struct EngineStatus {
   int reps_total = 0;
   std::size_t step = 0;
   std::size_t steps_total = 0;
-  double t_s = 0;                           // amplifier time
-  std::optional<double> time_to_steady_s;   // rough estimate while waiting
+  double t_s = 0;                          // amplifier time
+  std::optional<double> time_to_steady_s;  // rough estimate while waiting
   std::string message;
 };
 
@@ -70,8 +70,8 @@ struct RunOutcome {
 };
 
 struct EngineOptions {
-  std::optional<std::int64_t> seed;   // of a simulated rig, recorded in the start record
-  std::string metadata_json = "{}";   // anything else for the start record
+  std::optional<std::int64_t> seed;  // of a simulated rig, recorded in the start record
+  std::string metadata_json = "{}";  // anything else for the start record
   // Cell speed counts as reached when the drive's estimate is within this fraction of it.
   double speed_tolerance = 0.02;
   // Device seconds per wall second of a simulated rig (its time scale); 1 on the real rig. The
@@ -87,8 +87,8 @@ struct EngineOptions {
 // record_s) at about 110 bytes a row (13 streams; measured on the bundled plan: 14.2 MB for
 // 129 898 rows), doubled for the WAL and index growth, against `available_bytes` where the store
 // is. The engine puts it in the run as a "disk_space" event.
-std::optional<std::string> disk_space_warning(const Plan& plan, const profile::RigProfile& rig, const std::string& where,
-                                              std::uintmax_t available_bytes);
+std::optional<std::string> disk_space_warning(const Plan& plan, const profile::RigProfile& rig,
+                                              const std::string& where, std::uintmax_t available_bytes);
 
 // Runs the plan; every way out ends with the drive inhibited and a stop record. Throws only for
 // problems before the run starts (a plan that does not fit the rig); everything after is in the

@@ -32,7 +32,8 @@ constexpr std::array<std::pair<EventKind, std::string_view>, 23> event_kind_name
     {EventKind::amplifier_gap, "amplifier_gap"},
     {EventKind::amplifier_overrun, "amplifier_overrun"},
 }};
-static_assert(event_kind_names.size() == static_cast<std::size_t>(last_event_kind) + 1, "a kind without its stored text");
+static_assert(event_kind_names.size() == static_cast<std::size_t>(last_event_kind) + 1,
+              "a kind without its stored text");
 
 constexpr std::array<std::pair<StatusPhase, std::string_view>, 6> status_phase_names{{
     {StatusPhase::idle, "idle"},
@@ -63,6 +64,8 @@ std::optional<Enum> value_of(const std::array<std::pair<Enum, std::string_view>,
 std::string_view to_string(EventKind kind) { return name_of(event_kind_names, kind); }
 std::optional<EventKind> event_kind_from_string(std::string_view text) { return value_of(event_kind_names, text); }
 std::string_view to_string(StatusPhase phase) { return name_of(status_phase_names, phase); }
-std::optional<StatusPhase> status_phase_from_string(std::string_view text) { return value_of(status_phase_names, text); }
+std::optional<StatusPhase> status_phase_from_string(std::string_view text) {
+  return value_of(status_phase_names, text);
+}
 
 }  // namespace rheo::run

@@ -4,21 +4,20 @@
 // show. The stored text of a kind or a phase never changes (existing stores and the live page read
 // it); to_string and the *_from_string functions are the only place it is spelled.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 
-#include <nlohmann/json.hpp>
-
 namespace rheo::run {
 
 enum class EventKind {
-  amplifier,          // the session opened: the amplifier's identity
+  amplifier,  // the session opened: the amplifier's identity
   drive_enabled,
-  drive_stopped,      // the normal stop at the end of the plan
-  drive_inhibited,    // the exit path's inhibit, with the reason the run ended
-  drive_fault,        // the drive tripped
-  disk_space,         // little room left where the store is
+  drive_stopped,    // the normal stop at the end of the plan
+  drive_inhibited,  // the exit path's inhibit, with the reason the run ended
+  drive_fault,      // the drive tripped
+  disk_space,       // little room left where the store is
   speed_set,
   speed_not_reached,  // the ramp timed out
   speed_estimate,     // the drive's estimate disagrees with the setpoint it reports reached
@@ -26,7 +25,7 @@ enum class EventKind {
   prompt_done,
   note,
   pause,
-  phase,              // a dwell entered its working or tare phase
+  phase,  // a dwell entered its working or tare phase
   steady,
   not_steady,
   // What the amplifier's driver met and handled (daq::AmplifierIncident).

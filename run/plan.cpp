@@ -1,5 +1,6 @@
 #include "run/plan.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-
 #include "core/error.hpp"
 
 namespace rheo::run {
@@ -19,7 +18,8 @@ namespace {
 // Typed access to one table of the plan; every error names the file, the line and the key.
 class Keys {
  public:
-  Keys(const toml::table& t, std::string file, std::string prefix) : t_(t), file_(std::move(file)), prefix_(std::move(prefix)) {}
+  Keys(const toml::table& t, std::string file, std::string prefix)
+      : t_(t), file_(std::move(file)), prefix_(std::move(prefix)) {}
   [[noreturn]] void fail(std::string_view key, const std::string& problem) const {
     const toml::node* n = t_.get(key);
     throw InputError({file_, n ? n->source().begin.line : t_.source().begin.line, prefix_ + std::string(key)}, problem);
@@ -73,9 +73,12 @@ class Keys {
     if (!a || a->empty()) fail(key, "expected a non-empty array of numbers");
     std::vector<double> out;
     for (const auto& e : *a) {
-      if (auto d = e.value_exact<double>()) out.push_back(*d);
-      else if (auto i = e.value_exact<int64_t>()) out.push_back(static_cast<double>(*i));
-      else fail(key, "expected a non-empty array of numbers");
+      if (auto d = e.value_exact<double>())
+        out.push_back(*d);
+      else if (auto i = e.value_exact<int64_t>())
+        out.push_back(static_cast<double>(*i));
+      else
+        fail(key, "expected a non-empty array of numbers");
       if (!(out.back() > 0)) fail(key, fmt::format("expected positive speeds, got {:g}", out.back()));
     }
     return out;
@@ -147,10 +150,14 @@ Plan parse_plan(std::string_view toml_text, const std::string& source_name) {
   Keys speeds = top.table("speeds");
   p.speeds_rpm = speeds.numbers("rpm");
   const std::string order = speeds.text_or("order", "up");
-  if (order == "up") p.order = SpeedOrder::up;
-  else if (order == "down") p.order = SpeedOrder::down;
-  else if (order == "up-down") p.order = SpeedOrder::up_down;
-  else speeds.fail("order", "expected \"up\", \"down\" or \"up-down\", got \"" + order + "\"");
+  if (order == "up")
+    p.order = SpeedOrder::up;
+  else if (order == "down")
+    p.order = SpeedOrder::down;
+  else if (order == "up-down")
+    p.order = SpeedOrder::up_down;
+  else
+    speeds.fail("order", "expected \"up\", \"down\" or \"up-down\", got \"" + order + "\"");
   p.ramp_timeout_s = speeds.has("ramp_timeout_s") ? speeds.positive("ramp_timeout_s") : 30.0;
   if (speeds.has("min_dwell_s")) p.min_dwell_s = speeds.non_negative_or("min_dwell_s", 0);
   if (speeds.has("max_dwell_s")) p.max_dwell_s = speeds.positive("max_dwell_s");
@@ -162,15 +169,20 @@ Plan parse_plan(std::string_view toml_text, const std::string& source_name) {
 
   Keys tare = top.table("tare");
   const std::string mode = tare.text_or("mode", "prompt");
-  if (mode == "prompt") p.tare = TareMode::prompt;
-  else if (mode == "automatic") p.tare = TareMode::automatic;
-  else if (mode == "none") p.tare = TareMode::none;
-  else tare.fail("mode", "expected \"prompt\", \"automatic\" or \"none\", got \"" + mode + "\"");
+  if (mode == "prompt")
+    p.tare = TareMode::prompt;
+  else if (mode == "automatic")
+    p.tare = TareMode::automatic;
+  else if (mode == "none")
+    p.tare = TareMode::none;
+  else
+    tare.fail("mode", "expected \"prompt\", \"automatic\" or \"none\", got \"" + mode + "\"");
   if (p.tare != TareMode::none) p.tare_record_s = tare.positive("record_s");
 
   Keys reps = top.table("repetitions");
   const double count = reps.positive("count");
-  if (count != std::floor(count) || count > 100) reps.fail("count", fmt::format("expected a whole number from 1 to 100, got {:g}", count));
+  if (count != std::floor(count) || count > 100)
+    reps.fail("count", fmt::format("expected a whole number from 1 to 100, got {:g}", count));
   p.repetitions = static_cast<int>(count);
   p.pause_between_repetitions_s = reps.non_negative_or("pause_s", 0);
 
@@ -211,8 +223,9 @@ std::vector<std::string> check_plan(const Plan& plan, const profile::RigProfile&
   const double max_cell_rpm = 60.0 * rig.drive.max_frequency_hz / (rig.drive.motor_pole_pairs * rig.drive.gear_ratio);
   for (double rpm : plan.speeds_rpm)
     if (rpm > max_cell_rpm)
-      problems.push_back(fmt::format("{}: {:g} rpm needs more than the drive's {:g} Hz (at most {:.0f} rpm at the cell)",
-                                     where("speeds.rpm"), rpm, rig.drive.max_frequency_hz, max_cell_rpm));
+      problems.push_back(
+          fmt::format("{}: {:g} rpm needs more than the drive's {:g} Hz (at most {:.0f} rpm at the cell)",
+                      where("speeds.rpm"), rpm, rig.drive.max_frequency_hz, max_cell_rpm));
   if (plan.bed_height_mm + plan.bed_tolerance_mm > rig.bed_height.nominal_value)
     problems.push_back(fmt::format("{}: {:g} mm is beyond the bed-height transducer's {:g} mm", where("bed.height_mm"),
                                    plan.bed_height_mm, rig.bed_height.nominal_value));
@@ -224,10 +237,12 @@ std::vector<std::string> check_plan(const Plan& plan, const profile::RigProfile&
                                    where("tare.record_s"), plan.tare_record_s, rig.steady_state.window_s));
   if (effective_max_dwell_s(plan, rig) < effective_min_dwell_s(plan, rig))
     problems.push_back(fmt::format("{}: the longest dwell ({:g} s) is shorter than the shortest ({:g} s)",
-                                   where("speeds.max_dwell_s"), effective_max_dwell_s(plan, rig), effective_min_dwell_s(plan, rig)));
+                                   where("speeds.max_dwell_s"), effective_max_dwell_s(plan, rig),
+                                   effective_min_dwell_s(plan, rig)));
   if (plan.tare == TareMode::none)
-    problems.push_back(fmt::format("{}: no tare: Eqs. 1-3 need the seal friction f_n, f_t; the reduction will refuse this run",
-                                   where("tare.mode")));
+    problems.push_back(
+        fmt::format("{}: no tare: Eqs. 1-3 need the seal friction f_n, f_t; the reduction will refuse this run",
+                    where("tare.mode")));
   return problems;
 }
 
@@ -242,21 +257,29 @@ std::vector<Step> expand_plan(const Plan& plan) {
 
   std::vector<Step> steps;
   for (int rep = 1; rep <= plan.repetitions; ++rep) {
-    Step bed{StepKind::prompt, "", 0, rep,
-             fmt::format("Repetition {} of {}: fill the cell, set the bed height to {:.2f} ± {:.2f} mm and lower the plate",
-                         rep, plan.repetitions, plan.bed_height_mm, plan.bed_tolerance_mm),
-             true, false, 0};
+    Step bed{
+        StepKind::prompt,
+        "",
+        0,
+        rep,
+        fmt::format("Repetition {} of {}: fill the cell, set the bed height to {:.2f} ± {:.2f} mm and lower the plate",
+                    rep, plan.repetitions, plan.bed_height_mm, plan.bed_tolerance_mm),
+        true,
+        false,
+        0};
     steps.push_back(bed);
     for (double rpm : order) steps.push_back({StepKind::dwell, "work", rpm, rep, "", false, false, 0});
     if (plan.tare != TareMode::none) {
       steps.push_back({StepKind::prompt, "", 0, rep,
-                       plan.tare == TareMode::automatic ? "Lifting the plate (positioner) for the tare"
-                                                        : "Lift the plate clear of the bed for the tare (seal friction only)",
+                       plan.tare == TareMode::automatic
+                           ? "Lifting the plate (positioner) for the tare"
+                           : "Lift the plate clear of the bed for the tare (seal friction only)",
                        false, true, 0});
       for (double rpm : order) steps.push_back({StepKind::dwell, "tare", rpm, rep, "", false, true, 0});
     }
     if (rep < plan.repetitions && plan.pause_between_repetitions_s > 0)
-      steps.push_back({StepKind::pause, "", 0, rep, "pause between repetitions", false, true, plan.pause_between_repetitions_s});
+      steps.push_back(
+          {StepKind::pause, "", 0, rep, "pause between repetitions", false, true, plan.pause_between_repetitions_s});
   }
   return steps;
 }

@@ -21,10 +21,10 @@ struct Plan {
   std::optional<double> moisture_pct;
   std::string operator_name;
 
-  double bed_height_mm = 0;           // target δ, set by the operator before each repetition
-  double bed_tolerance_mm = 0.1;      // the paper held δ to ±0.1 mm
+  double bed_height_mm = 0;       // target δ, set by the operator before each repetition
+  double bed_tolerance_mm = 0.1;  // the paper held δ to ±0.1 mm
 
-  std::vector<double> speeds_rpm;     // as written; order applies on expansion
+  std::vector<double> speeds_rpm;  // as written; order applies on expansion
   SpeedOrder order = SpeedOrder::up;
   double ramp_timeout_s = 30;         // the drive must reach the setpoint within this
   std::optional<double> min_dwell_s;  // none: the profile's steady_state.min_dwell_s
@@ -51,10 +51,10 @@ enum class StepKind { prompt, dwell, pause };
 
 struct Step {
   StepKind kind = StepKind::dwell;
-  std::string phase;         // for dwell: "work" or "tare"
-  double setpoint_rpm = 0;   // for dwell
+  std::string phase;        // for dwell: "work" or "tare"
+  double setpoint_rpm = 0;  // for dwell
   int rep = 1;
-  std::string message;       // for prompt: what the operator must do; for pause: why
+  std::string message;           // for prompt: what the operator must do; for pause: why
   bool show_bed_height = false;  // prompt: show live δ until it is within tolerance
   bool plate_lifted = false;     // state of the plate during this step
   double duration_s = 0;         // for pause

@@ -1,8 +1,7 @@
 #include "run/recorder.hpp"
 
-#include <span>
-
 #include <nlohmann/json.hpp>
+#include <span>
 
 #include "forcelog/columns.hpp"
 
@@ -13,9 +12,13 @@ using nlohmann::json;
 Recorder::Recorder(store::Store& store, store::RunId run, const profile::RigProfile& rig) : store_(store), run_(run) {
   const double rate = rig.amplifier.sample_rate_hz;
   auto calibration = [](const profile::Channel& c) {
-    return json{{"transducer", c.transducer}, {"amplifier_channel", c.amplifier_channel},
-                {"range_mV_per_V", c.range_mV_per_V}, {"nominal_value", c.nominal_value}, {"unit", c.unit},
-                {"sensitivity_mV_per_V", c.sensitivity_mV_per_V}, {"zero_mV_per_V", c.zero_mV_per_V},
+    return json{{"transducer", c.transducer},
+                {"amplifier_channel", c.amplifier_channel},
+                {"range_mV_per_V", c.range_mV_per_V},
+                {"nominal_value", c.nominal_value},
+                {"unit", c.unit},
+                {"sensitivity_mV_per_V", c.sensitivity_mV_per_V},
+                {"zero_mV_per_V", c.zero_mV_per_V},
                 {"digits_full_scale", 25000}}
         .dump();
   };
@@ -24,8 +27,9 @@ Recorder::Recorder(store::Store& store, store::RunId run, const profile::RigProf
   Fn_ = add("Fn_N", "N", SampleType::f64, rate, calibration(rig.normal_force));
   Ft_ = add("Ft_N", "N", SampleType::f64, rate, calibration(rig.tangential_force));
   delta_ = add("delta_mm", "mm", SampleType::f64, rate, calibration(rig.bed_height));
-  n_ = add("n_rpm", "rpm", SampleType::f64, rate,
-           R"({"source":"the setpoint while the drive holds it (speed_source: setpoint), the drive's estimate while it ramps"})");
+  n_ = add(
+      "n_rpm", "rpm", SampleType::f64, rate,
+      R"({"source":"the setpoint while the drive holds it (speed_source: setpoint), the drive's estimate while it ramps"})");
   phase_ = add("phase", "", SampleType::text, rate, "{}");
   setpoint_ = add("setpoint_rpm", "rpm", SampleType::f64, rate, "{}");
   rep_ = add("rep", "", SampleType::i32, rate, "{}");
@@ -33,8 +37,9 @@ Recorder::Recorder(store::Store& store, store::RunId run, const profile::RigProf
   Ft_raw_ = add("Ft_digits", "digits", SampleType::i32, rate, calibration(rig.tangential_force));
   delta_raw_ = add("delta_digits", "digits", SampleType::i32, rate, calibration(rig.bed_height));
   drive_hz_ = add("drive_freq_hz", "Hz", SampleType::f64, rate, R"({"source":"drive C0050, latest poll"})");
-  n_est_ = add("n_est_rpm", "rpm", SampleType::f64, rate,
-               R"json({"source":"host estimate (60 C0050 / p - slip from current) / i, latest poll (physics catalogue C11)"})json");
+  n_est_ = add(
+      "n_est_rpm", "rpm", SampleType::f64, rate,
+      R"json({"source":"host estimate (60 C0050 / p - slip from current) / i, latest poll (physics catalogue C11)"})json");
 }
 
 void Recorder::append(const RecordedRows& r) {
@@ -60,7 +65,8 @@ void Recorder::append(const RecordedRows& r) {
 }
 
 void Recorder::event(EventKind kind, const std::string& payload_json) {
-  store_.add_event(run_, store::RunEvent{.sample_index = rows_, .kind = std::string(to_string(kind)), .payload_json = payload_json});
+  store_.add_event(
+      run_, store::RunEvent{.sample_index = rows_, .kind = std::string(to_string(kind)), .payload_json = payload_json});
 }
 
 store::StreamId Recorder::add(const char* name, const char* unit, store::SampleType type, double rate,

@@ -23,11 +23,11 @@ struct BlockLevel {
 };
 
 struct BlockAverage {
-  double mean = 0;                // of all samples
-  double se = 0;                  // standard error of the mean at the chosen level
+  double mean = 0;  // of all samples
+  double se = 0;    // standard error of the mean at the chosen level
   std::size_t samples = 0;
-  std::size_t block_size = 1;     // samples per block at the chosen level
-  std::size_t blocks = 0;         // the effective number of independent blocks
+  std::size_t block_size = 1;  // samples per block at the chosen level
+  std::size_t blocks = 0;      // the effective number of independent blocks
   // True when the Lee et al. criterion holds at a level with >= min_blocks blocks; false means
   // the series is too short for its correlation time and `se` (taken at the largest block size
   // that keeps min_blocks) is probably an underestimate.

@@ -17,8 +17,7 @@ const nlohmann::json& point_array(const nlohmann::json& j, const std::string& so
 
 double field(const nlohmann::json& p, const char* name, const std::string& source, std::size_t index) {
   if (!p.contains(name) || !p[name].is_number())
-    throw InputError(InputLocation{source, 0, "points[" + std::to_string(index) + "]." + name},
-                     "expected a number");
+    throw InputError(InputLocation{source, 0, "points[" + std::to_string(index) + "]." + name}, "expected a number");
   return p[name].get<double>();
 }
 
@@ -70,11 +69,9 @@ std::vector<SimulatedPoint> simulated_points(const nlohmann::json& j, const std:
 std::optional<double> interpolate_ratio(const std::vector<SimulatedPoint>& curve, double gamma_dot) {
   if (curve.empty()) return std::nullopt;
   if (curve.size() == 1)
-    return std::abs(curve[0].gamma_dot_per_s - gamma_dot) <= 1e-9 * gamma_dot
-               ? std::optional<double>(curve[0].ratio)
-               : std::nullopt;
-  if (gamma_dot < curve.front().gamma_dot_per_s * (1 - 1e-9) ||
-      gamma_dot > curve.back().gamma_dot_per_s * (1 + 1e-9))
+    return std::abs(curve[0].gamma_dot_per_s - gamma_dot) <= 1e-9 * gamma_dot ? std::optional<double>(curve[0].ratio)
+                                                                              : std::nullopt;
+  if (gamma_dot < curve.front().gamma_dot_per_s * (1 - 1e-9) || gamma_dot > curve.back().gamma_dot_per_s * (1 + 1e-9))
     return std::nullopt;
   for (std::size_t k = 1; k < curve.size(); ++k) {
     if (gamma_dot <= curve[k].gamma_dot_per_s * (1 + 1e-9)) {

@@ -2,11 +2,10 @@
 // A reduced measurement beside a simulated curve (the paper's Fig. 9): the simulated tau/sigma is
 // interpolated at each measured rate, linearly in log(gamma_dot), and the agreement is summed up
 // as R^2 and RMSE of tau/sigma.
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace rheo::sim {
 

@@ -18,11 +18,11 @@ struct Material;
 // turned +90 degrees; forces are those acting on i (j gets the opposite); the moments are about
 // the out-of-plane axis.
 struct ContactGeometry {
-  double overlap_m = 0;          // r_i + r_j - distance; < 0 is a gap (parts with a range see it)
-  double radius_eff_m = 0;       // R* = r_i r_j / (r_i + r_j)
-  double mass_eff_kg = 0;        // m* = m_i m_j / (m_i + m_j)
-  double mass_eff_sqrt = 0;      // sqrt(m*), kept per pair: damping parts need it every step
-  double rolling_inertia_kgm2 = 0;  // I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai et al. 2011)
+  double overlap_m = 0;                // r_i + r_j - distance; < 0 is a gap (parts with a range see it)
+  double radius_eff_m = 0;             // R* = r_i r_j / (r_i + r_j)
+  double mass_eff_kg = 0;              // m* = m_i m_j / (m_i + m_j)
+  double mass_eff_sqrt = 0;            // sqrt(m*), kept per pair: damping parts need it every step
+  double rolling_inertia_kgm2 = 0;     // I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai et al. 2011)
   double normal_velocity_m_s = 0;      // (v_i - v_j) . n; < 0 while approaching
   double tangential_velocity_m_s = 0;  // slip speed of i's surface over j's along t
   double relative_spin_rad_s = 0;      // omega_i - omega_j
@@ -32,21 +32,21 @@ struct ContactGeometry {
 // Per-contact state carried from step to step while the pair stays in the neighbour list; reset
 // to zero when the particles separate beyond every part's range.
 struct ContactHistory {
-  double tangential_force_N = 0;   // Mindlin spring, stored as a force (incremental, as PFC)
-  double rolling_moment_Nm = 0;    // rolling spring (Ai type C, the paper's Eq. 16 rule)
-  std::array<double, 4> extra{};   // slots handed out to extension parts by ContactLaw
+  double tangential_force_N = 0;  // Mindlin spring, stored as a force (incremental, as PFC)
+  double rolling_moment_Nm = 0;   // rolling spring (Ai type C, the paper's Eq. 16 rule)
+  std::array<double, 4> extra{};  // slots handed out to extension parts by ContactLaw
 };
 
 // What the parts build up, stage by stage. A later stage reads what the earlier ones wrote:
 // Mindlin's stiffness reads the contact radius, Coulomb and rolling limits read |F_n|.
 struct ContactForce {
-  double elastic_normal_N = 0;   // repulsive > 0
-  double normal_N = 0;           // elastic + damping + cohesion; repulsive > 0
-  double contact_radius_m = 0;   // a = sqrt(R* overlap) for Hertz
+  double elastic_normal_N = 0;      // repulsive > 0
+  double normal_N = 0;              // elastic + damping + cohesion; repulsive > 0
+  double contact_radius_m = 0;      // a = sqrt(R* overlap) for Hertz
   double normal_stiffness_N_m = 0;  // tangent stiffness dF/d(overlap), for rolling springs
-  double tangential_N = 0;       // along t, on i
-  double rolling_moment_Nm = 0;  // on i (j gets the opposite)
-  bool sliding = false;          // Coulomb limit reached in this step
+  double tangential_N = 0;          // along t, on i
+  double rolling_moment_Nm = 0;     // on i (j gets the opposite)
+  bool sliding = false;             // Coulomb limit reached in this step
 };
 
 // Scales of the packing that bound the stiffest, lightest contact: what a part needs to state
@@ -76,8 +76,7 @@ class ContactPart {
   virtual ~ContactPart() = default;
   virtual std::string name() const = 0;
   virtual ContactStage stage() const = 0;
-  virtual void apply(const ContactGeometry& contact, ContactHistory& history,
-                     ContactForce& force) const = 0;
+  virtual void apply(const ContactGeometry& contact, ContactHistory& history, ContactForce& force) const = 0;
   // 1/omega of the stiffest oscillation this part adds, in seconds; infinity if it adds none.
   virtual double critical_time_step_s(const ContactScale& /*scale*/) const {
     return std::numeric_limits<double>::infinity();

@@ -22,8 +22,8 @@ void ContactLaw::add(ContactPartPtr part) {
     material_parts_.push_back(std::move(part));
     return;
   }
-  const auto after = std::find_if(parts_.begin(), parts_.end(),
-                                  [stage](const ContactPartPtr& p) { return p->stage() > stage; });
+  const auto after =
+      std::find_if(parts_.begin(), parts_.end(), [stage](const ContactPartPtr& p) { return p->stage() > stage; });
   parts_.insert(after, std::move(part));
   find_direct_parts();
 }

@@ -42,10 +42,10 @@ class ContactLaw {
   // operation as the parts' apply() (the same results bit for bit).
   bool paper_law_only() const { return direct_ && parts_.size() == 4; }
   struct PaperLawConstants {
-    double hertz_Pa;            // 4/3 E*
-    double damping_sqrt_Pa;     // sqrt(2) alpha(e) sqrt(4/3 E*)
-    double mindlin_Pa;          // 8 G*
-    double friction;            // mu
+    double hertz_Pa;         // 4/3 E*
+    double damping_sqrt_Pa;  // sqrt(2) alpha(e) sqrt(4/3 E*)
+    double mindlin_Pa;       // 8 G*
+    double friction;         // mu
   };
   PaperLawConstants paper_law_constants() const;
   // Whether any part uses ContactHistory::extra (the step copies those slots only then).

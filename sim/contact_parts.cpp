@@ -23,7 +23,6 @@ ElasticPair elastic_pair(double shear_modulus_Pa, double poisson) {
   return e;
 }
 
-
 double HertzNormal::tangent_stiffness_N_m(double radius_eff_m, double normal_force_N) const {
   const double overlap = detail::hertz_overlap_m(elastic_, radius_eff_m, normal_force_N);
   return 2.0 * elastic_.youngs_eff_Pa * std::sqrt(radius_eff_m * overlap);
@@ -48,7 +47,6 @@ double TsujiDamping::alpha_of_restitution(double e) {
   return 1.2728 - 4.2783 * e + 11.087 * e2 - 22.348 * e3 + 27.467 * e4 - 18.022 * e5 + 4.8218 * e6;
 }
 
-
 double TsujiDamping::critical_time_step_s(const ContactScale& s) const {
   // A damped oscillator integrated by velocity Verlet is stable for dt < (2/omega)(sqrt(1+z^2)-z)
   // (z the damping ratio); we state (sqrt(1+z^2)-z)/omega with z = alpha sqrt(k_sec/k_tan) / 2.
@@ -60,7 +58,6 @@ double TsujiDamping::critical_time_step_s(const ContactScale& s) const {
   return (std::sqrt(1.0 + z * z) - z) * std::sqrt(s.mass_eff_min_kg / k_tan);
 }
 
-
 double MindlinTangential::critical_time_step_s(const ContactScale& s) const {
   // Tangential oscillation of two disks couples their spins: 1/m_t = sum(1/m + r^2/I) = 3/m*
   // for disks (I = m r^2 / 2), so m_t = m*/3.
@@ -69,25 +66,22 @@ double MindlinTangential::critical_time_step_s(const ContactScale& s) const {
   return std::sqrt(s.mass_eff_min_kg / 3.0 / k_t);
 }
 
-
-void RollingConstantTorque::apply(const ContactGeometry& c, ContactHistory&,
-                                  ContactForce& f) const {
+void RollingConstantTorque::apply(const ContactGeometry& c, ContactHistory&, ContactForce& f) const {
   if (c.overlap_m <= 0) return;
   // Ai, Chen, Rotter & Ooi (2011), Powder Technol. 206:269, model A, Eq. 5.
   f.rolling_moment_Nm +=
       -rolling_friction_ * c.radius_eff_m * std::abs(f.normal_N) * detail::sign(c.relative_spin_rad_s);
 }
 
-void RollingElasticPlastic::apply(const ContactGeometry& c, ContactHistory& h,
-                                  ContactForce& f) const {
+void RollingElasticPlastic::apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const {
   if (c.overlap_m <= 0) {
     h.rolling_moment_Nm = 0;
     return;
   }
   // Ai et al. (2011) model C, Eqs. 8-13: spring k_r = 2.25 k_n mu_r^2 R*^2, limit
   // M_m = mu_r R* |F_n|, viscous part C_r = eta_r 2 sqrt(I_r k_r) while the spring holds.
-  const double k_r = 2.25 * f.normal_stiffness_N_m * rolling_friction_ * rolling_friction_ *
-                     c.radius_eff_m * c.radius_eff_m;
+  const double k_r =
+      2.25 * f.normal_stiffness_N_m * rolling_friction_ * rolling_friction_ * c.radius_eff_m * c.radius_eff_m;
   const double limit = rolling_friction_ * c.radius_eff_m * std::abs(f.normal_N);
   h.rolling_moment_Nm -= k_r * c.relative_spin_rad_s * c.time_step_s;
   double damping = 0;
@@ -102,8 +96,7 @@ void RollingElasticPlastic::apply(const ContactGeometry& c, ContactHistory& h,
 double RollingElasticPlastic::critical_time_step_s(const ContactScale& s) const {
   if (hertz_ == nullptr || rolling_friction_ <= 0) return ContactPart::critical_time_step_s(s);
   const double k_n = hertz_->tangent_stiffness_N_m(s.radius_eff_max_m, s.force_max_N);
-  const double k_r = 2.25 * k_n * rolling_friction_ * rolling_friction_ * s.radius_eff_max_m *
-                     s.radius_eff_max_m;
+  const double k_r = 2.25 * k_n * rolling_friction_ * rolling_friction_ * s.radius_eff_max_m * s.radius_eff_max_m;
   return std::sqrt(s.rolling_inertia_min_kgm2 / k_r);
 }
 
@@ -124,8 +117,8 @@ void RollingSlipEq16::apply(const ContactGeometry& c, ContactHistory& h, Contact
 double RollingSlipEq16::critical_time_step_s(const ContactScale& s) const {
   if (rolling_friction_ <= 0) return ContactPart::critical_time_step_s(s);
   const double overlap = detail::hertz_overlap_m(elastic_, s.radius_eff_max_m, s.force_max_N);
-  const double k_r = 8.0 * elastic_.shear_eff_Pa * std::sqrt(s.radius_eff_max_m * overlap) *
-                     s.radius_eff_max_m * s.radius_eff_max_m;
+  const double k_r =
+      8.0 * elastic_.shear_eff_Pa * std::sqrt(s.radius_eff_max_m * overlap) * s.radius_eff_max_m * s.radius_eff_max_m;
   return std::sqrt(s.rolling_inertia_min_kgm2 / k_r);
 }
 

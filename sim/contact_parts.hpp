@@ -43,7 +43,7 @@ class TsujiDamping final : public ContactPart {
   ContactStage stage() const override { return ContactStage::normal_damping; }
   void apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const override;
   double critical_time_step_s(const ContactScale& scale) const override;
-  double alpha() const { return alpha_; }  // sqrt(2) alpha(e)
+  double alpha() const { return alpha_; }                    // sqrt(2) alpha(e)
   double stiffness_sqrt() const { return stiffness_sqrt_; }  // sqrt(4/3 E*)
   static double alpha_of_restitution(double restitution);
 
@@ -154,8 +154,7 @@ inline void TsujiDamping::apply(const ContactGeometry& c, ContactHistory&, Conta
   f.normal_N += -eta * c.normal_velocity_m_s;
 }
 
-inline void MindlinTangential::apply(const ContactGeometry& c, ContactHistory& h,
-                              ContactForce& f) const {
+inline void MindlinTangential::apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const {
   if (c.overlap_m <= 0) {
     h.tangential_force_N = 0;
     return;

@@ -16,20 +16,16 @@ ElasticPair pair_of(const Material& m) { return elastic_pair(m.shear_modulus_Pa,
 std::map<std::string, ContactPartFactory>& registry() {
   static std::map<std::string, ContactPartFactory> parts = {
       {"hertz", [](const Material& m) { return std::make_unique<HertzNormal>(pair_of(m)); }},
-      {"tsuji",
-       [](const Material& m) { return std::make_unique<TsujiDamping>(pair_of(m), m.restitution); }},
+      {"tsuji", [](const Material& m) { return std::make_unique<TsujiDamping>(pair_of(m), m.restitution); }},
       {"mindlin", [](const Material& m) { return std::make_unique<MindlinTangential>(pair_of(m)); }},
       {"coulomb", [](const Material& m) { return std::make_unique<CoulombFriction>(m.friction); }},
-      {"rolling_a",
-       [](const Material& m) { return std::make_unique<RollingConstantTorque>(m.rolling_friction); }},
+      {"rolling_a", [](const Material& m) { return std::make_unique<RollingConstantTorque>(m.rolling_friction); }},
       {"rolling_c",
        [](const Material& m) {
          return std::make_unique<RollingElasticPlastic>(m.rolling_friction, m.rolling_damping);
        }},
       {"rolling_eq16",
-       [](const Material& m) {
-         return std::make_unique<RollingSlipEq16>(pair_of(m), m.rolling_friction);
-       }},
+       [](const Material& m) { return std::make_unique<RollingSlipEq16>(pair_of(m), m.rolling_friction); }},
       // Moist grains (sim/moist_parts.hpp), only built when extra-parts names them.
       {"capillary_willett",
        [](const Material& m) {

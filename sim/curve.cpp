@@ -4,8 +4,7 @@
 
 namespace rheo::sim {
 
-Curve run_curve(const SimulationConfig& config, const std::vector<double>& rates,
-                const ProgressSink& progress) {
+Curve run_curve(const SimulationConfig& config, const std::vector<double>& rates, const ProgressSink& progress) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   ShearCell cell(config);
@@ -45,26 +44,25 @@ nlohmann::json parameters_json(const SimulationConfig& c) {
   // The moist-grain parameters (keys of [material]) only with extra parts, which are what reads
   // them: the JSON of a dry run stays as it was.
   if (!c.material.extra_parts.empty())
-    j["material"].update(nlohmann::json{
-                   {"moisture-pct", c.material.moisture_pct},
-                   {"bound-water-pct", c.material.bound_water_pct},
-                   {"wet-contacts", c.material.wet_contacts},
-                   {"liquid-density", c.material.liquid_density_kg_m3},
-                   {"bridge-volume-fraction", c.material.bridge_volume_fraction},
-                   {"surface-tension", c.material.surface_tension_N_m},
-                   {"contact-angle-deg", c.material.contact_angle_deg},
-                   {"formation-time-s", c.material.formation_time_s},
-                   {"viscosity-Pa-s", c.material.viscosity_Pa_s},
-                   {"lubrication-min-gap-m", c.material.lubrication_min_gap_m},
-                   {"friction-mu-static", c.material.friction_mu_static},
-                   {"friction-v-c", c.material.friction_v_c_m_s},
-                   {"softening-temperature-K", c.material.softening_temperature_K},
-                   {"tg-solid-K", c.material.tg_solid_K},
-                   {"tg-water-K", c.material.tg_water_K},
-                   {"gordon-taylor-k", c.material.gordon_taylor_k},
-                   {"softening-width-K", c.material.softening_width_K},
-                   {"stiffness-ratio-rubbery", c.material.stiffness_ratio_rubbery},
-                   {"friction-ratio-rubbery", c.material.friction_ratio_rubbery}});
+    j["material"].update(nlohmann::json{{"moisture-pct", c.material.moisture_pct},
+                                        {"bound-water-pct", c.material.bound_water_pct},
+                                        {"wet-contacts", c.material.wet_contacts},
+                                        {"liquid-density", c.material.liquid_density_kg_m3},
+                                        {"bridge-volume-fraction", c.material.bridge_volume_fraction},
+                                        {"surface-tension", c.material.surface_tension_N_m},
+                                        {"contact-angle-deg", c.material.contact_angle_deg},
+                                        {"formation-time-s", c.material.formation_time_s},
+                                        {"viscosity-Pa-s", c.material.viscosity_Pa_s},
+                                        {"lubrication-min-gap-m", c.material.lubrication_min_gap_m},
+                                        {"friction-mu-static", c.material.friction_mu_static},
+                                        {"friction-v-c", c.material.friction_v_c_m_s},
+                                        {"softening-temperature-K", c.material.softening_temperature_K},
+                                        {"tg-solid-K", c.material.tg_solid_K},
+                                        {"tg-water-K", c.material.tg_water_K},
+                                        {"gordon-taylor-k", c.material.gordon_taylor_k},
+                                        {"softening-width-K", c.material.softening_width_K},
+                                        {"stiffness-ratio-rubbery", c.material.stiffness_ratio_rubbery},
+                                        {"friction-ratio-rubbery", c.material.friction_ratio_rubbery}});
   j["cell"] = {{"particles", c.cell.particles},
                {"diameter-min-mm", c.cell.diameter_min_mm},
                {"diameter-max-mm", c.cell.diameter_max_mm},
@@ -101,31 +99,31 @@ nlohmann::json parameters_json(const SimulationConfig& c) {
 
 nlohmann::json point_json(const RatePoint& p) {
   nlohmann::json j = {{"gamma_dot_per_s", p.gamma_dot_per_s},
-          {"ratio", p.ratio},
-          {"ratio_se", p.ratio_se},
-          {"solid_fraction_se", p.solid_fraction_se},
-          {"independent_blocks", p.independent_blocks},
-          {"solid_fraction_blocks", p.solid_fraction_blocks},
-          {"ratio_block_strain", p.ratio_block_strain},
-          {"se_plateau", p.se_plateau},
-          {"ratio_se_block_strain", p.ratio_se_block_strain},
-          {"ratio_se_by_block", p.ratio_se_by_block},
-          {"sigma_Pa", p.sigma_Pa},
-          {"tau_Pa", p.tau_Pa},
-          {"solid_fraction", p.solid_fraction},
-          {"inertial_number", p.inertial_number},
-          {"band_width_mm", p.band_width_mm},
-          {"steps", p.steps},
-          {"bulk_shear_rate_per_s", p.bulk_shear_rate_per_s},
-          {"bottom_tau_Pa", p.bottom_tau_Pa},
-          {"bottom_sigma_Pa", p.bottom_sigma_Pa},
-          {"coordination", p.coordination},
-          {"gap_height_mm", p.gap_height_mm},
-          {"wall_velocity_m_s", p.wall_velocity_m_s},
-          {"strain", p.strain},
-          {"steady", p.steady},
-          {"profile_height_mm", p.profile_height_mm},
-          {"profile_velocity_m_s", p.profile_velocity_m_s}};
+                      {"ratio", p.ratio},
+                      {"ratio_se", p.ratio_se},
+                      {"solid_fraction_se", p.solid_fraction_se},
+                      {"independent_blocks", p.independent_blocks},
+                      {"solid_fraction_blocks", p.solid_fraction_blocks},
+                      {"ratio_block_strain", p.ratio_block_strain},
+                      {"se_plateau", p.se_plateau},
+                      {"ratio_se_block_strain", p.ratio_se_block_strain},
+                      {"ratio_se_by_block", p.ratio_se_by_block},
+                      {"sigma_Pa", p.sigma_Pa},
+                      {"tau_Pa", p.tau_Pa},
+                      {"solid_fraction", p.solid_fraction},
+                      {"inertial_number", p.inertial_number},
+                      {"band_width_mm", p.band_width_mm},
+                      {"steps", p.steps},
+                      {"bulk_shear_rate_per_s", p.bulk_shear_rate_per_s},
+                      {"bottom_tau_Pa", p.bottom_tau_Pa},
+                      {"bottom_sigma_Pa", p.bottom_sigma_Pa},
+                      {"coordination", p.coordination},
+                      {"gap_height_mm", p.gap_height_mm},
+                      {"wall_velocity_m_s", p.wall_velocity_m_s},
+                      {"strain", p.strain},
+                      {"steady", p.steady},
+                      {"profile_height_mm", p.profile_height_mm},
+                      {"profile_velocity_m_s", p.profile_velocity_m_s}};
   // Only when a target was asked for, so that a run without one records what it always did.
   if (p.target_se > 0) {
     j["target_se"] = p.target_se;

@@ -2,10 +2,9 @@
 // A predicted curve: one prepared strip sheared at each rate in turn (as the rig runs its speeds
 // in sequence), and its record as JSON (parameters, seed, kappa, time step, points).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/shear_cell.hpp"
 

@@ -1,12 +1,12 @@
 #include "sim/dem_system.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
-
-#include <omp.h>
 
 namespace rheo::sim {
 namespace {
@@ -40,11 +40,10 @@ inline double periodic_dx(double dx, double length, double half) {
   return dx;
 }
 
-std::string describe(std::uint64_t step, std::size_t particle, const Particles& p,
-                     const std::string& what) {
+std::string describe(std::uint64_t step, std::size_t particle, const Particles& p, const std::string& what) {
   std::ostringstream out;
-  out << "simulation blew up at step " << step << ", particle " << particle << " (x = "
-      << p.x_m[particle] * 1e3 << " mm, y = " << p.y_m[particle] * 1e3 << " mm): " << what;
+  out << "simulation blew up at step " << step << ", particle " << particle << " (x = " << p.x_m[particle] * 1e3
+      << " mm, y = " << p.y_m[particle] * 1e3 << " mm): " << what;
   return out.str();
 }
 }  // namespace
@@ -60,8 +59,10 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
     inverse_inertia_[k] = 1.0 / particles_.inertia_kgm2[k];
     if (particles_.role[k] != Role::flow) not_flowing_.push_back(k);
     if (particles_.role[k] != Role::flow) continue;
-    if (!flow_runs_.empty() && flow_runs_.back().second == k) flow_runs_.back().second = k + 1;
-    else flow_runs_.emplace_back(k, k + 1);
+    if (!flow_runs_.empty() && flow_runs_.back().second == k)
+      flow_runs_.back().second = k + 1;
+    else
+      flow_runs_.emplace_back(k, k + 1);
   }
   paper_law_ = law_.paper_law_only();
   if (paper_law_) paper_ = law_.paper_law_constants();
@@ -97,8 +98,7 @@ void DemSystem::step() {
     // One parallel region per step: its threads meet at three barriers (positions moved, pair
     // forces found, the end), and only the neighbour rebuild runs on one of them.
 #pragma omp parallel num_threads(options_.threads)
-    step_phases(static_cast<std::size_t>(omp_get_thread_num()),
-                static_cast<std::size_t>(omp_get_num_threads()));
+    step_phases(static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()));
   }
   overlap_blow_up_pair_ = first_blow_up_.load();
   non_finite_particle_ = npos;
@@ -225,8 +225,7 @@ bool DemSystem::kick(std::size_t first, std::size_t last) {
 void DemSystem::find_non_finite() {
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size() && non_finite_particle_ == npos; ++i)
-    if (p.role[i] == Role::flow &&
-        !std::isfinite(p.vx_m_s[i] + p.vy_m_s[i] + p.spin_rad_s[i] + p.x_m[i] + p.y_m[i]))
+    if (p.role[i] == Role::flow && !std::isfinite(p.vx_m_s[i] + p.vy_m_s[i] + p.spin_rad_s[i] + p.x_m[i] + p.y_m[i]))
       non_finite_particle_ = i;
 }
 
@@ -260,8 +259,8 @@ void DemSystem::find_neighbours() {
   std::vector<std::uint8_t> carried_touching(count, 0);
   std::size_t old = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    while (old < pairs_.size() && (pairs_[old].i < fresh[k].i ||
-                                   (pairs_[old].i == fresh[k].i && pairs_[old].j < fresh[k].j)))
+    while (old < pairs_.size() &&
+           (pairs_[old].i < fresh[k].i || (pairs_[old].i == fresh[k].i && pairs_[old].j < fresh[k].j)))
       ++old;
     if (old < pairs_.size() && pairs_[old].i == fresh[k].i && pairs_[old].j == fresh[k].j) {
       tangential[k] = tangential_force_N_[old];
@@ -319,8 +318,7 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
   const Particles& p = particles_;
   const std::size_t i = pairs_[k].i, j = pairs_[k].j;
   const double length = box_.length_x_m;
-  const double dx = box_.periodic_x ? periodic_dx(p.x_m[i] - p.x_m[j], length, 0.5 * length)
-                                    : p.x_m[i] - p.x_m[j];
+  const double dx = box_.periodic_x ? periodic_dx(p.x_m[i] - p.x_m[j], length, 0.5 * length) : p.x_m[i] - p.x_m[j];
   const double dy = p.y_m[i] - p.y_m[j];
   const double r2 = dx * dx + dy * dy;
   const double ri = p.radius_m[i], rj = p.radius_m[j];

@@ -116,8 +116,8 @@ class DemSystem {
   // Contiguous runs [begin, end) of flowing grains: the integration loops skip the walls without
   // a test per grain.
   std::vector<std::pair<std::size_t, std::size_t>> flow_runs_;
-  std::vector<std::size_t> not_flowing_;  // moved by the boundaries, if at all
-  std::vector<double> thread_largest_;      // per thread: largest squared displacement since the build
+  std::vector<std::size_t> not_flowing_;     // moved by the boundaries, if at all
+  std::vector<double> thread_largest_;       // per thread: largest squared displacement since the build
   std::vector<std::uint8_t> thread_finite_;  // per thread: all its grains finite
 
   double time_s_ = 0;
@@ -127,7 +127,7 @@ class DemSystem {
   // First blow-up found in the last force evaluation: pair index, or npos.
   std::size_t overlap_blow_up_pair_ = static_cast<std::size_t>(-1);
   std::atomic<std::size_t> first_blow_up_{static_cast<std::size_t>(-1)};  // while forces are evaluated
-  std::size_t non_finite_particle_ = static_cast<std::size_t>(-1);  // first flowing grain, or npos
+  std::size_t non_finite_particle_ = static_cast<std::size_t>(-1);        // first flowing grain, or npos
 };
 
 }  // namespace rheo::sim

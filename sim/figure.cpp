@@ -17,8 +17,10 @@ namespace fs = std::filesystem;
 std::string quoted(const std::string& s) {
   std::string out = "'";
   for (const char ch : s) {
-    if (ch == '\'') out += "''";
-    else out += ch;
+    if (ch == '\'')
+      out += "''";
+    else
+      out += ch;
   }
   return out + "'";
 }
@@ -47,8 +49,7 @@ std::vector<std::string> render(const std::string& path, const std::string& data
   char buffer[512];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) messages += buffer;
   const int status = pclose(pipe);
-  if (status != 0)
-    throw std::runtime_error("gnuplot failed on " + script_path.string() + ": " + messages);
+  if (status != 0) throw std::runtime_error("gnuplot failed on " + script_path.string() + ": " + messages);
   return {outputs[0].first, outputs[1].first, script_path.string()};
 }
 
@@ -73,8 +74,7 @@ std::vector<std::string> plot_simulated_curve(const std::string& path, const std
 }
 
 std::vector<std::string> plot_comparison(const std::string& path, const std::vector<MeasuredPoint>& measured,
-                                         const std::vector<SimulatedPoint>& simulated,
-                                         const Comparison& comparison) {
+                                         const std::vector<SimulatedPoint>& simulated, const Comparison& comparison) {
   std::map<std::string, std::vector<const MeasuredPoint*>> groups;
   for (const auto& m : measured) {
     char label[160];
@@ -90,18 +90,18 @@ std::vector<std::string> plot_comparison(const std::string& path, const std::vec
     data << "EOD\n";
   }
   data << "$sim << EOD\n";
-  for (const auto& s : simulated) data << s.gamma_dot_per_s << " " << s.ratio << " " << s.ratio_se.value_or(0.0) << "\n";
+  for (const auto& s : simulated)
+    data << s.gamma_dot_per_s << " " << s.ratio << " " << s.ratio_se.value_or(0.0) << "\n";
   data << "EOD\n";
   char title[200];
-  std::snprintf(title, sizeof title, "measured vs DEM: R^2 = %.3f, RMSE = %.4f (%zu points)",
-                comparison.r_squared, comparison.rmse, comparison.points.size());
+  std::snprintf(title, sizeof title, "measured vs DEM: R^2 = %.3f, RMSE = %.4f (%zu points)", comparison.r_squared,
+                comparison.rmse, comparison.points.size());
   std::ostringstream body;
   body << "set title " << quoted(title) << "\nset logscale x\nset xlabel 'shear rate {/Symbol g}'' (1/s)'\n"
        << "set ylabel '{/Symbol t}/{/Symbol s}'\nset key bottom right\nset grid\nplot ";
   index = 0;
   for (const auto& [label, points] : groups) {
-    body << "$m" << index << " using 1:2:3 with yerrorbars pt " << 5 + 2 * index << " title " << quoted(label)
-         << ", ";
+    body << "$m" << index << " using 1:2:3 with yerrorbars pt " << 5 + 2 * index << " title " << quoted(label) << ", ";
     ++index;
   }
   body << "$sim using 1:2:3 with yerrorlines lw 2 pt 7 title 'DEM (bars: SE where recorded)'";

@@ -15,7 +15,6 @@ namespace rheo::sim {
 std::vector<std::string> plot_simulated_curve(const std::string& path, const std::vector<RatePoint>& points,
                                               const std::string& title);
 std::vector<std::string> plot_comparison(const std::string& path, const std::vector<MeasuredPoint>& measured,
-                                         const std::vector<SimulatedPoint>& simulated,
-                                         const Comparison& comparison);
+                                         const std::vector<SimulatedPoint>& simulated, const Comparison& comparison);
 
 }  // namespace rheo::sim

@@ -21,10 +21,14 @@ std::string g17(double v) {
 
 int lammps_type(Role r) {
   switch (r) {
-    case Role::flow: return 1;
-    case Role::bottom_wall: return 2;
-    case Role::lid: return 3;
-    case Role::fixed: return 2;
+    case Role::flow:
+      return 1;
+    case Role::bottom_wall:
+      return 2;
+    case Role::lid:
+      return 3;
+    case Role::fixed:
+      return 2;
   }
   return 1;
 }
@@ -43,15 +47,16 @@ double lammps_tsuji_restitution(double restitution) {
   if (target >= TsujiDamping::alpha_of_restitution(0)) return 0;
   for (int k = 0; k < 200; ++k) {
     const double mid = 0.5 * (lo + hi);
-    if (TsujiDamping::alpha_of_restitution(mid) > target) lo = mid;
-    else hi = mid;
+    if (TsujiDamping::alpha_of_restitution(mid) > target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
 
 std::vector<std::string> write_lammps_inputs(const std::string& folder, const ShearCell& cell,
-                                             const std::vector<double>& rates,
-                                             std::uint64_t bench_steps) {
+                                             const std::vector<double>& rates, std::uint64_t bench_steps) {
   const SimulationConfig& c = cell.config();
   if (c.material.rolling_friction > 0 && c.material.rolling_model != "none")
     throw InputError({"command line", 0, "--mu-rol"},
@@ -152,7 +157,8 @@ std::vector<std::string> write_lammps_inputs(const std::string& folder, const Sh
           << "variable wall_velocity_" << k << " equal $(" << g17(rate) << "*v_gap)\n"
           << "print \"rheo wall velocity " << k << " ${wall_velocity_" << k << "}\"\n"
           << "fix drive bottom move linear ${wall_velocity_" << k << "} 0 0\n"
-          << "run " << transient << "\n"
+          << "run " << transient
+          << "\n"
           // Block averages over each profile interval (output on multiples of it), averaged by
           // the report: one row per block of the recorded run.
           << "fix record bottom ave/time 1 " << per_profile << " " << per_profile
@@ -174,9 +180,9 @@ std::vector<std::string> write_lammps_inputs(const std::string& folder, const Sh
   for (std::size_t k = 0; k < rates.size(); ++k) meta << (k ? ", " : "") << g17(rates[k]);
   meta << "], \"strip_length_m\": " << g17(length) << ", \"thickness_m\": " << g17(t)
        << ", \"diameter_mean_m\": " << g17(c.cell.diameter_mean_mm * 1e-3)
-       << ", \"density_kg_m3\": " << g17(c.material.density_kg_m3)
-       << ", \"bottom_line_m\": " << g17(bottom_line) << ", \"wall_diameter_m\": " << g17(wall_diameter)
-       << ", \"time_step_s\": " << g17(dt) << ", \"particles\": " << p.size() << "}\n";
+       << ", \"density_kg_m3\": " << g17(c.material.density_kg_m3) << ", \"bottom_line_m\": " << g17(bottom_line)
+       << ", \"wall_diameter_m\": " << g17(wall_diameter) << ", \"time_step_s\": " << g17(dt)
+       << ", \"particles\": " << p.size() << "}\n";
   write_file(fs::path(folder) / "strip.json", meta.str());
   return {(fs::path(folder) / "strip.data").string(), (fs::path(folder) / "in.shear").string(),
           (fs::path(folder) / "in.bench").string(), (fs::path(folder) / "strip.json").string()};

@@ -19,7 +19,6 @@ double lammps_tsuji_restitution(double restitution);
 // first rate, for throughput). Refuses parts LAMMPS 2021 cannot reproduce exactly (rolling
 // resistance, PFC local damping). Returns the files written.
 std::vector<std::string> write_lammps_inputs(const std::string& folder, const ShearCell& cell,
-                                             const std::vector<double>& rates_per_s,
-                                             std::uint64_t bench_steps = 2000);
+                                             const std::vector<double>& rates_per_s, std::uint64_t bench_steps = 2000);
 
 }  // namespace rheo::sim

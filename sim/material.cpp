@@ -49,8 +49,7 @@ void validate(const SimulationConfig& config, const std::string& source) {
     require(std::isfinite(v) && v > 0, source, field, "expected a positive number, got " + num(v));
   };
   auto non_negative = [&](double v, const char* field) {
-    require(std::isfinite(v) && v >= 0, source, field,
-            "expected a number >= 0, got " + num(v));
+    require(std::isfinite(v) && v >= 0, source, field, "expected a number >= 0, got " + num(v));
   };
   positive(m.density_kg_m3, "density");
   positive(m.shear_modulus_Pa, "shear-modulus-Pa");
@@ -58,15 +57,14 @@ void validate(const SimulationConfig& config, const std::string& source) {
           "expected a Poisson ratio in (-1, 0.5), got " + num(m.poisson));
   non_negative(m.friction, "mu");
   non_negative(m.rolling_friction, "mu-rol");
-  require(m.rolling_model == "eq16" || m.rolling_model == "ai_a" || m.rolling_model == "ai_c" ||
-              m.rolling_model == "none",
-          source, "rolling-model",
-          "expected one of eq16, ai_a, ai_c, none, got '" + m.rolling_model + "'");
+  require(
+      m.rolling_model == "eq16" || m.rolling_model == "ai_a" || m.rolling_model == "ai_c" || m.rolling_model == "none",
+      source, "rolling-model", "expected one of eq16, ai_a, ai_c, none, got '" + m.rolling_model + "'");
   non_negative(m.rolling_damping, "rolling-damping");
-  require(std::isfinite(m.local_damping) && m.local_damping >= 0 && m.local_damping < 1, source,
-          "damping", "expected a local damping coefficient C in [0, 1), got " + num(m.local_damping));
-  require(std::isfinite(m.restitution) && m.restitution > 0 && m.restitution <= 1, source,
-          "restitution", "expected a restitution coefficient in (0, 1], got " + num(m.restitution));
+  require(std::isfinite(m.local_damping) && m.local_damping >= 0 && m.local_damping < 1, source, "damping",
+          "expected a local damping coefficient C in [0, 1), got " + num(m.local_damping));
+  require(std::isfinite(m.restitution) && m.restitution > 0 && m.restitution <= 1, source, "restitution",
+          "expected a restitution coefficient in (0, 1], got " + num(m.restitution));
   const auto known = registered_contact_parts();
   for (const auto& name : m.extra_parts) {
     std::string list;
@@ -94,8 +92,7 @@ void validate(const SimulationConfig& config, const std::string& source) {
   in_range(m.surface_tension_N_m, 0, 0.5, false, false, "surface-tension", "a surface tension in N/m");
   in_range(m.contact_angle_deg, 0, 90, false, true, "contact-angle-deg",
            "a contact angle in degrees (a wetting liquid, cos(theta) > 0)");
-  in_range(m.formation_time_s, 0, 100, false, false, "formation-time-s",
-           "a bridge formation time in s (0 = instant)");
+  in_range(m.formation_time_s, 0, 100, false, false, "formation-time-s", "a bridge formation time in s (0 = instant)");
   in_range(m.viscosity_Pa_s, 0, 1e4, false, false, "viscosity-Pa-s", "a liquid viscosity in Pa s");
   in_range(m.lubrication_min_gap_m, 0, 1e-4, true, false, "lubrication-min-gap-m",
            "a roughness cut-off h_min in m (0.1-1 um is typical)");
@@ -108,27 +105,25 @@ void validate(const SimulationConfig& config, const std::string& source) {
   in_range(m.softening_width_K, 0, 200, true, false, "softening-width-K", "a Fermi width a_T in K");
   in_range(m.stiffness_ratio_rubbery, 0, 1, true, false, "stiffness-ratio-rubbery",
            "a rubbery-to-glassy stiffness ratio");
-  in_range(m.friction_ratio_rubbery, 0, 1, true, false, "friction-ratio-rubbery",
-           "a rubbery-to-glassy friction ratio");
+  in_range(m.friction_ratio_rubbery, 0, 1, true, false, "friction-ratio-rubbery", "a rubbery-to-glassy friction ratio");
 
   require(c.particles > 0, source, "particles",
           "expected a positive particle count, got " + std::to_string(c.particles));
   positive(c.diameter_min_mm, "diameter-min-mm");
   positive(c.diameter_max_mm, "diameter-max-mm");
-  require(c.diameter_max_mm >= c.diameter_min_mm, source, "diameter-max-mm",
-          "expected diameter-max-mm >= diameter-min-mm (" + num(c.diameter_min_mm) + "), got " +
-              num(c.diameter_max_mm));
-  require(c.diameter_mean_mm >= c.diameter_min_mm && c.diameter_mean_mm <= c.diameter_max_mm,
-          source, "diameter-mean-mm",
-          "expected a mean diameter inside [" + num(c.diameter_min_mm) + ", " +
-              num(c.diameter_max_mm) + "] mm, got " + num(c.diameter_mean_mm));
+  require(
+      c.diameter_max_mm >= c.diameter_min_mm, source, "diameter-max-mm",
+      "expected diameter-max-mm >= diameter-min-mm (" + num(c.diameter_min_mm) + "), got " + num(c.diameter_max_mm));
+  require(c.diameter_mean_mm >= c.diameter_min_mm && c.diameter_mean_mm <= c.diameter_max_mm, source,
+          "diameter-mean-mm",
+          "expected a mean diameter inside [" + num(c.diameter_min_mm) + ", " + num(c.diameter_max_mm) + "] mm, got " +
+              num(c.diameter_mean_mm));
   non_negative(c.diameter_sd_mm, "diameter-sd-mm");
   positive(c.thickness_mm, "thickness-mm");
   positive(c.strip_length_mm, "strip-length-mm");
   require(c.strip_length_mm >= 3.5 * (c.diameter_max_mm * 1.2), source, "strip-length-mm",
-          "expected a strip at least 4.2 maximum diameters long (" +
-              num(4.2 * c.diameter_max_mm) + " mm) for the periodic neighbour cells, got " +
-              num(c.strip_length_mm));
+          "expected a strip at least 4.2 maximum diameters long (" + num(4.2 * c.diameter_max_mm) +
+              " mm) for the periodic neighbour cells, got " + num(c.strip_length_mm));
   positive(c.normal_stress_Pa, "normal-stress-Pa");
   non_negative(c.gravity_m_s2, "gravity");
   positive(c.lid_mass_factor, "lid-mass-factor");
@@ -136,16 +131,14 @@ void validate(const SimulationConfig& config, const std::string& source) {
   const double layer = estimated_layer_height_mm(c);
   require(layer >= c.min_layer_diameters * c.diameter_mean_mm, source, "particles",
           std::to_string(c.particles) + " particles settle into a layer of about " + num(layer) +
-              " mm = " + num(layer / c.diameter_mean_mm) + " diameters over a " +
-              num(c.strip_length_mm) + " mm strip; expected at least " +
-              num(c.min_layer_diameters) + " diameters: give at least " +
-              std::to_string(static_cast<int>(std::ceil(c.particles * c.min_layer_diameters *
-                                                        c.diameter_mean_mm / layer))) +
+              " mm = " + num(layer / c.diameter_mean_mm) + " diameters over a " + num(c.strip_length_mm) +
+              " mm strip; expected at least " + num(c.min_layer_diameters) + " diameters: give at least " +
+              std::to_string(
+                  static_cast<int>(std::ceil(c.particles * c.min_layer_diameters * c.diameter_mean_mm / layer))) +
               " particles");
 
-  require(std::isfinite(n.stiffness_scale) && n.stiffness_scale > 0 && n.stiffness_scale <= 1,
-          source, "stiffness-scale",
-          "expected a stiffness scale in (0, 1], got " + num(n.stiffness_scale));
+  require(std::isfinite(n.stiffness_scale) && n.stiffness_scale > 0 && n.stiffness_scale <= 1, source,
+          "stiffness-scale", "expected a stiffness scale in (0, 1], got " + num(n.stiffness_scale));
   const double kappa = stiffness_number(m, n, c.normal_stress_Pa);
   require(n.force || kappa >= n.kappa_min, source, "stiffness-scale",
           "stiffness scale " + num(n.stiffness_scale) + " gives kappa = " + num(kappa) +
@@ -167,11 +160,9 @@ void validate(const SimulationConfig& config, const std::string& source) {
   require(p.steady_count >= 2, source, "steady-count",
           "expected at least 2 successive values, got " + std::to_string(p.steady_count));
   positive(p.steady_tolerance, "steady-tolerance");
-  require(p.max_strain > p.transient_strain + p.sample_strain * p.steady_count, source,
-          "max-strain",
+  require(p.max_strain > p.transient_strain + p.sample_strain * p.steady_count, source, "max-strain",
           "expected max-strain above transient-strain + steady-count * sample-strain (" +
-              num(p.transient_strain + p.sample_strain * p.steady_count) + "), got " +
-              num(p.max_strain));
+              num(p.transient_strain + p.sample_strain * p.steady_count) + "), got " + num(p.max_strain));
   positive(p.profile_interval_strain, "profile-interval-strain");
   require(std::isfinite(p.target_se) && p.target_se >= 0 && p.target_se < 1, source, "target-se",
           "expected a relative standard error of tau/sigma in (0, 1) (0 = off), got " + num(p.target_se));

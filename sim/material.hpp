@@ -17,9 +17,9 @@ struct Material {
   double rolling_friction = 0.05;    // mu_rol [unverified]
   // "eq16" (the paper's slip rule), "ai_a", "ai_c" (Ai et al. 2011) or "none".
   std::string rolling_model = "eq16";
-  double rolling_damping = 0.3;      // eta_r of Ai type C
-  double local_damping = 0.0;        // C of PFC local damping (Eq. 18); 0 = off
-  double restitution = 0.5;          // e, viscous normal damping as LAMMPS `damping tsuji`; 1 = off
+  double rolling_damping = 0.3;  // eta_r of Ai type C
+  double local_damping = 0.0;    // C of PFC local damping (Eq. 18); 0 = off
+  double restitution = 0.5;      // e, viscous normal damping as LAMMPS `damping tsuji`; 1 = off
   // Extra contact parts by registered name, appended to the ones above (new physics).
   std::vector<std::string> extra_parts;
 
@@ -31,20 +31,20 @@ struct Material {
   double liquid_density_kg_m3 = 1000;  // rho_w
   // V_b / V_ref of one bridge; 0 = from the moisture (catalogue A1). V_ref = 4/3 pi R_h^3.
   double bridge_volume_fraction = 0;
-  double surface_tension_N_m = 0.072;  // Gamma, water at 20-25 C
-  double contact_angle_deg = 40;       // theta, 20-60 deg on starch or gluten (catalogue A1)
-  double formation_time_s = 0;         // tau_f of rate-limited bridge formation; 0 = instant
-  double viscosity_Pa_s = 1e-3;        // eta of the bridge liquid (water)
-  double lubrication_min_gap_m = 1e-7; // h_min, roughness cut-off of squeeze lubrication
-  double friction_mu_static = 0.5;     // mu_s of friction_rate (mu is its dynamic mu_d)
-  double friction_v_c_m_s = 0.01;      // v_c of friction_rate
+  double surface_tension_N_m = 0.072;       // Gamma, water at 20-25 C
+  double contact_angle_deg = 40;            // theta, 20-60 deg on starch or gluten (catalogue A1)
+  double formation_time_s = 0;              // tau_f of rate-limited bridge formation; 0 = instant
+  double viscosity_Pa_s = 1e-3;             // eta of the bridge liquid (water)
+  double lubrication_min_gap_m = 1e-7;      // h_min, roughness cut-off of squeeze lubrication
+  double friction_mu_static = 0.5;          // mu_s of friction_rate (mu is its dynamic mu_d)
+  double friction_v_c_m_s = 0.01;           // v_c of friction_rate
   double softening_temperature_K = 293.15;  // T of the grains
-  double tg_solid_K = 410.6;           // Gordon-Taylor T_g,s (gluten 397-418 K)
-  double tg_water_K = 136;             // T_g,w
-  double gordon_taylor_k = 4.3;        // k (Tg = 30 C at 13 % moisture, Fujio & Lim 1989)
-  double softening_width_K = 10;       // a_T of the Fermi drop (5-15 K)
-  double stiffness_ratio_rubbery = 0.1;  // E_r / E_g: the stiffness far above Tg
-  double friction_ratio_rubbery = 0.5;   // mu_r / mu_g far above Tg [unverified: no source, fit it]
+  double tg_solid_K = 410.6;                // Gordon-Taylor T_g,s (gluten 397-418 K)
+  double tg_water_K = 136;                  // T_g,w
+  double gordon_taylor_k = 4.3;             // k (Tg = 30 C at 13 % moisture, Fujio & Lim 1989)
+  double softening_width_K = 10;            // a_T of the Fermi drop (5-15 K)
+  double stiffness_ratio_rubbery = 0.1;     // E_r / E_g: the stiffness far above Tg
+  double friction_ratio_rubbery = 0.5;      // mu_r / mu_g far above Tg [unverified: no source, fit it]
 };
 
 // Geometry of the periodic strip and the grains (Table 2). 2D convention: every disk is a slice
@@ -62,17 +62,17 @@ struct Cell {
   double normal_stress_Pa = 8000;   // servo target on the lid
   double min_layer_diameters = 20;  // the settled layer must be at least this thick
   double gravity_m_s2 = 9.81;
-  double lid_mass_factor = 0.5;     // lid mass as a fraction of the bed's mass
+  double lid_mass_factor = 0.5;  // lid mass as a fraction of the bed's mass
 };
 
 // Numerical parameters of the engine.
 struct Numerics {
-  double stiffness_scale = 1.0;    // G used = G * scale (speed); kappa is reported for every run
-  double kappa_min = 1000;         // rigid limit: kappa below this is refused without `force`
-  bool force = false;              // accept kappa < kappa_min (with a warning)
-  double time_step_fraction = 0.25;  // dt = fraction * min over parts of their critical step
-  double force_scale = 10;         // largest contact force expected = force_scale * sigma d t
-  double skin_fraction = 0.1;      // Verlet skin, fraction of the mean diameter
+  double stiffness_scale = 1.0;        // G used = G * scale (speed); kappa is reported for every run
+  double kappa_min = 1000;             // rigid limit: kappa below this is refused without `force`
+  bool force = false;                  // accept kappa < kappa_min (with a warning)
+  double time_step_fraction = 0.25;    // dt = fraction * min over parts of their critical step
+  double force_scale = 10;             // largest contact force expected = force_scale * sigma d t
+  double skin_fraction = 0.1;          // Verlet skin, fraction of the mean diameter
   double max_overlap_fraction = 0.05;  // blow-up: overlap beyond this fraction of the smaller radius
   std::uint64_t seed = 1;
   int threads = 1;
@@ -80,14 +80,14 @@ struct Numerics {
 
 // The shear test: preparation, then each rate until steady.
 struct Protocol {
-  double settle_time_s = 0.004;       // gravity settling, with settle_gravity_factor * g
-  double settle_gravity_factor = 50;  // faster settling; the real g is restored afterwards
-  double compaction_time_s = 0.003;   // lid servo on, no shear
-  double transient_strain = 0.2;      // shear strain dropped after each rate change
-  double sample_strain = 0.02;        // one value of the steady-state criterion per this strain
-  int steady_count = 10;              // the paper: ten successive values ...
-  double steady_tolerance = 0.01;     // ... within 1 % (of the running mean of tau/sigma)
-  double max_strain = 1.5;            // give up (point marked not steady) after this strain
+  double settle_time_s = 0.004;            // gravity settling, with settle_gravity_factor * g
+  double settle_gravity_factor = 50;       // faster settling; the real g is restored afterwards
+  double compaction_time_s = 0.003;        // lid servo on, no shear
+  double transient_strain = 0.2;           // shear strain dropped after each rate change
+  double sample_strain = 0.02;             // one value of the steady-state criterion per this strain
+  int steady_count = 10;                   // the paper: ten successive values ...
+  double steady_tolerance = 0.01;          // ... within 1 % (of the running mean of tau/sigma)
+  double max_strain = 1.5;                 // give up (point marked not steady) after this strain
   double profile_interval_strain = 0.005;  // velocity-profile snapshot spacing
   // Continue a rate until the relative standard error of tau/sigma is below this (and the steady
   // criterion holds), up to max_strain; 0 = off (the paper's rule alone). Checked every sample.

@@ -71,8 +71,7 @@ struct Binder {
 
 }  // namespace
 
-void apply_material_text(const std::string& toml_text, const std::string& source_name,
-                         SimulationConfig& c) {
+void apply_material_text(const std::string& toml_text, const std::string& source_name, SimulationConfig& c) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -156,8 +155,7 @@ void apply_material_text(const std::string& toml_text, const std::string& source
     for (const auto& [key, value] : *node.as_table()) {
       const std::string name(key.str());
       const auto setter = t->second.find(name);
-      if (setter == t->second.end())
-        b.fail(value, table_name + "." + name, "unknown key in [" + table_name + "]");
+      if (setter == t->second.end()) b.fail(value, table_name + "." + name, "unknown key in [" + table_name + "]");
       setter->second(value, table_name + "." + name);
     }
   }

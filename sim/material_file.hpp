@@ -10,7 +10,6 @@ namespace rheo::sim {
 
 // Overwrites the fields the file sets; leaves the others as they are.
 void apply_material_file(const std::string& path, SimulationConfig& config);
-void apply_material_text(const std::string& toml_text, const std::string& source_name,
-                         SimulationConfig& config);
+void apply_material_text(const std::string& toml_text, const std::string& source_name, SimulationConfig& config);
 
 }  // namespace rheo::sim

@@ -12,10 +12,12 @@ namespace rheo::sim {
 class VelocityProfile {
  public:
   VelocityProfile(double bottom_y_m, double layer_m, int layers)
-      : bottom_y_m_(bottom_y_m), layer_m_(layer_m), sum_(static_cast<std::size_t>(layers), 0.0),
+      : bottom_y_m_(bottom_y_m),
+        layer_m_(layer_m),
+        sum_(static_cast<std::size_t>(layers), 0.0),
         count_(static_cast<std::size_t>(layers), 0.0) {}
   void add_snapshot(const Particles& p);
-  std::vector<double> heights_m() const;    // layer centres above the bottom centre line
+  std::vector<double> heights_m() const;       // layer centres above the bottom centre line
   std::vector<double> velocities_m_s() const;  // NaN where no grain was seen
 
  private:

@@ -25,9 +25,8 @@ BridgeLiquid bridge_liquid(const Material& m) {
 CapillaryWillett::CapillaryWillett(BridgeLiquid liquid, double surface_tension_N_m, double formation_time_s)
     : liquid_(liquid),
       force_per_radius_(2.0 * M_PI * surface_tension_N_m * std::cos(liquid.contact_angle_rad)),
-      inverse_sqrt_fraction_(liquid.volume_fraction > 0
-                                 ? 1.0 / std::sqrt(liquid.volume_fraction * 4.0 / 3.0 * M_PI)
-                                 : 0.0),
+      inverse_sqrt_fraction_(liquid.volume_fraction > 0 ? 1.0 / std::sqrt(liquid.volume_fraction * 4.0 / 3.0 * M_PI)
+                                                        : 0.0),
       rupture_per_radius_(liquid.rupture_per_radius()),
       formation_time_s_(formation_time_s) {}
 
@@ -114,10 +113,10 @@ double fermi(double ratio, double temperature_K, double tg_K, double width_K) {
 
 MoistureSoftening::MoistureSoftening(const Material& m)
     : glass_transition_K_(gordon_taylor_tg_K(m)),
-      stiffness_factor_(fermi(m.stiffness_ratio_rubbery, m.softening_temperature_K, glass_transition_K_,
-                              m.softening_width_K)),
-      friction_factor_(fermi(m.friction_ratio_rubbery, m.softening_temperature_K, glass_transition_K_,
-                             m.softening_width_K)) {}
+      stiffness_factor_(
+          fermi(m.stiffness_ratio_rubbery, m.softening_temperature_K, glass_transition_K_, m.softening_width_K)),
+      friction_factor_(
+          fermi(m.friction_ratio_rubbery, m.softening_temperature_K, glass_transition_K_, m.softening_width_K)) {}
 
 void MoistureSoftening::adjust_material(Material& m) const {
   m.shear_modulus_Pa *= stiffness_factor_;  // E = 2 G (1 + nu): the same factor on E and G

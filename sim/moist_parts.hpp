@@ -61,8 +61,8 @@ class CapillaryWillett final : public ContactPart {
 
  private:
   BridgeLiquid liquid_;
-  double force_per_radius_;      // 2 pi Gamma cos(theta), times R_h gives F0
-  double inverse_sqrt_fraction_; // 1 / sqrt(f_V 4/3 pi): sqrt(R_h / V) = that / R_h
+  double force_per_radius_;       // 2 pi Gamma cos(theta), times R_h gives F0
+  double inverse_sqrt_fraction_;  // 1 / sqrt(f_V 4/3 pi): sqrt(R_h / V) = that / R_h
   double rupture_per_radius_;
   double formation_time_s_;
   std::size_t slot_ = 0;

@@ -6,8 +6,7 @@
 
 namespace rheo::sim {
 
-void NeighbourGrid::build(const Particles& p, const Box& box, double reach_m,
-                          std::vector<PairIndex>& pairs) {
+void NeighbourGrid::build(const Particles& p, const Box& box, double reach_m, std::vector<PairIndex>& pairs) {
   pairs.clear();
   const std::size_t n = p.size();
   if (n < 2) return;
@@ -26,8 +25,7 @@ void NeighbourGrid::build(const Particles& p, const Box& box, double reach_m,
     origin_x = 0;
     span_x = box.length_x_m;
     nx_ = static_cast<int>(std::floor(box.length_x_m / cell));
-    if (nx_ < 3)
-      throw std::invalid_argument("neighbour grid: periodic strip shorter than three cells");
+    if (nx_ < 3) throw std::invalid_argument("neighbour grid: periodic strip shorter than three cells");
   } else {
     nx_ = std::max(1, static_cast<int>(std::floor(span_x / cell)) + 1);
   }
@@ -59,8 +57,10 @@ void NeighbourGrid::build(const Particles& p, const Box& box, double reach_m,
       if (y < 0 || y >= ny_) continue;
       for (int dx = -1; dx <= 1; ++dx) {
         int x = cx + dx;
-        if (box.periodic_x) x = (x + nx_) % nx_;
-        else if (x < 0 || x >= nx_) continue;
+        if (box.periodic_x)
+          x = (x + nx_) % nx_;
+        else if (x < 0 || x >= nx_)
+          continue;
         // NOLINTNEXTLINE(bugprone-misplaced-widening-cast): a cell index, below nx_ * ny_, fits an int.
         for (int k = head_[static_cast<std::size_t>(y * nx_ + x)]; k >= 0; k = next_[static_cast<std::size_t>(k)]) {
           const auto j = static_cast<std::size_t>(k);

@@ -22,8 +22,7 @@ struct PairIndex {
 class NeighbourGrid {
  public:
   // `reach_m` is added to r_i + r_j: the skin plus the longest range of the contact law.
-  void build(const Particles& particles, const Box& box, double reach_m,
-             std::vector<PairIndex>& pairs);
+  void build(const Particles& particles, const Box& box, double reach_m, std::vector<PairIndex>& pairs);
   int cells_x() const { return nx_; }
   int cells_y() const { return ny_; }
 

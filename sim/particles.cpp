@@ -4,8 +4,7 @@
 
 namespace rheo::sim {
 
-std::size_t Particles::add(double x, double y, double radius, double density_kg_m3,
-                           double thickness_m, Role r) {
+std::size_t Particles::add(double x, double y, double radius, double density_kg_m3, double thickness_m, Role r) {
   x_m.push_back(x);
   y_m.push_back(y);
   vx_m_s.push_back(0);

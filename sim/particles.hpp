@@ -18,8 +18,7 @@ struct Particles {
 
   std::size_t size() const { return x_m.size(); }
   // A disk of thickness t: m = rho pi r^2 t, I = m r^2 / 2.
-  std::size_t add(double x, double y, double radius, double density_kg_m3, double thickness_m,
-                  Role r);
+  std::size_t add(double x, double y, double radius, double density_kg_m3, double thickness_m, Role r);
   void set_mass(std::size_t i, double mass_kg);
 };
 

@@ -1,12 +1,12 @@
 #include "sim/shear_cell.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-
-#include <time.h>
 
 #include "sim/block_average.hpp"
 #include "sim/contact_registry.hpp"
@@ -77,8 +77,8 @@ void ShearCell::build() {
   }
   wall_diameter_m_ = wall_diameter_sum / wall_count;
   for (std::size_t k = 0; k < wall_d.size(); ++k)
-    p.add((static_cast<double>(k) + 0.5) * slot, wall_jitter[k], wall_d[k] / 2, m.density_kg_m3,
-          thickness_m_, Role::bottom_wall);
+    p.add((static_cast<double>(k) + 0.5) * slot, wall_jitter[k], wall_d[k] / 2, m.density_kg_m3, thickness_m_,
+          Role::bottom_wall);
 
   // Flowing grains on a loose square grid above the bottom wall, with a little random motion.
   const double spacing = 1.02 * d_max;
@@ -148,9 +148,7 @@ void ShearCell::build() {
 double ShearCell::bottom_line_m() const { return mean_line(dem_->particles(), Role::bottom_wall); }
 double ShearCell::lid_line_m() const { return mean_line(dem_->particles(), Role::lid); }
 
-double ShearCell::gap_height_m() const {
-  return lid_line_m() - bottom_line_m() - wall_diameter_m_;
-}
+double ShearCell::gap_height_m() const { return lid_line_m() - bottom_line_m() - wall_diameter_m_; }
 
 Vec2 ShearCell::lid_force_N() const { return force_sum_N(dem_->particles(), lid_->grains()); }
 Vec2 ShearCell::bottom_force_N() const { return force_sum_N(dem_->particles(), bottom_wall_->grains()); }
@@ -177,8 +175,7 @@ void ShearCell::compact() {
     if (p.role[i] == Role::lid) p.y_m[i] -= drop;
   lid_->set_free(true);
   const double full_load = config_.cell.normal_stress_Pa * stress_area_m2();
-  const auto steps =
-      static_cast<std::uint64_t>(std::ceil(config_.protocol.compaction_time_s / time_step_s()));
+  const auto steps = static_cast<std::uint64_t>(std::ceil(config_.protocol.compaction_time_s / time_step_s()));
   // The load rises linearly over the first half of the compaction: put on at once it would rest
   // on the few highest grains and drive their overlaps past the blow-up bound.
   const double ramp = std::max(1.0, 0.5 * static_cast<double>(steps));
@@ -302,8 +299,8 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   point.band_width_mm = band.width_m * 1e3;
   point.bulk_shear_rate_per_s = band.bulk_shear_rate_per_s;
   // GDR MiDi (2004): I = gamma_dot d / sqrt(P / rho_p).
-  point.inertial_number = band.bulk_shear_rate_per_s * d_mean /
-                          std::sqrt(point.sigma_Pa / config_.material.density_kg_m3);
+  point.inertial_number =
+      band.bulk_shear_rate_per_s * d_mean / std::sqrt(point.sigma_Pa / config_.material.density_kg_m3);
   for (std::size_t k = 0; k < heights.size(); ++k) {
     point.profile_height_mm.push_back(heights[k] * 1e3);
     point.profile_velocity_m_s.push_back(velocities[k]);

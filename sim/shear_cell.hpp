@@ -16,20 +16,20 @@ namespace rheo::sim {
 
 // One point of the predicted curve.
 struct RatePoint {
-  double gamma_dot_per_s = 0;      // nominal rate v_x / gap height (Eq. 4 of the rig)
-  double tau_Pa = 0;               // shear stress on the lid, F_x / (L t)
-  double sigma_Pa = 0;             // normal stress on the lid, F_y / (L t)
-  double ratio = 0;                // tau / sigma (means over the recording window)
-  double bottom_tau_Pa = 0;        // the same on the bottom wall (includes the bed's weight in sigma)
+  double gamma_dot_per_s = 0;  // nominal rate v_x / gap height (Eq. 4 of the rig)
+  double tau_Pa = 0;           // shear stress on the lid, F_x / (L t)
+  double sigma_Pa = 0;         // normal stress on the lid, F_y / (L t)
+  double ratio = 0;            // tau / sigma (means over the recording window)
+  double bottom_tau_Pa = 0;    // the same on the bottom wall (includes the bed's weight in sigma)
   double bottom_sigma_Pa = 0;
-  double solid_fraction = 0;       // bulk, 3 mean diameters away from each wall
-  double inertial_number = 0;      // I = gamma_dot_bulk d / sqrt(sigma / rho)
+  double solid_fraction = 0;         // bulk, 3 mean diameters away from each wall
+  double inertial_number = 0;        // I = gamma_dot_bulk d / sqrt(sigma / rho)
   double bulk_shear_rate_per_s = 0;  // from the velocity profile
   double band_width_mm = 0;
   double coordination = 0;
-  double gap_height_mm = 0;        // mean over the recording window
+  double gap_height_mm = 0;  // mean over the recording window
   double wall_velocity_m_s = 0;
-  double strain = 0;               // shear strain run at this rate (nominal)
+  double strain = 0;  // shear strain run at this rate (nominal)
   std::uint64_t steps = 0;
   bool steady = false;
   // Standard errors of the means above from the recording window, by blocking
@@ -37,12 +37,12 @@ struct RatePoint {
   // Protocol::se_bin_strain, the solid fraction from its snapshots.
   double ratio_se = 0;
   double solid_fraction_se = 0;
-  std::size_t independent_blocks = 0;       // blocks of the tau/sigma estimate
+  std::size_t independent_blocks = 0;  // blocks of the tau/sigma estimate
   std::size_t solid_fraction_blocks = 0;
-  double ratio_block_strain = 0;            // strain spanned by one of those blocks
-  bool se_plateau = false;                  // the blocking criterion held (else se is a lower bound)
-  double target_se = 0;                     // Protocol::target_se of the run (0 = none)
-  bool target_se_met = false;               // relative ratio_se < target_se, at a plateau
+  double ratio_block_strain = 0;  // strain spanned by one of those blocks
+  bool se_plateau = false;        // the blocking criterion held (else se is a lower bound)
+  double target_se = 0;           // Protocol::target_se of the run (0 = none)
+  bool target_se_met = false;     // relative ratio_se < target_se, at a plateau
   // The blocking curve of tau/sigma: SE at each block size (as strain), to see the plateau.
   std::vector<double> ratio_se_block_strain, ratio_se_by_block;
   std::vector<double> profile_height_mm, profile_velocity_m_s;
@@ -67,10 +67,10 @@ class ShearCell {
   };
   Timing run_steps(double gamma_dot_per_s, std::uint64_t steps);
 
-  double gap_height_m() const;     // lid centre line - bottom centre line - mean wall diameter
-  double lid_stress_Pa() const;    // from the last force evaluation
-  Vec2 lid_force_N() const;        // contact forces on the lid, from the last force evaluation
-  Vec2 bottom_force_N() const;     // the same on the bottom wall
+  double gap_height_m() const;   // lid centre line - bottom centre line - mean wall diameter
+  double lid_stress_Pa() const;  // from the last force evaluation
+  Vec2 lid_force_N() const;      // contact forces on the lid, from the last force evaluation
+  Vec2 bottom_force_N() const;   // the same on the bottom wall
   double kappa() const { return kappa_; }
   double time_step_s() const { return dem_->time_step_s(); }
   const std::string& limiting_part() const { return limiting_part_; }

@@ -151,7 +151,8 @@ struct Store::Impl {
   Impl(const std::filesystem::path& file, int flags) : path(file), name(file.string()), db(file.string(), flags) {}
 
   [[noreturn]] void fail(const std::string& what, const std::exception& e) const {
-    if (const auto* sql = dynamic_cast<const SQLite::Exception*>(&e); sql && (sql->getErrorCode() & 0xff) == SQLITE_FULL)
+    if (const auto* sql = dynamic_cast<const SQLite::Exception*>(&e);
+        sql && (sql->getErrorCode() & 0xff) == SQLITE_FULL)
       throw StoreFullError(name, what + ": " + e.what() +
                                      " — the disk holding the store is full (or the store reached its size limit); "
                                      "every block committed before this one is intact; free space before the next run");
@@ -312,7 +313,8 @@ Store Store::open(const std::filesystem::path& file, const OpenOptions& options)
     db.setBusyTimeout(5000);
     if (options.max_size_bytes) {
       const auto page_size = db.execAndGet("PRAGMA page_size").getInt64();
-      db.exec("PRAGMA max_page_count = " + std::to_string(std::max<std::uint64_t>(1, *options.max_size_bytes / static_cast<std::uint64_t>(page_size))));
+      db.exec("PRAGMA max_page_count = " + std::to_string(std::max<std::uint64_t>(
+                                               1, *options.max_size_bytes / static_cast<std::uint64_t>(page_size))));
     }
   } catch (const SQLite::Exception& e) {
     throw StoreError(file.string(), std::string("cannot open as a SQLite database: ") + e.what());
@@ -760,10 +762,11 @@ ReductionId Store::add_reduction(const ReductionRecord& reduction) {
       in.bind(5, input.log_sha256);
       in.exec();
     }
-    SQLite::Statement visit(im.db,
-                            "INSERT INTO visits (reduction_id, position, log_index, log_source, setpoint_rpm, rep, leg, "
-                            "visit_in_leg, t_begin_s, t_end_s, t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, "
-                            "tau_Pa, ratio, ratio_se, row_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    SQLite::Statement visit(
+        im.db,
+        "INSERT INTO visits (reduction_id, position, log_index, log_source, setpoint_rpm, rep, leg, "
+        "visit_in_leg, t_begin_s, t_end_s, t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, "
+        "tau_Pa, ratio, ratio_se, row_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     position = 0;
     for (const auto& v : reduction.visits) {
       im.require_json(v.row_json, "visits.row_json");

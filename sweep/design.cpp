@@ -98,8 +98,9 @@ void read_numerics(const Reader& r, const toml::table& table, sim::ConfigOverrid
     } else if (sim::find_number_option("--" + name) != nullptr) {
       o.numbers["--" + name] = r.number(node, key);
     } else {
-      r.fail(node, key, "unknown key in [numerics]; expected an option of `rheo simulate` without --, e.g. "
-                        "particles, kappa, force, strip-length-mm, max-strain");
+      r.fail(node, key,
+             "unknown key in [numerics]; expected an option of `rheo simulate` without --, e.g. "
+             "particles, kappa, force, strip-length-mm, max-strain");
     }
   }
 }
@@ -114,9 +115,12 @@ bool before(const toml::node& a, const toml::node& b) {
 
 std::string_view to_string(DesignKind kind) {
   switch (kind) {
-    case DesignKind::sobol: return "sobol";
-    case DesignKind::lhs: return "lhs";
-    case DesignKind::points: return "points";
+    case DesignKind::sobol:
+      return "sobol";
+    case DesignKind::lhs:
+      return "lhs";
+    case DesignKind::points:
+      return "points";
   }
   return "?";
 }
@@ -154,10 +158,14 @@ Design parse_design(const std::string& toml_text, const std::string& source_name
       if (d.name.empty()) r.fail(node, key, "expected a non-empty name");
     } else if (name == "design") {
       const auto kind = r.text(node, key);
-      if (kind == "sobol") d.kind = DesignKind::sobol;
-      else if (kind == "lhs") d.kind = DesignKind::lhs;
-      else if (kind == "points") d.kind = DesignKind::points;
-      else r.fail(node, key, "expected \"sobol\", \"lhs\" or \"points\", got \"" + kind + "\"");
+      if (kind == "sobol")
+        d.kind = DesignKind::sobol;
+      else if (kind == "lhs")
+        d.kind = DesignKind::lhs;
+      else if (kind == "points")
+        d.kind = DesignKind::points;
+      else
+        r.fail(node, key, "expected \"sobol\", \"lhs\" or \"points\", got \"" + kind + "\"");
       has_kind = true;
     } else if (name == "points") {
       d.point_count = static_cast<int>(r.integer(node, key, 1, max_points));
@@ -177,8 +185,9 @@ Design parse_design(const std::string& toml_text, const std::string& source_name
     } else if (name == "normal_stress_Pa") {
       d.normal_stresses_Pa = r.positive_numbers(node, key, "normal stresses in Pa");
     } else {
-      r.fail(node, key, "unknown key in [sweep]; expected name, design, points, seed, dem_seeds, rates_per_s, "
-                        "normal_stress_Pa");
+      r.fail(node, key,
+             "unknown key in [sweep]; expected name, design, points, seed, dem_seeds, rates_per_s, "
+             "normal_stress_Pa");
     }
   }
   if (d.name.empty()) r.fail("sweep.name", "missing: the sweep's name (stored with every run)");
@@ -201,8 +210,9 @@ Design parse_design(const std::string& toml_text, const std::string& source_name
       if (name == "normal-stress-Pa")
         r.fail(node, key, "the normal stresses of a sweep are [sweep] normal_stress_Pa, not a free parameter");
       if (sim::find_number_option("--" + name) == nullptr)
-        r.fail(node, key, "unknown parameter; expected a numeric option of `rheo simulate` without --, e.g. mu, "
-                          "mu-rol, damping, restitution");
+        r.fail(node, key,
+               "unknown parameter; expected a numeric option of `rheo simulate` without --, e.g. mu, "
+               "mu-rol, damping, restitution");
       if (d.overrides.numbers.count("--" + name) != 0)
         r.fail(node, key, "set in [numerics] too; a parameter is either free or fixed");
       const auto* range = node.as_table();
@@ -210,9 +220,12 @@ Design parse_design(const std::string& toml_text, const std::string& source_name
       FreeParameter p{name, NAN, NAN};
       for (const auto& [rk, value] : *range) {
         const std::string bound(rk.str());
-        if (bound == "low") p.low = r.number(value, key + ".low");
-        else if (bound == "high") p.high = r.number(value, key + ".high");
-        else r.fail(value, key + "." + bound, "unknown key; expected low and high");
+        if (bound == "low")
+          p.low = r.number(value, key + ".low");
+        else if (bound == "high")
+          p.high = r.number(value, key + ".high");
+        else
+          r.fail(value, key + "." + bound, "unknown key; expected low and high");
       }
       if (std::isnan(p.low)) r.fail(node, key + ".low", "missing: the lower end of the range");
       if (std::isnan(p.high)) r.fail(node, key + ".high", "missing: the upper end of the range");

@@ -19,8 +19,8 @@ struct FreeParameter {
 };
 
 struct Design {
-  std::string source;   // the path it was read from
-  std::string sha256;   // of the file's bytes: which design a stored run came from
+  std::string source;  // the path it was read from
+  std::string sha256;  // of the file's bytes: which design a stored run came from
   std::string name;
   DesignKind kind = DesignKind::sobol;
   int point_count = 0;  // sobol/lhs: as asked; points: the [[point]] rows

@@ -13,8 +13,8 @@ namespace {
 std::string identity_of(const store::SimulationRecord& r) {
   auto identity = stored_run_identity(r.kind, r.parameters_json, r.result_json);
   if (!identity.empty()) return "dem\n" + identity;
-  return fmt::format("other\n{}\n{}\n{}\n{}\n{}\n{}", r.kind, r.parameters_json, r.seed ? *r.seed : -1,
-                     r.result_json, r.profile_sha256, r.software_version);
+  return fmt::format("other\n{}\n{}\n{}\n{}\n{}\n{}", r.kind, r.parameters_json, r.seed ? *r.seed : -1, r.result_json,
+                     r.profile_sha256, r.software_version);
 }
 
 }  // namespace
@@ -45,8 +45,8 @@ std::vector<MergedSource> merge_simulations(const std::vector<std::filesystem::p
     for (const auto id : source.list_simulations()) {
       auto record = source.simulation(id);
       if (record.run)
-        throw store::StoreError(m.file, fmt::format("simulation {} is linked to run {}, which merge cannot carry over",
-                                                    id, *record.run));
+        throw store::StoreError(
+            m.file, fmt::format("simulation {} is linked to run {}, which merge cannot carry over", id, *record.run));
       records.push_back(std::move(record));
     }
     store::Store::Transaction transaction(into);

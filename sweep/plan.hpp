@@ -4,10 +4,9 @@
 // then the named overrides), and the identity by which a run already stored is recognised.
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/material.hpp"
 #include "sweep/design.hpp"

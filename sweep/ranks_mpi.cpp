@@ -11,11 +11,10 @@
 
 #include <chrono>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sweep/ranks.hpp"
 
@@ -35,8 +34,9 @@ void wait_politely(MPI_Request& request, std::chrono::milliseconds nap) {
 }
 
 std::string result_text(const RunResult& r) {
-  return nlohmann::json{{"index", r.index}, {"ok", r.ok}, {"result_json", r.result_json}, {"error", r.error},
-                        {"wall_s", r.wall_s}, {"rank", r.rank}, {"software_version", r.software_version}}
+  return nlohmann::json{
+      {"index", r.index},   {"ok", r.ok},     {"result_json", r.result_json},          {"error", r.error},
+      {"wall_s", r.wall_s}, {"rank", r.rank}, {"software_version", r.software_version}}
       .dump();
 }
 

@@ -38,7 +38,8 @@ RunResult execute_run(const Plan& plan, const PlannedRun& run, const Provenance&
   return r;
 }
 
-store::SimulationRecord simulation_record(const PlannedRun& run, const RunResult& result, const Provenance& provenance) {
+store::SimulationRecord simulation_record(const PlannedRun& run, const RunResult& result,
+                                          const Provenance& provenance) {
   store::SimulationRecord record;
   record.kind = "dem-shear-cell-2d";
   record.parameters_json = run.parameters.dump();
@@ -127,7 +128,8 @@ SweepSummary run_sweep(const Plan& plan, store::Store& db, const Provenance& pro
     if (progress) *progress << line << "\n" << std::flush;
   };
   const auto& d = plan.design;
-  say(fmt::format("rheo sweep: {}: {} runs ({} points x {} sigma_n x {} DEM seeds, {} rates each); {} stored "
+  say(
+      fmt::format("rheo sweep: {}: {} runs ({} points x {} sigma_n x {} DEM seeds, {} rates each); {} stored "
                   "already, {} to run on {} rank(s)",
                   d.name, summary.total, d.point_count, d.normal_stresses_Pa.size(), d.dem_seeds.size(),
                   plan.rates_per_s.size(), summary.already_stored, todo.size(), ranks));
@@ -155,8 +157,8 @@ SweepSummary run_sweep(const Plan& plan, store::Store& db, const Provenance& pro
     }
     const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
     const double left = elapsed / static_cast<double>(finished) * static_cast<double>(todo.size() - finished);
-    say(fmt::format("[{}/{}] point {} sigma_n {} Pa seed {} on rank {}: {} in {}; {} elapsed, about {} left",
-                    finished, todo.size(), run.point + 1, run.normal_stress_Pa, run.dem_seed, r.rank, outcome,
+    say(fmt::format("[{}/{}] point {} sigma_n {} Pa seed {} on rank {}: {} in {}; {} elapsed, about {} left", finished,
+                    todo.size(), run.point + 1, run.normal_stress_Pa, run.dem_seed, r.rank, outcome,
                     duration_text(r.wall_s), duration_text(elapsed), duration_text(left)));
   };
 

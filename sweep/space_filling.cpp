@@ -4,7 +4,6 @@
 #include <boost/random/sobol.hpp>
 #include <boost/random/uniform_01.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
-
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -24,7 +23,8 @@ std::vector<std::vector<double>> sobol_points(int dimensions, int count, std::ui
 }
 
 std::vector<std::vector<double>> latin_hypercube(int dimensions, int count, std::uint64_t seed) {
-  if (dimensions < 1 || count < 0) throw std::invalid_argument("latin_hypercube: expected dimensions >= 1 and count >= 0");
+  if (dimensions < 1 || count < 0)
+    throw std::invalid_argument("latin_hypercube: expected dimensions >= 1 and count >= 0");
   boost::random::mt19937_64 engine(seed);
   boost::random::uniform_01<double> unit;
   std::vector<std::vector<double>> points(static_cast<std::size_t>(count), std::vector<double>(dimensions));

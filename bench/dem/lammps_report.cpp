@@ -4,9 +4,9 @@
 // tau/sigma and solid fraction per rate, the 5 % criterion, and mu(I) beside da Cruz et al. 2005.
 // Given several (folder, json) pairs (one per seed), it also prints the mean over the seeds of
 // each engine and applies the criterion to the means.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -93,9 +93,10 @@ double da_cruz_mu(double inertial_number) { return 0.25 + 1.1 * inertial_number;
 double da_cruz_phi(double inertial_number) { return 0.81 - 0.31 * inertial_number; }
 
 void print_header() {
-  std::cout << fmt::format("{:>8} | {:>9} {:>9} {:>7} | {:>8} {:>8} {:>7} | {:>8} {:>8} {:>8} | {:>7} {:>7} {:>7} | {}\n",
-                           "rate", "ours t/s", "LAMMPS", "diff%", "ours phi", "LAMMPS", "diff%", "I ours", "I LAMMPS",
-                           "daCruz mu", "mu ours", "mu LMP", "daCruz", "within");
+  std::cout << fmt::format(
+      "{:>8} | {:>9} {:>9} {:>7} | {:>8} {:>8} {:>7} | {:>8} {:>8} {:>8} | {:>7} {:>7} {:>7} | {}\n", "rate",
+      "ours t/s", "LAMMPS", "diff%", "ours phi", "LAMMPS", "diff%", "I ours", "I LAMMPS", "daCruz mu", "mu ours",
+      "mu LMP", "daCruz", "within");
 }
 
 // Prints one row; true when tau/sigma and the solid fraction agree within the tolerance.
@@ -164,11 +165,17 @@ std::vector<RateRow> compare_seed(const std::string& folder, const std::string& 
     r.ours_i = o["inertial_number"];
     r.lammps_i = l.inertial_number;
     rows.push_back(r);
-    out.push_back({{"gamma_dot_per_s", l.rate}, {"ours_ratio", r.ours_ratio}, {"lammps_ratio", l.ratio},
-                   {"ours_solid_fraction", r.ours_phi}, {"lammps_solid_fraction", l.solid_fraction},
-                   {"ours_inertial_number", r.ours_i}, {"lammps_inertial_number", l.inertial_number},
-                   {"da_cruz_mu_at_ours_I", da_cruz_mu(r.ours_i)}, {"da_cruz_phi_at_ours_I", da_cruz_phi(r.ours_i)},
-                   {"lammps_band_width_mm", l.band_mm}, {"lammps_sigma_Pa", l.sigma_Pa}});
+    out.push_back({{"gamma_dot_per_s", l.rate},
+                   {"ours_ratio", r.ours_ratio},
+                   {"lammps_ratio", l.ratio},
+                   {"ours_solid_fraction", r.ours_phi},
+                   {"lammps_solid_fraction", l.solid_fraction},
+                   {"ours_inertial_number", r.ours_i},
+                   {"lammps_inertial_number", l.inertial_number},
+                   {"da_cruz_mu_at_ours_I", da_cruz_mu(r.ours_i)},
+                   {"da_cruz_phi_at_ours_I", da_cruz_phi(r.ours_i)},
+                   {"lammps_band_width_mm", l.band_mm},
+                   {"lammps_sigma_Pa", l.sigma_Pa}});
   }
   std::ofstream(folder + "/comparison.json") << out.dump(2) << "\n";
   return rows;

@@ -2,9 +2,9 @@
 // solve per point), at random inputs over the emulator's box. Load and machine go beside the
 // figure (bench/emulator/README.md).
 //   build/bench/emulator_prediction_speed examples/emulator/opalinski-2016.json [--predictions N]
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <ctime>
 #include <fstream>
@@ -46,10 +46,10 @@ int main(int argc, char** argv) {
   const double sd_s = std::chrono::duration<double>(clock::now() - t0).count();
   const double sd_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   std::cout << fmt::format("{} training points, {} inputs\n", e.ratio_process().size(), d);
-  std::cout << fmt::format("mean only: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n", n,
-                           mean_s, n / mean_s, mean_cpu, n / mean_cpu);
-  std::cout << fmt::format("mean + SD: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n", m,
-                           sd_s, m / sd_s, sd_cpu, m / sd_cpu);
+  std::cout << fmt::format("mean only: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n",
+                           n, mean_s, n / mean_s, mean_cpu, n / mean_cpu);
+  std::cout << fmt::format("mean + SD: {} predictions in {:.3f} s wall = {:.0f}/s; {:.3f} s CPU = {:.0f}/s per core\n",
+                           m, sd_s, m / sd_s, sd_cpu, m / sd_cpu);
   std::cerr << "(checksum " << sink << ")\n";
   return 0;
 }

@@ -13,7 +13,8 @@ using F = Value::Format;
 using A = Access;
 
 TableEntry code(std::string key, int number, F format, A access, std::string unit, std::string meaning, bool verified) {
-  return {std::move(key), EntryKind::code, number, format, access, std::move(unit), std::move(meaning), verified, false};
+  return {std::move(key),  EntryKind::code,    number,   format, access,
+          std::move(unit), std::move(meaning), verified, false};
 }
 TableEntry constant(std::string key, EntryKind kind, int value, std::string meaning, bool verified = false) {
   return {std::move(key), kind, value, F::decimal, A::read_only, "", std::move(meaning), verified, false};
@@ -25,7 +26,8 @@ TableEntry constant(std::string key, EntryKind kind, int value, std::string mean
 std::vector<TableEntry> default_entries() {
   return {
       code("address", 9, F::decimal, A::read_write, "", "drive address C0009", true),
-      code("operating_mode", 1, F::decimal, A::read_write, "", "operating mode / setpoint source (must select LECOM)", false),
+      code("operating_mode", 1, F::decimal, A::read_write, "", "operating mode / setpoint source (must select LECOM)",
+           false),
       code("min_frequency", 10, F::decimal, A::read_write, "Hz", "minimum output frequency", false),
       code("max_frequency", 11, F::decimal, A::read_write, "Hz", "maximum output frequency", true),
       code("accel_time", 12, F::decimal, A::read_write, "s", "acceleration time 0 -> f max", true),
@@ -48,10 +50,14 @@ std::vector<TableEntry> default_entries() {
       code("motor_rated_voltage", 90, F::decimal, A::read_write, "V", "motor rated voltage", false),
       code("motor_cos_phi", 91, F::decimal, A::read_write, "", "motor cos phi", false),
       code("quick_stop_time", 105, F::decimal, A::read_write, "s", "quick-stop deceleration time", false),
-      code("baud_rate", 125, F::decimal, A::read_write, "", "LECOM baud rate: 0=9600 1=4800 2=2400 3=1200 4=19200", false),
-      code("comm_monitoring", 126, F::decimal, A::read_write, "", "communication monitoring: off, or CE0 trip on silence", false),
-      code("comm_monitoring_time", -1, F::decimal, A::read_write, "ms",
-           "time of silence before CE0; no code established for 8200 + 2102: set it on the drive, or name the code here", false),
+      code("baud_rate", 125, F::decimal, A::read_write, "", "LECOM baud rate: 0=9600 1=4800 2=2400 3=1200 4=19200",
+           false),
+      code("comm_monitoring", 126, F::decimal, A::read_write, "",
+           "communication monitoring: off, or CE0 trip on silence", false),
+      code(
+          "comm_monitoring_time", -1, F::decimal, A::read_write, "ms",
+          "time of silence before CE0; no code established for 8200 + 2102: set it on the drive, or name the code here",
+          false),
       code("control_word", 135, F::hex, A::read_write, "", "control word, bit-coded", true),
       code("status_word", 150, F::hex, A::read_only, "", "status word, bit-coded", true),
       code("current_fault", 161, F::decimal, A::read_only, "", "current fault number", false),
@@ -137,7 +143,8 @@ void CodeTable::override_value(std::string_view key, int value) {
   }
   std::string known;
   for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.key;
-  throw std::invalid_argument(fmt::format("'{}' is not an entry of the LECOM code table; expected one of: {}", key, known));
+  throw std::invalid_argument(
+      fmt::format("'{}' is not an entry of the LECOM code table; expected one of: {}", key, known));
 }
 
 const TableEntry& CodeTable::entry(std::string_view key) const {
@@ -150,8 +157,8 @@ CodeRef CodeTable::code(std::string_view key) const {
   const TableEntry& e = entry(key);
   if (e.kind != EntryKind::code) throw std::invalid_argument(fmt::format("'{}' is not a code", key));
   if (e.value < 0)
-    throw ProtocolError(fmt::format("no LECOM code is known for '{}' on this drive ({}); name it in the profile's [drive.codes]",
-                                    key, e.meaning));
+    throw ProtocolError(fmt::format(
+        "no LECOM code is known for '{}' on this drive ({}); name it in the profile's [drive.codes]", key, e.meaning));
   return CodeRef{e.value, 0, e.value > max_standard_code};
 }
 
@@ -218,9 +225,12 @@ std::uint16_t CodeTable::encode_control(const ControlWord& c) const {
 
 std::string CodeTable::describe(const StatusWord& s) const {
   std::string state = fmt::format("state {}", s.controller_state);
-  if (s.controller_state == value("state_operation_enabled")) state += " (operation enabled)";
-  else if (s.controller_state == value("state_operation_inhibited")) state += " (operation inhibited)";
-  else if (s.controller_state == value("state_trip")) state += " (TRIP)";
+  if (s.controller_state == value("state_operation_enabled"))
+    state += " (operation enabled)";
+  else if (s.controller_state == value("state_operation_inhibited"))
+    state += " (operation inhibited)";
+  else if (s.controller_state == value("state_trip"))
+    state += " (TRIP)";
   std::string out = fmt::format("{}, {}, {}", s.ready ? "ready" : "not ready",
                                 s.controller_inhibited ? "controller inhibited" : "controller enabled",
                                 s.pulse_inhibit ? "pulses off" : "pulses on");

@@ -28,9 +28,9 @@ enum class EntryKind {
 enum class Access { read_only, read_write };
 
 struct TableEntry {
-  std::string key;      // the name a profile overrides: "output_frequency", "status_bit_ready", "fault_OC1"
+  std::string key;  // the name a profile overrides: "output_frequency", "status_bit_ready", "fault_OC1"
   EntryKind kind = EntryKind::code;
-  int value = 0;        // code number, bit position, fault number, ...; -1 = not known on this drive
+  int value = 0;  // code number, bit position, fault number, ...; -1 = not known on this drive
   Value::Format format = Value::Format::decimal;  // codes only: how the drive sends the value
   Access access = Access::read_write;             // codes only
   std::string unit;

@@ -26,7 +26,8 @@ struct ServerOptions {
 class DeviceServer {
  public:
   // `drive` outlives the server.
-  explicit DeviceServer(SimulatedDrive& drive, ServerOptions options = {}) : drive_(drive), options_(std::move(options)) {}
+  explicit DeviceServer(SimulatedDrive& drive, ServerOptions options = {})
+      : drive_(drive), options_(std::move(options)) {}
   // Accepts hosts on the endpoint and serves them one after another until `stop` becomes true.
   void run(DeviceEndpoint& endpoint, const std::atomic<bool>& stop);
 

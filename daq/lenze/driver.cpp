@@ -26,8 +26,8 @@ Driver::Driver(Transport& link, DriverConfig options, CodeTable table)
     : link_(link), options_(options), table_(std::move(table)) {
   check_address(options_.address);
   if (is_group_address(options_.address))
-    throw ProtocolError(fmt::format("drive address {:02d} is a group address; a drive has 01-99 without multiples of 10",
-                                    options_.address));
+    throw ProtocolError(fmt::format(
+        "drive address {:02d} is a group address; a drive has 01-99 without multiples of 10", options_.address));
 }
 
 std::unique_lock<std::timed_mutex> Driver::take_line() {
@@ -76,7 +76,8 @@ Reply Driver::transact(const Bytes& request, const CodeRef& code, bool is_read) 
     }
     const Reply& reply = decoder_.reply();
     if (is_read) {
-      if (reply.kind == ReplyKind::value && reply.code.code == code.code && reply.code.subcode == code.subcode) return reply;
+      if (reply.kind == ReplyKind::value && reply.code.code == code.code && reply.code.subcode == code.subcode)
+        return reply;
       if (reply.kind == ReplyKind::unknown_code && reply.code.code == code.code)
         throw NoSuchCode(fmt::format("drive {:02d} has no code {}", options_.address, code_label(code)));
       last_problem = reply.kind == ReplyKind::value
@@ -228,7 +229,8 @@ void Driver::reset_trip() {
   StatusWord s = status();
   if (s.controller_state == table_.value("state_trip")) {
     int fault = current_fault();
-    throw DriveTripped(fmt::format("drive {:02d} is still tripped after TRIP reset: {}", options_.address, describe_fault(fault)));
+    throw DriveTripped(
+        fmt::format("drive {:02d} is still tripped after TRIP reset: {}", options_.address, describe_fault(fault)));
   }
 }
 

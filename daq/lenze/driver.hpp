@@ -47,9 +47,9 @@ struct DriverConfig {
   std::chrono::milliseconds reply_timeout{100};
   unsigned retries = 2;  // repeats after the first try
   int pole_pairs = 2;
-  double gear_ratio = 1;             // motor rpm / cell rpm
-  double rated_slip_rpm = 0;         // motor shaft, at rated torque
-  double max_frequency_hz = 50;      // C0011: setpoints above are refused before they are sent
+  double gear_ratio = 1;         // motor rpm / cell rpm
+  double rated_slip_rpm = 0;     // motor shaft, at rated torque
+  double max_frequency_hz = 50;  // C0011: setpoints above are refused before they are sent
   double accel_time_s = 1;
   double decel_time_s = 1;
   bool drive_compensates_slip = false;  // C0021 set on the drive
@@ -61,20 +61,20 @@ struct DriverConfig {
 
 // Speed as far as a drive without an encoder can tell it.
 struct SpeedReading {
-  double setpoint_rpm = 0;          // what was asked for at the cell
-  double output_frequency_hz = 0;   // C0050
-  double current_A = 0;             // C0054
-  double torque_fraction = 0;       // of rated torque, inferred from the current
-  double slip_rpm = 0;              // motor shaft, estimated
-  double cell_rpm = 0;              // (60 f / p - slip) / i, an estimate
-  double error_pct = 0;             // (cell_rpm - setpoint_rpm) / setpoint_rpm
-  bool slip_known = false;          // false when the rated current could not be read
+  double setpoint_rpm = 0;         // what was asked for at the cell
+  double output_frequency_hz = 0;  // C0050
+  double current_A = 0;            // C0054
+  double torque_fraction = 0;      // of rated torque, inferred from the current
+  double slip_rpm = 0;             // motor shaft, estimated
+  double cell_rpm = 0;             // (60 f / p - slip) / i, an estimate
+  double error_pct = 0;            // (cell_rpm - setpoint_rpm) / setpoint_rpm
+  bool slip_known = false;         // false when the rated current could not be read
 };
 
 struct InhibitOutcome {
   bool acknowledged = false;  // the addressed drive ACKed C0040 = 0
   bool broadcast_sent = false;
-  std::string problem;        // why the addressed write failed
+  std::string problem;  // why the addressed write failed
 };
 
 class Driver {

@@ -55,8 +55,8 @@ void MotorModel::step(double dt_s, double setpoint_hz, bool running, const Drive
   current_A_ = current_at(torque_Nm_);
   // The drive raises the output frequency by C0021 % of the rated slip frequency, scaled by the
   // torque it infers from the current (its own motor data equal the nameplate here).
-  double compensation_hz = settings.slip_compensation_pct / 100.0 * motor_.pole_pairs *
-                           motor_.rated_slip_rpm / 60.0 * torque_Nm_ / motor_.rated_torque_Nm;
+  double compensation_hz = settings.slip_compensation_pct / 100.0 * motor_.pole_pairs * motor_.rated_slip_rpm / 60.0 *
+                           torque_Nm_ / motor_.rated_torque_Nm;
   output_hz_ = ramp_hz_ + direction * (std::abs(ramp_hz_) > 0 ? compensation_hz : 0.0);
   double motor_sync_rpm = 60.0 * std::abs(output_hz_) / motor_.pole_pairs;
   motor_rpm_ = direction * std::max(0.0, motor_sync_rpm - slip_rpm_at(torque_Nm_));  // n = n_s - slip

@@ -28,12 +28,12 @@ class ConstantLoad final : public LoadTorque {
 
 struct MotorParameters {
   int pole_pairs = 2;
-  double rated_slip_rpm = 90;       // nameplate: n_sync - n_rated at 50 Hz
+  double rated_slip_rpm = 90;  // nameplate: n_sync - n_rated at 50 Hz
   double rated_torque_Nm = 1.7;
   double rated_current_A = 1.5;
-  double no_load_current_A = 0.9;   // magnetising current
-  double gear_ratio = 5;            // motor rpm / cell rpm
-  double gear_efficiency = 0.9;     // eta_G in physics-catalogue C11
+  double no_load_current_A = 0.9;  // magnetising current
+  double gear_ratio = 5;           // motor rpm / cell rpm
+  double gear_efficiency = 0.9;    // eta_G in physics-catalogue C11
   // True rated slip over the nameplate value: a warm rotor slips more than the nameplate says,
   // so the drive's compensation, computed from the nameplate, is not exact.
   double slip_factor = 1.0;
@@ -42,10 +42,10 @@ struct MotorParameters {
   static MotorParameters from_profile(const profile::Drive& drive);
 };
 
-struct DriveSettings {  // the codes the ramp generator and the compensation read
-  double max_frequency_hz = 50;   // C0011
-  double accel_time_s = 1;        // C0012: 0 -> C0011
-  double decel_time_s = 1;        // C0013: C0011 -> 0
+struct DriveSettings {               // the codes the ramp generator and the compensation read
+  double max_frequency_hz = 50;      // C0011
+  double accel_time_s = 1;           // C0012: 0 -> C0011
+  double decel_time_s = 1;           // C0013: C0011 -> 0
   double slip_compensation_pct = 0;  // C0021
 };
 
@@ -62,7 +62,7 @@ class MotorModel {
   double motor_speed_rpm() const { return motor_rpm_; }
   double cell_speed_rpm() const { return motor_rpm_ / motor_.gear_ratio; }
   double motor_torque_Nm() const { return torque_Nm_; }
-  double current_A() const { return current_A_; }             // C0054
+  double current_A() const { return current_A_; }  // C0054
   bool ramping() const { return ramping_; }
   const MotorParameters& parameters() const { return motor_; }
 

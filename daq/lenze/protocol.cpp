@@ -163,7 +163,8 @@ Value Value::hex_value(std::uint32_t number, unsigned digits) {
 
 Value Value::string(std::string text) {
   for (char c : text)
-    if (!is_visible(static_cast<std::uint8_t>(c))) throw ProtocolError("VS value: only visible ASCII characters are allowed");
+    if (!is_visible(static_cast<std::uint8_t>(c)))
+      throw ProtocolError("VS value: only visible ASCII characters are allowed");
   Value v;
   v.format = Format::string;
   v.text = std::move(text);
@@ -210,7 +211,8 @@ std::string encode_value(const Value& value) {
 Value decode_value(std::string_view field) {
   auto bad = [&](std::size_t at, std::string_view expected) {
     std::string got = at < field.size() ? show_byte(static_cast<std::uint8_t>(field[at])) : "the end";
-    return ProtocolError(fmt::format("value field '{}', character {}: expected {}, got {}", field, at + 1, expected, got));
+    return ProtocolError(
+        fmt::format("value field '{}', character {}: expected {}, got {}", field, at + 1, expected, got));
   };
   if (field.empty()) throw ProtocolError("empty value field: expected VD, H..., S... or O...");
   char kind = field[0];
@@ -298,8 +300,10 @@ Bytes encode(const WriteRequest& request) {
 
 Bytes encode(const Reply& reply) {
   switch (reply.kind) {
-    case ReplyKind::ack: return {ctl::ack};
-    case ReplyKind::nak: return {ctl::nak};
+    case ReplyKind::ack:
+      return {ctl::ack};
+    case ReplyKind::nak:
+      return {ctl::nak};
     case ReplyKind::value: {
       Bytes out{ctl::stx};
       append_block(out, encode_code(reply.code) + encode_value(reply.value));
@@ -322,11 +326,16 @@ Bytes encode(const Reply& reply) {
 
 std::string_view to_string(ReplyKind kind) {
   switch (kind) {
-    case ReplyKind::ack: return "ACK";
-    case ReplyKind::nak: return "NAK";
-    case ReplyKind::value: return "value";
-    case ReplyKind::check_error: return "'?' (drive saw a check-sum or parity error)";
-    case ReplyKind::unknown_code: return "EOT (no such code)";
+    case ReplyKind::ack:
+      return "ACK";
+    case ReplyKind::nak:
+      return "NAK";
+    case ReplyKind::value:
+      return "value";
+    case ReplyKind::check_error:
+      return "'?' (drive saw a check-sum or parity error)";
+    case ReplyKind::unknown_code:
+      return "EOT (no such code)";
   }
   return "?";
 }
@@ -394,7 +403,8 @@ ReplyDecoder::Status ReplyDecoder::feed(std::uint8_t byte) {
       }
       if (byte == ctl::eot) return finish_frame(0, false);
       if (!is_visible(byte))
-        return fail(fmt::format("reply byte {}: expected a visible character, ETX or EOT, got {}", at + 1, show_byte(byte)));
+        return fail(
+            fmt::format("reply byte {}: expected a visible character, ETX or EOT, got {}", at + 1, show_byte(byte)));
       if (frame_.size() >= max_frame_chars)
         return fail(fmt::format("reply longer than {} characters without ETX", max_frame_chars));
       frame_.push_back(byte);

@@ -212,8 +212,9 @@ std::optional<Value> SimulatedDrive::read_code(int code) const {
     s.zero_speed = std::abs(motor_.output_frequency_hz()) < 0.01;
     s.ccw = motor_.output_frequency_hz() < 0;
     s.ready = !tripped_;
-    s.controller_state = tripped_ ? table_.value("state_trip")
-                                  : running ? table_.value("state_operation_enabled") : table_.value("state_operation_inhibited");
+    s.controller_state = tripped_  ? table_.value("state_trip")
+                         : running ? table_.value("state_operation_enabled")
+                                   : table_.value("state_operation_inhibited");
     return Value::hex_word(table_.encode_status(s));
   }
   auto it = stored_.find(code);
@@ -236,19 +237,29 @@ bool SimulatedDrive::write_code(int code, const Value& value) {
   if (it == stored_.end()) return false;  // no such code
   double f_max = stored_.count(table_.value("max_frequency")) ? stored_[table_.value("max_frequency")].number() : 650;
   bool ok = true;
-  if (key == "controller_enable") ok = is_integer(value, 0, 1);
-  else if (key == "frequency_setpoint") ok = in_range(value, -f_max, f_max);
-  else if (key == "max_frequency") ok = in_range(value, 7.5, 650);
-  else if (key == "min_frequency") ok = in_range(value, 0, f_max);
-  else if (key == "accel_time" || key == "decel_time" || key == "quick_stop_time") ok = in_range(value, 0, 1300);
-  else if (key == "slip_compensation") ok = in_range(value, -50, 200);
+  if (key == "controller_enable")
+    ok = is_integer(value, 0, 1);
+  else if (key == "frequency_setpoint")
+    ok = in_range(value, -f_max, f_max);
+  else if (key == "max_frequency")
+    ok = in_range(value, 7.5, 650);
+  else if (key == "min_frequency")
+    ok = in_range(value, 0, f_max);
+  else if (key == "accel_time" || key == "decel_time" || key == "quick_stop_time")
+    ok = in_range(value, 0, 1300);
+  else if (key == "slip_compensation")
+    ok = in_range(value, -50, 200);
   else if (key == "comm_monitoring")
     ok = is_integer(value, table_.value("comm_monitoring_off"), table_.value("comm_monitoring_off")) ||
          is_integer(value, table_.value("comm_monitoring_trip"), table_.value("comm_monitoring_trip"));
-  else if (key == "address") ok = is_integer(value, 1, 99) && !is_group_address(static_cast<int>(value.number()));
-  else if (key == "control_word") ok = is_integer(value, 0, 0xFFFF);
-  else if (key == "software_id") ok = false;  // the drive only sends strings [2102 p.51]
-  else ok = value.format == Value::Format::decimal;
+  else if (key == "address")
+    ok = is_integer(value, 1, 99) && !is_group_address(static_cast<int>(value.number()));
+  else if (key == "control_word")
+    ok = is_integer(value, 0, 0xFFFF);
+  else if (key == "software_id")
+    ok = false;  // the drive only sends strings [2102 p.51]
+  else
+    ok = value.format == Value::Format::decimal;
   if (!ok) return false;
   if (key == "control_word") {
     ControlWord c = table_.decode_control(static_cast<std::uint16_t>(value.number()));

@@ -21,7 +21,7 @@ struct SimulatorOptions {
   int address = 1;
   MotorParameters motor;
   DriveSettings settings;
-  double watchdog_ms = 1000;       // silence before CE0 once C0126 selects monitoring
+  double watchdog_ms = 1000;        // silence before CE0 once C0126 selects monitoring
   double overcurrent_trip_A = 3.0;  // TRIP OC3 (ramping) / OC5 (steady) above this current
   double step_s = 0.005;            // motor-model integration step
 
@@ -35,21 +35,21 @@ struct SimulatedDriveState {
   bool controller_enable = false;  // C0040
   bool hardware_enable = true;     // terminal X3/28
   bool control_word_inhibit = false;
-  bool running = false;            // pulses on
+  bool running = false;  // pulses on
   bool tripped = false;
-  int fault = 0;                   // C0161
+  int fault = 0;  // C0161
   std::string fault_name;
-  bool monitoring = false;         // C0126
-  double setpoint_hz = 0;          // C0046
-  double output_hz = 0;            // C0050
+  bool monitoring = false;  // C0126
+  double setpoint_hz = 0;   // C0046
+  double output_hz = 0;     // C0050
   double motor_rpm = 0;
   double cell_rpm = 0;
   double current_A = 0;
-  unsigned telegrams = 0;          // valid telegrams addressed to this drive
-  unsigned broadcasts = 0;         // valid group/broadcast writes taken
+  unsigned telegrams = 0;   // valid telegrams addressed to this drive
+  unsigned broadcasts = 0;  // valid group/broadcast writes taken
   unsigned garbled = 0;
   unsigned naks = 0;
-  unsigned check_errors = 0;       // '?' replies sent
+  unsigned check_errors = 0;  // '?' replies sent
 };
 
 class SimulatedDrive {

@@ -6,13 +6,20 @@ namespace {
 AmplifierIncident::Kind incident_kind(DriverEvent::Kind kind) {
   using In = AmplifierIncident::Kind;
   switch (kind) {
-    case DriverEvent::Kind::warning: return In::warning;
-    case DriverEvent::Kind::resync: return In::resync;
-    case DriverEvent::Kind::reread: return In::reread;
-    case DriverEvent::Kind::link_lost: return In::link_lost;
-    case DriverEvent::Kind::link_restored: return In::link_restored;
-    case DriverEvent::Kind::gap: return In::gap;
-    case DriverEvent::Kind::overrun: return In::overrun;
+    case DriverEvent::Kind::warning:
+      return In::warning;
+    case DriverEvent::Kind::resync:
+      return In::resync;
+    case DriverEvent::Kind::reread:
+      return In::reread;
+    case DriverEvent::Kind::link_lost:
+      return In::link_lost;
+    case DriverEvent::Kind::link_restored:
+      return In::link_restored;
+    case DriverEvent::Kind::gap:
+      return In::gap;
+    case DriverEvent::Kind::overrun:
+      return In::overrun;
   }
   return In::warning;
 }

@@ -60,13 +60,15 @@ std::optional<ModuleCapability> module_capability(int type) {
       cap.mode_ranges.emplace_back(475, 731);
       for (int m = 501; m <= 503; ++m) cap.mode_ranges.emplace_back(m, 731);
       return cap;
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
 bool asa_allowed(int module_type, int mode, int range) {
   const auto cap = module_capability(module_type);
-  return cap && std::find(cap->mode_ranges.begin(), cap->mode_ranges.end(), std::pair{mode, range}) != cap->mode_ranges.end();
+  return cap &&
+         std::find(cap->mode_ranges.begin(), cap->mode_ranges.end(), std::pair{mode, range}) != cap->mode_ranges.end();
 }
 
 std::optional<Filter> filter_from_name(std::string_view name) {
@@ -105,18 +107,20 @@ void check_request(const AcquisitionRequest& request, const std::vector<std::pai
     if (!range)
       problems.push_back(fmt::format("{}: range {} mV/V is not one of 3, 12, 125, 500 mV/V", where, ch.range_mV_per_V));
     if (!mode || !range || modules.empty()) continue;
-    const auto module = std::find_if(modules.begin(), modules.end(), [&](const auto& m) { return m.first == ch.channel; });
+    const auto module =
+        std::find_if(modules.begin(), modules.end(), [&](const auto& m) { return m.first == ch.channel; });
     if (module == modules.end()) {
       problems.push_back(fmt::format("{}: the device reports no such channel (AID?)", where));
     } else if (!asa_allowed(module->second, *mode, *range)) {
-      problems.push_back(fmt::format("{}: a {} does not take a {} bridge at {} mV/V", where, describe_module(module->second),
-                                     ch.bridge, ch.range_mV_per_V));
+      problems.push_back(fmt::format("{}: a {} does not take a {} bridge at {} mV/V", where,
+                                     describe_module(module->second), ch.bridge, ch.range_mV_per_V));
     }
   }
   if (!icr_code(request.sample_rate_hz)) {
     std::vector<double> rates;
     for (const auto& [code, rate] : icr_table()) rates.push_back(rate);
-    problems.push_back(fmt::format("sample rate {} /s is not one of {}", request.sample_rate_hz, fmt::join(rates, ", ")));
+    problems.push_back(
+        fmt::format("sample rate {} /s is not one of {}", request.sample_rate_hz, fmt::join(rates, ", ")));
   }
   const auto filter = filter_from_name(request.filter);
   if (!filter) problems.push_back(fmt::format("filter '{}' is not one of mean, butterworth, bessel", request.filter));
@@ -132,9 +136,10 @@ void check_request(const AcquisitionRequest& request, const std::vector<std::pai
     const double wanted = request.sample_rate_hz * static_cast<double>(request.channels.size());
     const double capacity = link_values_per_second(*link);
     if (wanted > capacity)
-      problems.push_back(fmt::format("{} channels at {} /s = {} values/s, but {} carries at most {:.0f} values/s: the "
-                                     "device buffer would overrun",
-                                     request.channels.size(), request.sample_rate_hz, wanted, to_string(*link), capacity));
+      problems.push_back(
+          fmt::format("{} channels at {} /s = {} values/s, but {} carries at most {:.0f} values/s: the "
+                      "device buffer would overrun",
+                      request.channels.size(), request.sample_rate_hz, wanted, to_string(*link), capacity));
   }
   if (!problems.empty()) throw CapabilityError(std::move(problems));
 }

@@ -24,7 +24,9 @@ void ServerFaults::disconnect_for(ms duration, bool power_cycle) {
 }
 
 DeviceServer::DeviceServer(SimulatorOptions options, std::shared_ptr<SignalSource> signals, bool pace_to_baud)
-    : device_(options, std::move(signals)), pace_(pace_to_baud), seed_(options.seed),
+    : device_(options, std::move(signals)),
+      pace_(pace_to_baud),
+      seed_(options.seed),
       bdr_reset_(options.assumptions.bdr_reset) {}
 
 ServerStats DeviceServer::stats() const {
@@ -135,7 +137,8 @@ void DeviceServer::handle_line(Transport& out, std::string_view line, bool line_
     ++stats_.commands;
   }
   if (outcome.reply.empty()) return;
-  if (const int delay = faults_.reply_delay_ms_; delay > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay));
+  if (const int delay = faults_.reply_delay_ms_; delay > 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay));
   if (const unsigned garbage = faults_.garbage_bytes_.exchange(0); garbage > 0) {
     std::mt19937 noise(static_cast<std::uint32_t>(seed_ + stats_.commands));
     std::vector<std::uint8_t> junk(garbage);

@@ -27,21 +27,31 @@ bool transient(int c) { return c == code::parity || c == code::unknown_command; 
 
 Refused::Refused(std::string command, int c)
     : std::runtime_error(fmt::format("SPIDER8 refused '{}': {} (EST? {})", shown(command), describe_code(c), c)),
-      command_(shown(command)), code_(c) {}
+      command_(shown(command)),
+      code_(c) {}
 
 Refused::Refused(std::string command, int c, const std::string& context)
-    : std::runtime_error(fmt::format("SPIDER8 refused '{}': {} (EST? {}); {}", shown(command), describe_code(c), c, context)),
-      command_(shown(command)), code_(c) {}
+    : std::runtime_error(
+          fmt::format("SPIDER8 refused '{}': {} (EST? {}); {}", shown(command), describe_code(c), c, context)),
+      command_(shown(command)),
+      code_(c) {}
 
 std::string_view to_string(DriverEvent::Kind kind) {
   switch (kind) {
-    case DriverEvent::Kind::warning: return "warning";
-    case DriverEvent::Kind::resync: return "resync";
-    case DriverEvent::Kind::reread: return "reread";
-    case DriverEvent::Kind::link_lost: return "link_lost";
-    case DriverEvent::Kind::link_restored: return "link_restored";
-    case DriverEvent::Kind::gap: return "gap";
-    case DriverEvent::Kind::overrun: return "overrun";
+    case DriverEvent::Kind::warning:
+      return "warning";
+    case DriverEvent::Kind::resync:
+      return "resync";
+    case DriverEvent::Kind::reread:
+      return "reread";
+    case DriverEvent::Kind::link_lost:
+      return "link_lost";
+    case DriverEvent::Kind::link_restored:
+      return "link_restored";
+    case DriverEvent::Kind::gap:
+      return "gap";
+    case DriverEvent::Kind::overrun:
+      return "overrun";
   }
   return "?";
 }
@@ -107,7 +117,8 @@ void Driver::sleep_waiting(std::chrono::duration<double> duration) {
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(duration);
   for (auto now = Clock::now(); now < end; now = Clock::now()) {
     call_while_waiting();
-    const auto slice = config_.while_waiting ? std::min<Clock::duration>(end - now, config_.while_waiting_interval) : end - now;
+    const auto slice =
+        config_.while_waiting ? std::min<Clock::duration>(end - now, config_.while_waiting_interval) : end - now;
     std::this_thread::sleep_for(slice);
   }
 }
@@ -167,8 +178,8 @@ std::string Driver::transact(const std::string& command, unsigned retries) {
     }
     return *line;
   }
-  throw NoReply(fmt::format("no valid reply to '{}' from {} after {} tries", shown(command), link_.describe(),
-                                 retries + 1));
+  throw NoReply(
+      fmt::format("no valid reply to '{}' from {} after {} tries", shown(command), link_.describe(), retries + 1));
 }
 
 int Driver::read_error_code(const std::string& after_command) {
@@ -264,7 +275,8 @@ std::optional<int> Driver::first_answer_to_est(const std::vector<SerialSettings>
 void Driver::switch_to_operating_baud() {
   const auto it = config_.assumptions.bdr_codes.find(config_.operating_baud);
   if (it == config_.assumptions.bdr_codes.end())
-    throw std::invalid_argument(fmt::format("operating baud {} is not one the SPIDER8 can switch to", config_.operating_baud));
+    throw std::invalid_argument(
+        fmt::format("operating baud {} is not one the SPIDER8 can switch to", config_.operating_baud));
   setup(command::bdr(it->second));
   sleep_waiting(config_.assumptions.after_baud_switch);
   auto s = link_.settings();
@@ -280,8 +292,8 @@ void Driver::switch_to_operating_baud() {
     } catch (const NoReply&) {
     }
   }
-  throw NoReply(fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud,
-                            link_.describe()));
+  throw NoReply(
+      fmt::format("the SPIDER8 did not answer at {} baud after BDR on {}", config_.operating_baud, link_.describe()));
 }
 
 bool Driver::establish() {
@@ -342,8 +354,10 @@ void Driver::apply_configuration() {
   for (const auto& ch : ordered_) setup(command::act(ch.channel, config_.assumptions.act_measure_mode));
   setup(command::icr(*icr_code(config_.sample_rate_hz)));
   // ASF after ICR [CMD ASF].
-  if (config_.cutoff_hz == 0) setup(command::asf(Filter::mean, no_filter_cutoff));
-  else setup(command::asf(*filter_from_name(config_.filter), *cutoff_code(config_.cutoff_hz)));
+  if (config_.cutoff_hz == 0)
+    setup(command::asf(Filter::mean, no_filter_cutoff));
+  else
+    setup(command::asf(*filter_from_name(config_.filter), *cutoff_code(config_.cutoff_hz)));
   configured_ = true;
 }
 
@@ -396,16 +410,17 @@ void Driver::restart_after_loss(DriverEvent::Kind kind, const std::string& why) 
     if (e.code() == code::reset_state) throw;
   }
   const double elapsed_s = std::chrono::duration<double>(Clock::now() - segment_started_).count();
-  const auto expected = segment_first_sample_ +
-                        static_cast<std::uint64_t>(std::llround(elapsed_s * config_.device_clock_scale * config_.sample_rate_hz));
+  const auto expected =
+      segment_first_sample_ +
+      static_cast<std::uint64_t>(std::llround(elapsed_s * config_.device_clock_scale * config_.sample_rate_hz));
   const std::uint64_t lost = expected > next_sample_ ? expected - next_sample_ : 0;
   const auto at = next_sample_;
   next_sample_ += lost;
   omb_in_flight_ = false;
   start_acquisition();
   DriverEvent e{kind, at, lost, next_sample_,
-                fmt::format("{}: about {} samples lost from sample {} on; acquisition restarted at sample {}", why, lost, at,
-                            next_sample_)};
+                fmt::format("{}: about {} samples lost from sample {} on; acquisition restarted at sample {}", why,
+                            lost, at, next_sample_)};
   events_.push_back(e);
   if (on_event_) on_event_(e);
 }
@@ -434,8 +449,10 @@ void Driver::recover_link(const std::string& why, bool device_reset) {
         restore_tare();
       }
       if (streaming_)
-        restart_after_loss(DriverEvent::Kind::gap, was_reset ? "the device reset while the link was down" : "link lost: " + why);
-      emit(DriverEvent::Kind::link_restored, was_reset ? "link back; device reset and reconfigured" : "link back; reconfigured");
+        restart_after_loss(DriverEvent::Kind::gap,
+                           was_reset ? "the device reset while the link was down" : "link lost: " + why);
+      emit(DriverEvent::Kind::link_restored,
+           was_reset ? "link back; device reset and reconfigured" : "link back; reconfigured");
       return;
     } catch (const LinkError& e) {
       last_problem = e.what();
@@ -446,7 +463,7 @@ void Driver::recover_link(const std::string& why, bool device_reset) {
     }
   }
   throw NoReply(fmt::format("lost the SPIDER8 on {} ({}) and could not get it back after {} attempts: {}",
-                                 link_.describe(), why, config_.reconnect_attempts, last_problem));
+                            link_.describe(), why, config_.reconnect_attempts, last_problem));
 }
 
 SampleBlock Driver::make_block(const std::vector<std::int16_t>& values, std::size_t rows) {
@@ -477,7 +494,8 @@ bool Driver::receive_block_bytes(std::size_t expected, Clock::time_point deadlin
   bool noise = false;
   for (;;) {
     // Line noise ahead of the reply (bytes no reply starts with) is dropped.
-    while (!pending_.empty() && pending_[0] != '#' && pending_[0] != '?' && (pending_[0] >= 0x80 || pending_[0] < 0x20)) {
+    while (!pending_.empty() && pending_[0] != '#' && pending_[0] != '?' &&
+           (pending_[0] >= 0x80 || pending_[0] < 0x20)) {
       pending_.erase(pending_.begin());
       noise = true;
     }
@@ -485,7 +503,8 @@ bool Driver::receive_block_bytes(std::size_t expected, Clock::time_point deadlin
     if (pending_.size() >= expected) break;
     const auto now = Clock::now();
     if (now >= deadline) break;
-    const auto got = read_waiting(buffer, sizeof buffer, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now) + 1ms);
+    const auto got = read_waiting(buffer, sizeof buffer,
+                                  std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now) + 1ms);
     stats_.bytes_received += got;
     pending_.insert(pending_.end(), buffer, buffer + got);
   }
@@ -537,7 +556,8 @@ Driver::BlockOutcome Driver::reread_damaged_block(long rows, const std::string& 
   const std::string why = !problem.empty() ? problem
                           : !parity_clean  ? std::string("parity or overrun error on the line")
                                            : fmt::format("{} of {} bytes arrived", received.size(), expected);
-  emit(DriverEvent::Kind::reread, fmt::format("measurement block of {} rows arrived damaged ({}); read again", sent_rows, why));
+  emit(DriverEvent::Kind::reread,
+       fmt::format("measurement block of {} rows arrived damaged ({}); read again", sent_rows, why));
   return BlockOutcome::reread;
 }
 
@@ -598,12 +618,16 @@ SampleBlock Driver::read() {
       if (st.rows > 0 && (st.rows >= target || st.status != 4)) {
         SampleBlock block;
         switch (read_rows(std::min(st.rows, max_rows), block)) {
-          case BlockOutcome::ok: return block;
-          case BlockOutcome::refused: ++stats_.retries; continue;
-          case BlockOutcome::reread: continue;
+          case BlockOutcome::ok:
+            return block;
+          case BlockOutcome::refused:
+            ++stats_.retries;
+            continue;
+          case BlockOutcome::reread:
+            continue;
           case BlockOutcome::unknown:
-            restart_after_loss(DriverEvent::Kind::gap,
-                               "a measurement block could not be read and its rows are gone (" + last_unknown_block_ + ")");
+            restart_after_loss(DriverEvent::Kind::gap, "a measurement block could not be read and its rows are gone (" +
+                                                           last_unknown_block_ + ")");
             continue;
         }
       }
@@ -616,8 +640,8 @@ SampleBlock Driver::read() {
         const bool overrun = c == config_.assumptions.overrun_error_code;
         restart_after_loss(overrun ? DriverEvent::Kind::overrun : DriverEvent::Kind::gap,
                            overrun ? fmt::format("device buffer overrun (EST? {}: {})", c, describe_code(c))
-                                   : fmt::format("the device stopped measuring (MSV? status {}, EST? {}: {})", st.status, c,
-                                                 describe_code(c)));
+                                   : fmt::format("the device stopped measuring (MSV? status {}, EST? {}: {})",
+                                                 st.status, c, describe_code(c)));
         continue;
       }
       const double wait_s = static_cast<double>(target - st.rows) / config_.sample_rate_hz;

@@ -75,11 +75,11 @@ struct DriverConfig {
   std::vector<ChannelConfig> channels;  // any order; blocks list them in ascending channel order
   double sample_rate_hz = 50;
   std::string filter = "bessel";
-  double cutoff_hz = 5;                   // 0 = no filter (mean filter only)
+  double cutoff_hz = 5;  // 0 = no filter (mean filter only)
   SerialSettings power_on{9600, 8, Parity::even, 1};
-  unsigned operating_baud = 9600;         // BDR after EST? when it differs from power_on.baud
+  unsigned operating_baud = 9600;                // BDR after EST? when it differs from power_on.baud
   std::chrono::milliseconds reply_timeout{500};  // plus the line time of the expected reply
-  unsigned retries = 3;                   // per command, after the first try
+  unsigned retries = 3;                          // per command, after the first try
   unsigned reconnect_attempts = 20;
   std::chrono::milliseconds reconnect_wait{200};
   // How much data one MSV?/OMB? cycle waits for: blocks of about this many seconds of samples
@@ -104,11 +104,10 @@ struct DriverConfig {
   static DriverConfig from_profile(const profile::RigProfile& rig);
 };
 
-
 struct SampleBlock {
   std::uint64_t first_sample = 0;  // index of row 0 on the run's sample clock
   double rate_hz = 0;
-  std::vector<int> channels;       // ascending
+  std::vector<int> channels;  // ascending
   std::size_t rows = 0;
   // Row-major, rows x channels.size(): raw digits as the device sent them, the electrical value,
   // and the physical value through the channel's calibration (NaN without one).
@@ -118,18 +117,20 @@ struct SampleBlock {
   std::vector<std::string> units;  // per channel: the calibration's unit, or "mV/V"
 
   double time_s(std::size_t row) const { return static_cast<double>(first_sample + row) / rate_hz; }
-  std::size_t at(std::size_t row, std::size_t channel_position) const { return row * channels.size() + channel_position; }
+  std::size_t at(std::size_t row, std::size_t channel_position) const {
+    return row * channels.size() + channel_position;
+  }
 };
 
 struct DriverEvent {
   enum class Kind {
-    warning,        // a command was carried out with a warning (10021 filter moved, 10022 tare)
-    resync,         // garbage or a corrupted reply was dropped and the command repeated
-    reread,         // a corrupted measurement block was read again (OMB-k): nothing lost
+    warning,  // a command was carried out with a warning (10021 filter moved, 10022 tare)
+    resync,   // garbage or a corrupted reply was dropped and the command repeated
+    reread,   // a corrupted measurement block was read again (OMB-k): nothing lost
     link_lost,
     link_restored,
-    gap,            // samples that could not be recovered: [at_sample, at_sample + lost_samples)
-    overrun,        // the device buffer overflowed: samples were lost in the device
+    gap,      // samples that could not be recovered: [at_sample, at_sample + lost_samples)
+    overrun,  // the device buffer overflowed: samples were lost in the device
   };
   Kind kind = Kind::warning;
   std::uint64_t at_sample = 0;
@@ -183,7 +184,7 @@ class Driver {
 
   std::string transact(const std::string& command);  // a text reply, retried
   std::string transact(const std::string& command, unsigned retries);
-  void setup(const std::string& command);             // "0" or a warning, else Refused
+  void setup(const std::string& command);  // "0" or a warning, else Refused
   int read_error_code(const std::string& after_command);
   std::optional<std::string> receive_line(Clock::time_point deadline);
   void send(const std::string& command);
@@ -223,7 +224,7 @@ class Driver {
   std::vector<ChannelConfig> ordered_;  // ascending channel
   std::vector<DriverEvent> events_;
   DriverStats stats_;
-  std::vector<std::uint8_t> pending_;   // bytes received and not yet consumed
+  std::vector<std::uint8_t> pending_;  // bytes received and not yet consumed
 
   bool configured_ = false;
   bool streaming_ = false;
@@ -231,7 +232,7 @@ class Driver {
   unsigned refused_polls_ = 0;  // MSV? refused in a row  // an OMB? went out and its block has not been accounted for
   std::vector<std::pair<int, long>> tare_digits_;  // from TAV? after tare()
   std::uint64_t next_sample_ = 0;
-  Clock::time_point segment_started_{};   // when the device's current acquisition started
+  Clock::time_point segment_started_{};     // when the device's current acquisition started
   std::uint64_t segment_first_sample_ = 0;  // run index of that acquisition's sample 0
   Clock::time_point last_while_waiting_{};
   std::string last_unknown_block_;  // why the last block could not be read, for the gap event

@@ -13,14 +13,26 @@ namespace rheo::daq::spider8 {
 namespace {
 
 constexpr std::array<std::pair<int, double>, 21> icr_rates{{
-    {6300, 1},    {6301, 2},    {6302, 5},    {6303, 10},   {6304, 25},   {6305, 50},   {6306, 60},
-    {6307, 75},   {6308, 100},  {6309, 150},  {6310, 200},  {6311, 300},  {6312, 400},  {6313, 600},
-    {6314, 800},  {6315, 1200}, {6316, 1600}, {6317, 2400}, {6318, 3200}, {6319, 4800}, {6320, 9600},
+    {6300, 1},   {6301, 2},    {6302, 5},    {6303, 10},   {6304, 25},   {6305, 50},   {6306, 60},
+    {6307, 75},  {6308, 100},  {6309, 150},  {6310, 200},  {6311, 300},  {6312, 400},  {6313, 600},
+    {6314, 800}, {6315, 1200}, {6316, 1600}, {6317, 2400}, {6318, 3200}, {6319, 4800}, {6320, 9600},
 }};
 
 constexpr std::array<std::pair<int, double>, 14> cutoffs{{
-    {914, 0.1}, {918, 0.25}, {921, 0.5}, {927, 1},   {932, 2.5},  {935, 5},   {941, 10},
-    {945, 20},  {948, 40},   {952, 75},  {957, 150}, {960, 300},  {964, 600}, {971, 1200},
+    {914, 0.1},
+    {918, 0.25},
+    {921, 0.5},
+    {927, 1},
+    {932, 2.5},
+    {935, 5},
+    {941, 10},
+    {945, 20},
+    {948, 40},
+    {952, 75},
+    {957, 150},
+    {960, 300},
+    {964, 600},
+    {971, 1200},
 }};
 
 constexpr std::array<std::pair<int, double>, 4> bridge_ranges{{{700, 3}, {701, 12}, {702, 125}, {703, 500}}};
@@ -44,8 +56,10 @@ std::optional<double> find_value(const std::array<std::pair<int, double>, N>& ta
 std::string printable(std::string_view bytes) {
   std::string out;
   for (unsigned char c : bytes) {
-    if (c >= 0x20 && c < 0x7f) out += static_cast<char>(c);
-    else out += fmt::format("<{:02X}>", c);
+    if (c >= 0x20 && c < 0x7f)
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("<{:02X}>", c);
   }
   return out;
 }
@@ -71,28 +85,50 @@ std::string device_line(std::string body) { return body + "\r\n"; }
 
 std::string describe_code(int c) {
   switch (c) {
-    case 0: return "no error";
-    case 10000: return "reset state (EST? must come first)";
-    case 10001: return "parity error";
-    case 10002: return "system error";
-    case 10003: return "unknown command";
-    case 10004: return "wrong number of parameters";
-    case 10005: return "wrong parameter value";
-    case 10006: return "filter frequency error";
-    case 10007: return "amplifier overload";
-    case 10008: return "command not executable now";
-    case 10009: return "OMB error";
-    case 10010: return "channel selection error";
-    case 10011: return "measuring error";
-    case 10012: return "trigger error";
-    case 10013: return "measuring range error";
-    case 10014: return "taring error";
-    case 10015: return "master lost slave";
-    case 10020: return "flash-update mode";
-    case 10021: return "warning: filter frequency moved";
-    case 10022: return "warning: tare outside ±26000 digits";
-    case 10025: return "warning: filter frequency moved";
-    default: return fmt::format("unknown code {}", c);
+    case 0:
+      return "no error";
+    case 10000:
+      return "reset state (EST? must come first)";
+    case 10001:
+      return "parity error";
+    case 10002:
+      return "system error";
+    case 10003:
+      return "unknown command";
+    case 10004:
+      return "wrong number of parameters";
+    case 10005:
+      return "wrong parameter value";
+    case 10006:
+      return "filter frequency error";
+    case 10007:
+      return "amplifier overload";
+    case 10008:
+      return "command not executable now";
+    case 10009:
+      return "OMB error";
+    case 10010:
+      return "channel selection error";
+    case 10011:
+      return "measuring error";
+    case 10012:
+      return "trigger error";
+    case 10013:
+      return "measuring range error";
+    case 10014:
+      return "taring error";
+    case 10015:
+      return "master lost slave";
+    case 10020:
+      return "flash-update mode";
+    case 10021:
+      return "warning: filter frequency moved";
+    case 10022:
+      return "warning: tare outside ±26000 digits";
+    case 10025:
+      return "warning: filter frequency moved";
+    default:
+      return fmt::format("unknown code {}", c);
   }
 }
 
@@ -121,11 +157,20 @@ std::vector<double> allowed_cutoffs_hz(double rate_hz, bool spider8_30) {
     std::size_t count;
   };
   static constexpr std::array<Row, 14> rows{{
-      {9600, {1200, 600, 300, 150}, 4}, {4800, {600, 300, 150, 75}, 4}, {2400, {300, 150, 75, 40}, 4},
-      {1200, {150, 75, 40, 20}, 4},     {600, {75, 40, 20, 10}, 4},     {300, {40, 20, 10, 5}, 4},
-      {150, {20, 10, 5, 2.5}, 4},       {60, {10, 5, 2.5, 1}, 4},       {50, {5, 2.5, 1, 0.5}, 4},
-      {25, {2.5, 1, 0.5, 0.25}, 4},     {10, {1, 0.5, 0.25, 0.1}, 4},   {5, {0.5, 0.25, 0.1, 0}, 3},
-      {2, {0.25, 0.1, 0, 0}, 2},        {1, {0.1, 0, 0, 0}, 1},
+      {9600, {1200, 600, 300, 150}, 4},
+      {4800, {600, 300, 150, 75}, 4},
+      {2400, {300, 150, 75, 40}, 4},
+      {1200, {150, 75, 40, 20}, 4},
+      {600, {75, 40, 20, 10}, 4},
+      {300, {40, 20, 10, 5}, 4},
+      {150, {20, 10, 5, 2.5}, 4},
+      {60, {10, 5, 2.5, 1}, 4},
+      {50, {5, 2.5, 1, 0.5}, 4},
+      {25, {2.5, 1, 0.5, 0.25}, 4},
+      {10, {1, 0.5, 0.25, 0.1}, 4},
+      {5, {0.5, 0.25, 0.1, 0}, 3},
+      {2, {0.25, 0.1, 0, 0}, 2},
+      {1, {0.1, 0, 0, 0}, 1},
   }};
   if (!icr_code(rate_hz)) return {};
   for (const auto& row : rows) {
@@ -252,8 +297,8 @@ std::vector<long> parse_numbers(std::string_view text) {
     const auto field = text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     const auto value = to_long(field);
     if (!value)
-      throw ProtocolError(fmt::format("expected comma-separated integers, got '{}' (field {})", printable(text),
-                                      out.size() + 1));
+      throw ProtocolError(
+          fmt::format("expected comma-separated integers, got '{}' (field {})", printable(text), out.size() + 1));
     out.push_back(*value);
     if (comma == std::string_view::npos) return out;
     start = comma + 1;
@@ -269,18 +314,20 @@ std::string parse_quoted(std::string_view text) {
 MeasurementStatus parse_msv_status(std::string_view text) {
   const auto v = parse_numbers(text);
   if (v.size() != 3 || v[0] < 0 || v[0] > 6 || v[1] < 0 || v[2] < 0)
-    throw ProtocolError(fmt::format("MSV?: expected 'status,measnum,prenum' with status 0-6, got '{}'", printable(text)));
+    throw ProtocolError(
+        fmt::format("MSV?: expected 'status,measnum,prenum' with status 0-6, got '{}'", printable(text)));
   return {static_cast<int>(v[0]), v[1], v[2]};
 }
 
 std::vector<std::pair<int, int>> parse_aid(std::string_view text) {
   const auto v = parse_numbers(text);
-  if (v.size() % 2 != 0) throw ProtocolError(fmt::format("AID?: expected channel,type pairs, got '{}'", printable(text)));
+  if (v.size() % 2 != 0)
+    throw ProtocolError(fmt::format("AID?: expected channel,type pairs, got '{}'", printable(text)));
   std::vector<std::pair<int, int>> out;
   for (std::size_t i = 0; i < v.size(); i += 2) {
     if (v[i] < 0 || v[i] > 99 || v[i + 1] < 5050 || v[i + 1] > 5058)
-      throw ProtocolError(fmt::format("AID?: pair {} ({},{}) is not a channel 0-99 with a type 5050-5058", i / 2 + 1,
-                                      v[i], v[i + 1]));
+      throw ProtocolError(
+          fmt::format("AID?: pair {} ({},{}) is not a channel 0-99 with a type 5050-5058", i / 2 + 1, v[i], v[i + 1]));
     out.emplace_back(static_cast<int>(v[i]), static_cast<int>(v[i + 1]));
   }
   return out;
@@ -302,16 +349,26 @@ Identity parse_identity(std::string_view text) {
 
 std::string describe_module(int type) {
   switch (type) {
-    case 5050: return "empty";
-    case 5051: return "motherboard carrier-frequency channel with counter";
-    case 5052: return "motherboard carrier-frequency channel";
-    case 5053: return "SR55 carrier-frequency module";
-    case 5054: return "SR01 DC module / Spider8-01 motherboard";
-    case 5055: return "digital I/O";
-    case 5056: return "auxiliary channel";
-    case 5057: return "Spider8-30 motherboard";
-    case 5058: return "SR30 module";
-    default: return fmt::format("unknown module type {}", type);
+    case 5050:
+      return "empty";
+    case 5051:
+      return "motherboard carrier-frequency channel with counter";
+    case 5052:
+      return "motherboard carrier-frequency channel";
+    case 5053:
+      return "SR55 carrier-frequency module";
+    case 5054:
+      return "SR01 DC module / Spider8-01 motherboard";
+    case 5055:
+      return "digital I/O";
+    case 5056:
+      return "auxiliary channel";
+    case 5057:
+      return "Spider8-30 motherboard";
+    case 5058:
+      return "SR30 module";
+    default:
+      return fmt::format("unknown module type {}", type);
   }
 }
 
@@ -337,7 +394,8 @@ LineFrame take_line(std::span<const std::uint8_t> buffer, std::size_t max_length
     if (i >= max_length + 1) {
       frame.framing = Framing::malformed;
       frame.consumed = i + 1;
-      frame.problem = fmt::format("no line end within {} bytes: '{}'", max_length + 2, printable(buffer.first(std::min<std::size_t>(i + 1, 40))));
+      frame.problem = fmt::format("no line end within {} bytes: '{}'", max_length + 2,
+                                  printable(buffer.first(std::min<std::size_t>(i + 1, 40))));
       return frame;
     }
   }

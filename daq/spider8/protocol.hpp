@@ -20,8 +20,8 @@ class ProtocolError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int channels_per_device = 10;  // 0-7 analog, 8 digital I/O, 9 auxiliary [CMD]
-inline constexpr int all_channels = 100;        // ACT100,... addresses every channel [CMD ACT]
+inline constexpr int channels_per_device = 10;            // 0-7 analog, 8 digital I/O, 9 auxiliary [CMD]
+inline constexpr int all_channels = 100;                  // ACT100,... addresses every channel [CMD ACT]
 inline constexpr std::int32_t full_scale_digits = 25000;  // ±25000 digits = ± range (§5)
 
 // EST? codes and their meaning [CMD EST].
@@ -85,24 +85,24 @@ std::optional<int> bridge_mode(std::string_view bridge);  // "full" -> 350, "hal
 
 // Command lines sent by the host, each ending in LF (§1 Terminators).
 namespace command {
-std::string est();                                     // EST?
-std::string idn();                                     // IDN?
-std::string idn(int device);                           // IDN?3 (100 = every chained device)
-std::string aid();                                     // AID?
-std::string act(int channel, int mode);                // ACT0,6203
-std::string asa(int channel, int mode, int range);     // ASA0,350,700
-std::string icr(int code);                             // ICR6305
-std::string asf(Filter filter, int cutoff);            // ASF142,941
-std::string bdr(int code);                             // BDR1415
-std::string bdp(bool even_parity);                     // BDP1351 (even) / BDP1350 (none)
-std::string tar();                                     // TAR
+std::string est();                                               // EST?
+std::string idn();                                               // IDN?
+std::string idn(int device);                                     // IDN?3 (100 = every chained device)
+std::string aid();                                               // AID?
+std::string act(int channel, int mode);                          // ACT0,6203
+std::string asa(int channel, int mode, int range);               // ASA0,350,700
+std::string icr(int code);                                       // ICR6305
+std::string asf(Filter filter, int cutoff);                      // ASF142,941
+std::string bdr(int code);                                       // BDR1415
+std::string bdp(bool even_parity);                               // BDP1351 (even) / BDP1350 (none)
+std::string tar();                                               // TAR
 std::string msv(long rows, long pre, int trigger, long cycles);  // MSV0,1,6100,1
-std::string msv_query();                               // MSV?
-std::string omb_query(long rows);                      // OMB?10
-std::string stp();                                     // STP
-std::string omb_move(long rows);                       // OMB-10: move the read pointer (re-read)
-std::string tav_query(int channel);                    // TAV?0
-std::string tav(int channel, long digits);             // TAV0,-120
+std::string msv_query();                                         // MSV?
+std::string omb_query(long rows);                                // OMB?10
+std::string stp();                                               // STP
+std::string omb_move(long rows);                                 // OMB-10: move the read pointer (re-read)
+std::string tav_query(int channel);                              // TAV?0
+std::string tav(int channel, long digits);                       // TAV0,-120
 }  // namespace command
 
 // A command line as the device parses it: 3-letter name (upper-cased), '?' for a query, the
@@ -120,11 +120,11 @@ std::optional<Command> parse_command(std::string_view line);
 
 // Replies sent by the device, each ending in CR LF.
 namespace reply {
-std::string ok();                               // "0"
-std::string refused();                          // "?"
-std::string number(long value);                 // "10000"
+std::string ok();                                   // "0"
+std::string refused();                              // "?"
+std::string number(long value);                     // "10000"
 std::string numbers(std::span<const long> values);  // "6,10,0"
-std::string quoted(std::string_view text);      // "\"HBM,Spider8...\""
+std::string quoted(std::string_view text);          // "\"HBM,Spider8...\""
 // "#0", values as signed 16-bit little-endian, CR LF (§5).
 std::vector<std::uint8_t> block(std::span<const std::int16_t> values);
 }  // namespace reply
@@ -141,8 +141,8 @@ std::vector<long> parse_numbers(std::string_view line);
 std::string parse_quoted(std::string_view line);
 
 struct MeasurementStatus {
-  int status = 0;    // 0 none, 1 settling, 2 pre-trigger, 3 awaiting trigger, 4 post-trigger, 5 error, 6 done
-  long rows = 0;     // measnum: rows stored and not yet read, per channel
+  int status = 0;  // 0 none, 1 settling, 2 pre-trigger, 3 awaiting trigger, 4 post-trigger, 5 error, 6 done
+  long rows = 0;   // measnum: rows stored and not yet read, per channel
   long pre_rows = 0;
 };
 MeasurementStatus parse_msv_status(std::string_view line);

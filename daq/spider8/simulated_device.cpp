@@ -1,12 +1,12 @@
 #include "daq/spider8/simulated_device.hpp"
 
-#include "daq/spider8/capabilities.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
+
+#include "daq/spider8/capabilities.hpp"
 
 namespace rheo::daq::spider8 {
 
@@ -106,7 +106,9 @@ void SimulatedDevice::discard_unread() {
   last_read_.clear();
 }
 
-void SimulatedDevice::start_settling(Clock::time_point now) { settled_at_ = now + scaled(options_.assumptions.settling, options_.time_scale); }
+void SimulatedDevice::start_settling(Clock::time_point now) {
+  settled_at_ = now + scaled(options_.assumptions.settling, options_.time_scale);
+}
 
 std::int16_t SimulatedDevice::sample(int channel, std::uint64_t index) {
   const auto& s = channels_[channel];
@@ -195,22 +197,14 @@ struct SimulatedDevice::CommandHandler {
 SimulatedDevice::Outcome SimulatedDevice::dispatch(const Command& cmd, Clock::time_point now) {
   using Form = CommandHandler::Form;
   static constexpr CommandHandler handlers[] = {
-      {"IDN", Form::query, &SimulatedDevice::on_idn},
-      {"AID", Form::query, &SimulatedDevice::on_aid},
-      {"ACT", Form::any, &SimulatedDevice::on_act},
-      {"ASA", Form::any, &SimulatedDevice::on_asa},
-      {"ICR", Form::any, &SimulatedDevice::on_icr},
-      {"ASF", Form::any, &SimulatedDevice::on_asf},
-      {"TAR", Form::any, &SimulatedDevice::on_tar},
-      {"TAV", Form::any, &SimulatedDevice::on_tav},
-      {"MSV", Form::any, &SimulatedDevice::on_msv},
-      {"OMB", Form::any, &SimulatedDevice::on_omb},
-      {"STP", Form::set, &SimulatedDevice::on_stp},
-      {"CCT", Form::query, &SimulatedDevice::on_cct},
-      {"FMB", Form::set, &SimulatedDevice::on_fmb},
-      {"BDR", Form::any, &SimulatedDevice::on_bdr},
-      {"BDP", Form::set, &SimulatedDevice::on_bdp},
-      {"DCL", Form::any, &SimulatedDevice::on_dcl},
+      {"IDN", Form::query, &SimulatedDevice::on_idn}, {"AID", Form::query, &SimulatedDevice::on_aid},
+      {"ACT", Form::any, &SimulatedDevice::on_act},   {"ASA", Form::any, &SimulatedDevice::on_asa},
+      {"ICR", Form::any, &SimulatedDevice::on_icr},   {"ASF", Form::any, &SimulatedDevice::on_asf},
+      {"TAR", Form::any, &SimulatedDevice::on_tar},   {"TAV", Form::any, &SimulatedDevice::on_tav},
+      {"MSV", Form::any, &SimulatedDevice::on_msv},   {"OMB", Form::any, &SimulatedDevice::on_omb},
+      {"STP", Form::set, &SimulatedDevice::on_stp},   {"CCT", Form::query, &SimulatedDevice::on_cct},
+      {"FMB", Form::set, &SimulatedDevice::on_fmb},   {"BDR", Form::any, &SimulatedDevice::on_bdr},
+      {"BDP", Form::set, &SimulatedDevice::on_bdp},   {"DCL", Form::any, &SimulatedDevice::on_dcl},
   };
   for (const auto& h : handlers)
     if (h.takes(cmd)) return (this->*h.handle)(cmd, now);
@@ -247,15 +241,22 @@ SimulatedDevice::Outcome SimulatedDevice::on_act(const Command& cmd, Clock::time
   const auto ch = cmd.integer(0);
   const auto mode = cmd.integer(1);
   if (!mode || !is_act_mode(*mode)) return {refuse(code::parameter_value), {}};
-  if (!ch || (*ch != all_channels && !channels_.contains(static_cast<int>(*ch)))) return {refuse(code::channel_selection), {}};
+  if (!ch || (*ch != all_channels && !channels_.contains(static_cast<int>(*ch))))
+    return {refuse(code::channel_selection), {}};
   if (running_) return {refuse(code::measuring), {}};
   const auto apply = [&](ChannelState& s) {
-    if (*mode == 0) s.act = (s.act == act_mode::measure_and_tare || s.act == act_mode::tare) ? act_mode::tare : act_mode::passive;
-    else if (*mode == 1) s.act = (s.act == act_mode::measure_and_tare || s.act == act_mode::tare) ? act_mode::measure_and_tare : act_mode::measure;
-    else s.act = static_cast<int>(*mode);
+    if (*mode == 0)
+      s.act = (s.act == act_mode::measure_and_tare || s.act == act_mode::tare) ? act_mode::tare : act_mode::passive;
+    else if (*mode == 1)
+      s.act = (s.act == act_mode::measure_and_tare || s.act == act_mode::tare) ? act_mode::measure_and_tare
+                                                                               : act_mode::measure;
+    else
+      s.act = static_cast<int>(*mode);
   };
-  if (*ch == all_channels) for (auto& [c, s] : channels_) apply(s);
-  else apply(channels_[static_cast<int>(*ch)]);
+  if (*ch == all_channels)
+    for (auto& [c, s] : channels_) apply(s);
+  else
+    apply(channels_[static_cast<int>(*ch)]);
   discard_unread();
   return {setup_reply(0), {}};
 }
@@ -268,7 +269,8 @@ SimulatedDevice::Outcome SimulatedDevice::on_asa(const Command& cmd, Clock::time
   if (cmd.params.size() != 3) return {refuse(code::parameter_count), {}};
   const auto mode = cmd.integer(1);
   const auto range = cmd.integer(2);
-  if (!mode || !range || !asa_allowed(module_at(static_cast<int>(*ch)), static_cast<int>(*mode), static_cast<int>(*range)))
+  if (!mode || !range ||
+      !asa_allowed(module_at(static_cast<int>(*ch)), static_cast<int>(*mode), static_cast<int>(*range)))
     return {refuse(code::parameter_value), {}};
   if (running_) return {refuse(code::measuring), {}};
   if (s.range != *range) s.tare_digits = 0;  // a tare value loses its meaning when the range changes [CMD]
@@ -306,7 +308,8 @@ SimulatedDevice::Outcome SimulatedDevice::on_asf(const Command& cmd, Clock::time
   if (!(*ch == 140 && *fc == no_filter_cutoff)) {
     const auto hz = cutoff_hz(static_cast<int>(*fc));
     const auto allowed = allowed_cutoffs_hz(rate_hz());
-    if (!hz || std::find(allowed.begin(), allowed.end(), *hz) == allowed.end()) return {refuse(code::filter_frequency), {}};
+    if (!hz || std::find(allowed.begin(), allowed.end(), *hz) == allowed.end())
+      return {refuse(code::filter_frequency), {}};
   }
   filter_ = static_cast<Filter>(*ch);
   cutoff_ = static_cast<int>(*fc);
@@ -330,8 +333,10 @@ SimulatedDevice::Outcome SimulatedDevice::on_tar(const Command& cmd, Clock::time
     double sum = 0;
     for (unsigned k = 0; k < options_.assumptions.tare_samples; ++k) sum += sample(ch, produced_ + k);
     const auto tare = std::lround(sum / std::max(1u, options_.assumptions.tare_samples));
-    if (std::abs(tare) > 26000) outside = true;
-    else s.tare_digits = static_cast<std::int32_t>(tare);
+    if (std::abs(tare) > 26000)
+      outside = true;
+    else
+      s.tare_digits = static_cast<std::int32_t>(tare);
   }
   discard_unread();
   return {setup_reply(outside ? code::tare_failed : 0), {}};

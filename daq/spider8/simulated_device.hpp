@@ -22,7 +22,7 @@ struct SimulatorOptions {
   std::string identity = "HBM,Spider8-55/01,F00197,P24";
   // AID? types of channels 0-9: the reference's example (§6).
   std::vector<int> modules{5051, 5051, 5052, 5052, 5053, 5054, 5050, 5050, 5055, 5056};
-  unsigned stored_baud = 9600;        // BDR saved in EEPROM
+  unsigned stored_baud = 9600;          // BDR saved in EEPROM
   Parity stored_parity = Parity::even;  // BDP saved in EEPROM
   std::uint64_t seed = 1;
   double noise_digits = 0;  // standard deviation of the added noise, in digits
@@ -37,7 +37,7 @@ class SimulatedDevice {
   SimulatedDevice(SimulatorOptions options, std::shared_ptr<SignalSource> signals);
 
   struct Outcome {
-    std::vector<std::uint8_t> reply;  // empty: no reply (DCL, empty line)
+    std::vector<std::uint8_t> reply;          // empty: no reply (DCL, empty line)
     std::optional<SerialSettings> switch_to;  // after BDR/BDP: the new format, once the reply is out
   };
   // One command line (without LF). `parity_error`: the line arrived with a parity error.

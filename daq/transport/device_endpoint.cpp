@@ -2,10 +2,10 @@
 
 #include <poll.h>
 
-#include "daq/transport/detail/asio.hpp"
 #include <charconv>
 #include <stdexcept>
 
+#include "daq/transport/detail/asio.hpp"
 #include "daq/transport/detail/tcp_impl.hpp"
 #include "daq/transport/pty.hpp"
 #include "daq/transport/tcp_transport.hpp"
@@ -53,8 +53,8 @@ class TcpEndpoint final : public DeviceEndpoint {
     if (ec) return nullptr;
     impl->socket.set_option(tcp::no_delay(true), ec);
     const auto peer = impl->socket.remote_endpoint(ec);
-    return std::make_unique<TcpTransport>(std::move(impl),
-                                          ec ? std::string("?") : peer.address().to_string() + ":" + std::to_string(peer.port()));
+    return std::make_unique<TcpTransport>(
+        std::move(impl), ec ? std::string("?") : peer.address().to_string() + ":" + std::to_string(peer.port()));
   }
 
  private:
@@ -67,7 +67,8 @@ unsigned short parse_port(std::string_view text, std::string_view link) {
   unsigned value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc{} || end != text.data() + text.size() || value > 65535)
-    throw std::invalid_argument("link '" + std::string(link) + "': expected a TCP port 0..65535, got '" + std::string(text) + "'");
+    throw std::invalid_argument("link '" + std::string(link) + "': expected a TCP port 0..65535, got '" +
+                                std::string(text) + "'");
   return static_cast<unsigned short>(value);
 }
 

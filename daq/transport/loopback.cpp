@@ -24,9 +24,9 @@ struct LoopbackLink::State {
   mutable std::mutex mutex;
   std::condition_variable arrived;
   std::mt19937_64 random;
-  std::array<Lane, 2> lanes;  // indexed by Direction
-  std::array<unsigned, 2> forced_timeouts{0, 0};  // indexed by End
-  std::array<SerialSettings, 2> settings;         // indexed by End
+  std::array<Lane, 2> lanes;                       // indexed by Direction
+  std::array<unsigned, 2> forced_timeouts{0, 0};   // indexed by End
+  std::array<SerialSettings, 2> settings;          // indexed by End
   std::array<std::uint64_t, 2> line_errors{0, 0};  // indexed by End
   bool cut = false;
   Clock::time_point restorable_at{};
@@ -188,8 +188,7 @@ class LoopbackEndpoint final : public DeviceEndpoint {
 
 }  // namespace
 
-LoopbackLink::LoopbackLink(std::uint64_t seed, const SerialSettings& settings)
-    : state_(std::make_shared<State>()) {
+LoopbackLink::LoopbackLink(std::uint64_t seed, const SerialSettings& settings) : state_(std::make_shared<State>()) {
   state_->random.seed(seed);
   state_->settings = {settings, settings};
   host_ = std::make_unique<LoopbackEnd>(state_, End::host);

@@ -28,9 +28,9 @@ enum class End { host, device };
 // A dropped byte, and a corrupted one on a link with parity, raise the receiving end's
 // line_errors() as a UART's error counters would; a duplicated byte does not (no UART makes one).
 struct LinkFaults {
-  double drop_probability = 0;       // per byte
-  double duplicate_probability = 0;  // per byte: delivered twice
-  double corrupt_probability = 0;    // per byte: one random bit flipped
+  double drop_probability = 0;         // per byte
+  double duplicate_probability = 0;    // per byte: delivered twice
+  double corrupt_probability = 0;      // per byte: one random bit flipped
   std::chrono::milliseconds delay{0};  // every byte becomes readable this long after its write
 };
 

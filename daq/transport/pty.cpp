@@ -94,10 +94,18 @@ std::optional<SerialSettings> PtyMaster::peer_settings() const {
   SerialSettings s;
   s.baud = detail::get_baud(slave_keepalive_fd_);
   switch (tio.c_cflag & CSIZE) {
-    case CS5: s.data_bits = 5; break;
-    case CS6: s.data_bits = 6; break;
-    case CS7: s.data_bits = 7; break;
-    default: s.data_bits = 8; break;
+    case CS5:
+      s.data_bits = 5;
+      break;
+    case CS6:
+      s.data_bits = 6;
+      break;
+    case CS7:
+      s.data_bits = 7;
+      break;
+    default:
+      s.data_bits = 8;
+      break;
   }
   // Linux clears PARENB on a pty (drivers/tty/pty.c, pty_set_termios), but keeps the input
   // flags: a host that asked for parity checks it on input (INPCK) and does not ignore parity

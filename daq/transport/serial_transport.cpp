@@ -6,11 +6,11 @@
 #include <sys/sysmacros.h>
 #include <termios.h>
 
-#include "daq/transport/detail/asio.hpp"
 #include <cerrno>
 #include <cstring>
 #include <system_error>
 
+#include "daq/transport/detail/asio.hpp"
 #include "daq/transport/detail/asio_timed.hpp"
 #include "daq/transport/detail/custom_baud.hpp"
 
@@ -32,17 +32,21 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
   if (ec) {
     // Asio knows only the rates with a termios constant; 76800 has none on Linux.
     if (int err = detail::set_custom_baud(port.native_handle(), s.baud); err != 0)
-      throw LinkError(device + ": cannot set " + std::to_string(s.baud) + " baud: " + std::system_category().message(err));
+      throw LinkError(device + ": cannot set " + std::to_string(s.baud) +
+                      " baud: " + std::system_category().message(err));
   }
   const auto parity = s.parity == Parity::none   ? base::parity::none
                       : s.parity == Parity::even ? base::parity::even
                                                  : base::parity::odd;
-  if (s.data_bits < 5 || s.data_bits > 8) throw LinkError(device + ": data bits must be 5..8, got " + std::to_string(s.data_bits));
-  if (s.stop_bits != 1 && s.stop_bits != 2) throw LinkError(device + ": stop bits must be 1 or 2, got " + std::to_string(s.stop_bits));
+  if (s.data_bits < 5 || s.data_bits > 8)
+    throw LinkError(device + ": data bits must be 5..8, got " + std::to_string(s.data_bits));
+  if (s.stop_bits != 1 && s.stop_bits != 2)
+    throw LinkError(device + ": stop bits must be 1 or 2, got " + std::to_string(s.stop_bits));
   // Parity through termios directly: Asio's parity option fails with EINVAL on a pty the second
   // time (the pty driver clears PARENB behind its back), and it leaves INPCK set for "none".
   termios tio{};
-  if (::tcgetattr(port.native_handle(), &tio) != 0) throw LinkError(device + ": cannot read the line settings: " + std::system_category().message(errno));
+  if (::tcgetattr(port.native_handle(), &tio) != 0)
+    throw LinkError(device + ": cannot read the line settings: " + std::system_category().message(errno));
   if (parity == base::parity::none) {
     tio.c_iflag |= IGNPAR;
     tio.c_iflag &= ~static_cast<tcflag_t>(INPCK | PARMRK);
@@ -51,8 +55,10 @@ void apply(asio::serial_port& port, const SerialSettings& s, const std::string& 
     tio.c_iflag &= ~static_cast<tcflag_t>(IGNPAR | PARMRK);
     tio.c_iflag |= INPCK;
     tio.c_cflag |= PARENB;
-    if (parity == base::parity::odd) tio.c_cflag |= PARODD;
-    else tio.c_cflag &= ~static_cast<tcflag_t>(PARODD);
+    if (parity == base::parity::odd)
+      tio.c_cflag |= PARODD;
+    else
+      tio.c_cflag &= ~static_cast<tcflag_t>(PARODD);
   }
   if (::tcsetattr(port.native_handle(), TCSANOW, &tio) != 0) {
     // glibc reports EINVAL when PARENB did not take; a pty never takes it but keeps the input
@@ -121,7 +127,9 @@ void SerialTransport::reopen() {
     pty_noted_ = true;
     log_link_note(device_path_ + " is a pty: it carries bytes, not a character format; " + to_string(settings_) +
                   " is accepted as asked" +
-                  (settings_.data_bits != 8 ? " (its " + std::to_string(settings_.data_bits) + "-bit characters travel in 8-bit bytes)" : "") +
+                  (settings_.data_bits != 8
+                       ? " (its " + std::to_string(settings_.data_bits) + "-bit characters travel in 8-bit bytes)"
+                       : "") +
                   (settings_.parity != Parity::none ? ", parity only as the input flags a simulator can read" : ""));
   }
   apply(impl_->port, settings_, device_path_, pty_);

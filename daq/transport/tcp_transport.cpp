@@ -12,7 +12,10 @@ using asio::ip::tcp;
 
 TcpTransport::TcpTransport(std::string host, unsigned short port, const SerialSettings& settings,
                            std::chrono::milliseconds connect_timeout)
-    : impl_(std::make_unique<Impl>()), host_(std::move(host)), port_(port), settings_(settings),
+    : impl_(std::make_unique<Impl>()),
+      host_(std::move(host)),
+      port_(port),
+      settings_(settings),
       connect_timeout_(connect_timeout) {
   reopen();
 }

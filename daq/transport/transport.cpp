@@ -55,7 +55,8 @@ std::unique_ptr<Transport> open_transport(const std::string& endpoint, const Ser
     if (colon == std::string_view::npos || colon == 0 || ec != std::errc{} || end != digits.data() + digits.size() ||
         port == 0 || port > 65535)
       throw LinkError("endpoint '" + endpoint + "': expected tcp:HOST:PORT with a port 1..65535");
-    return std::make_unique<TcpTransport>(std::string(rest.substr(0, colon)), static_cast<unsigned short>(port), settings);
+    return std::make_unique<TcpTransport>(std::string(rest.substr(0, colon)), static_cast<unsigned short>(port),
+                                          settings);
   }
   if (name.starts_with("serial:")) name.remove_prefix(7);
   if (name.starts_with("pty:")) name.remove_prefix(4);

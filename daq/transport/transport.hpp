@@ -77,8 +77,8 @@ class Transport {
   virtual std::optional<SerialSettings> peer_settings() const { return std::nullopt; }
   // Characters received with a parity or framing error, or lost to an overrun, since the link was
   // opened, as the UART counts them (Linux TIOCGICOUNT; the loopback counts the bytes it dropped,
-  // and those it corrupted on a link with parity). A driver compares the count before and after a reply to reject a corrupted one.
-  // Links that cannot tell return 0.
+  // and those it corrupted on a link with parity). A driver compares the count before and after a reply to reject a
+  // corrupted one. Links that cannot tell return 0.
   virtual std::uint64_t line_errors() const { return 0; }
 
   void write(std::string_view text) {

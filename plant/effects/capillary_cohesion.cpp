@@ -46,19 +46,20 @@ class CapillaryCohesion final : public Effect {
 }  // namespace
 
 EffectType capillary_cohesion_effect() {
-  return {"capillary_cohesion",
-          "A1",
-          "liquid bridges at the free water (Willett force, Rumpf cohesion c, τ = c + μσ), formed over τ_f",
-          {{"wet_contact_share", "", 0.005, 1, 0.3, "share of the bed's contacts that hold a bridge"},
-           {"formation_time_s", "s", 1e-6, 0.1, 1e-5, "film-drainage time of a bridge; cohesion fades above γ̇ ≈ k_t/τ_f"},
-           {"contact_time_k", "", 0.1, 1, 0.5, "k_t in the contact lifetime t_c = k_t/γ̇"},
-           {"surface_tension_N_m", "N/m", 0.03, 0.075, 0.072, "Γ of the bridge liquid (water 0.072)"},
-           {"contact_angle_deg", "deg", 0, 80, 40, "θ on starch or gluten"},
-           {"bound_water_pct", "% dry basis", 5, 20, 11.8, "sorbed water that forms no bridge (semolina GAB monolayer)"},
-           {"wet_contacts", "", 3, 8, 5, "Z_w, wet contacts per grain"},
-           {"asperity_gap_um", "um", 0.5, 20, 5, "gap s held open by asperities"},
-           {"porosity", "", 0.35, 0.6, 0.45, "ε of the sheared bed"}},
-          [](const EffectValues& v) { return std::make_unique<CapillaryCohesion>(v); }};
+  return {
+      "capillary_cohesion",
+      "A1",
+      "liquid bridges at the free water (Willett force, Rumpf cohesion c, τ = c + μσ), formed over τ_f",
+      {{"wet_contact_share", "", 0.005, 1, 0.3, "share of the bed's contacts that hold a bridge"},
+       {"formation_time_s", "s", 1e-6, 0.1, 1e-5, "film-drainage time of a bridge; cohesion fades above γ̇ ≈ k_t/τ_f"},
+       {"contact_time_k", "", 0.1, 1, 0.5, "k_t in the contact lifetime t_c = k_t/γ̇"},
+       {"surface_tension_N_m", "N/m", 0.03, 0.075, 0.072, "Γ of the bridge liquid (water 0.072)"},
+       {"contact_angle_deg", "deg", 0, 80, 40, "θ on starch or gluten"},
+       {"bound_water_pct", "% dry basis", 5, 20, 11.8, "sorbed water that forms no bridge (semolina GAB monolayer)"},
+       {"wet_contacts", "", 3, 8, 5, "Z_w, wet contacts per grain"},
+       {"asperity_gap_um", "um", 0.5, 20, 5, "gap s held open by asperities"},
+       {"porosity", "", 0.35, 0.6, 0.45, "ε of the sheared bed"}},
+      [](const EffectValues& v) { return std::make_unique<CapillaryCohesion>(v); }};
 }
 
 }  // namespace rheo::plant

@@ -14,8 +14,8 @@ class MoistureLoss final : public Effect {
     // Lewis dX/dt = −k (X − X_e), k = k0 exp(−E_a/RT) with E_a = 40 kJ/mol, relative to the
     // ambient (catalogue C17).
     constexpr double activation_J_mol = 40e3, gas_constant = 8.314;
-    const double arrhenius = std::exp(activation_J_mol / gas_constant *
-                                      (1 / (c.ambient_C + 273.15) - 1 / (c.temperature_C + 273.15)));
+    const double arrhenius =
+        std::exp(activation_J_mol / gas_constant * (1 / (c.ambient_C + 273.15) - 1 / (c.temperature_C + 273.15)));
     return -v_.at("drying_rate_per_s") * arrhenius * (c.moisture_pct - v_.at("equilibrium_pct"));
   }
   double bed_ratio(const BedConditions& c, double, double ratio) const override {

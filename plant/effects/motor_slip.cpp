@@ -19,11 +19,12 @@ class MotorSlip final : public Effect {
 }  // namespace
 
 EffectType motor_slip_effect() {
-  return {"motor_slip",
-          "C11",
-          "the motor's true slip over its nameplate's: the cell turns slower than set by a slip ∝ torque",
-          {{"slip_factor", "", 1.05, 3, 2.5, "true rated slip / nameplate rated slip (the drive compensates the latter)"}},
-          [](const EffectValues& v) { return std::make_unique<MotorSlip>(v); }};
+  return {
+      "motor_slip",
+      "C11",
+      "the motor's true slip over its nameplate's: the cell turns slower than set by a slip ∝ torque",
+      {{"slip_factor", "", 1.05, 3, 2.5, "true rated slip / nameplate rated slip (the drive compensates the latter)"}},
+      [](const EffectValues& v) { return std::make_unique<MotorSlip>(v); }};
 }
 
 }  // namespace rheo::plant

@@ -17,7 +17,8 @@ class SealFrictionEffect final : public Effect {
     const double x = c.cell_rpm / v_.at("stribeck_rpm");
     const double stribeck = std::exp(-x * x);
     double f = v_.at("stribeck_N") * stribeck;
-    if (!c.plate_lifted) f += v_.at("load_N_per_kPa") * c.sigma_Pa / 1000 * (1 + (v_.at("stribeck_ratio") - 1) * stribeck);
+    if (!c.plate_lifted)
+      f += v_.at("load_N_per_kPa") * c.sigma_Pa / 1000 * (1 + (v_.at("stribeck_ratio") - 1) * stribeck);
     return f;
   }
 

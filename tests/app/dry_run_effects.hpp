@@ -14,7 +14,6 @@
 
 namespace rheo::test::effects {
 
-
 inline const std::filesystem::path out_dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-effects";
 inline const std::string flat_curve = std::string(RHEO_SOURCE_DIR) + "/examples/dem-opalinski-2016-14pct.json";
 
@@ -23,9 +22,10 @@ inline std::filesystem::path plan_at(double height_mm, const std::string& order 
   std::filesystem::create_directories(out_dir);
   const auto plan = out_dir / ("plan-" + std::to_string(static_cast<int>(height_mm)) + "mm-" + order + "-" +
                                std::to_string(::getpid()) + ".toml");
-  std::ofstream(plan) << "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = " << height_mm
-                      << "\n[speeds]\nrpm = [5, 20, 50, 100, 200, 300]\norder = \"" << order
-                      << "\"\nmin_dwell_s = 15\nrecord_s = 15\n[tare]\nmode = \"prompt\"\nrecord_s = 10\n[repetitions]\ncount = 2\n";
+  std::ofstream(plan)
+      << "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = " << height_mm
+      << "\n[speeds]\nrpm = [5, 20, 50, 100, 200, 300]\norder = \"" << order
+      << "\"\nmin_dwell_s = 15\nrecord_s = 15\n[tare]\nmode = \"prompt\"\nrecord_s = 10\n[repetitions]\ncount = 2\n";
   return plan;
 }
 
@@ -48,19 +48,21 @@ struct Run {
 };
 
 // Dry runs of `runs` into a fresh store, then the diagnosis of all of them together.
-inline nlohmann::json dry_run_and_diagnose(const std::string& name, const std::string& curve, const std::vector<Run>& runs) {
+inline nlohmann::json dry_run_and_diagnose(const std::string& name, const std::string& curve,
+                                           const std::vector<Run>& runs) {
   const auto db = out_dir / (name + "-" + std::to_string(::getpid()) + ".sqlite");
   std::filesystem::remove(db);
   std::string ids;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto dry = run_command(rheo_binary() + " dryrun --plan " + runs[k].plan.string() + " --db " + db.string() +
-                                 " --simulated " + curve + " --speedup 25 --report " + (out_dir / (name + "-report")).string() +
-                                 " " + runs[k].args);
+                                 " --simulated " + curve + " --speedup 25 --report " +
+                                 (out_dir / (name + "-report")).string() + " " + runs[k].args);
     INFO(name << " dry run " << k + 1 << ": " << dry.err);
     REQUIRE(dry.exit_status == 0);
     ids += " --run " + std::to_string(k + 1);
   }
-  const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + ids + " --simulated " + curve + " --json - -q");
+  const auto r =
+      run_command(rheo_binary() + " diagnose --db " + db.string() + ids + " --simulated " + curve + " --json - -q");
   INFO(name << " diagnosis: " << r.err);
   REQUIRE(r.exit_status == 0);
   return nlohmann::json::parse(r.out);

@@ -1,11 +1,10 @@
 #pragma once
 // A tiny sweep for the CLI tests: 160 grains on a 2 mm strip, strain 0.3 per rate (about a
 // second per run). kappa = 2000: at kappa = 1000 this strip blew up in preparation for some seeds.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "run_command.hpp"

@@ -1,12 +1,10 @@
 // `rheo calibrate`, `rheo emulator check|suggest` and `rheo diagnose --emulator` as a user runs
 // them, on the bundled emulator and example log.
-#include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
 
@@ -60,7 +58,9 @@ TEST_CASE("rheo diagnose --emulator takes its baseline from the emulator at the 
   std::filesystem::create_directories(dir);
   const auto cal = (dir / "cal.json").string();
   const auto log = source_path("examples/semolina-14pct.csv");
-  REQUIRE(run_command(rheo_binary() + " calibrate " + log + " --emulator " + bundled() + " -q --json " + cal).exit_status == 0);
+  REQUIRE(
+      run_command(rheo_binary() + " calibrate " + log + " --emulator " + bundled() + " -q --json " + cal).exit_status ==
+      0);
   const auto r = run_command(rheo_binary() + " diagnose " + log + " --emulator " + bundled() + " --calibration " + cal +
                              " --json -");
   REQUIRE(r.exit_status == 0);

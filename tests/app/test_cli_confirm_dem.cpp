@@ -8,7 +8,6 @@
 // ΔBIC −13.3 against the −14 to be named, though its held-out RMSE was the best), because the
 // small strip's own scatter (SE 0.015-0.02 per point) gives the recording a rate structure.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -64,18 +63,20 @@ void write(const std::filesystem::path& path, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("a recording made with capillary bridges in the DEM is named capillary_cohesion and the DEM with "
-          "capillary_willett meets it",
-          "[cli][diagnose][confirm-dem]") {
+TEST_CASE(
+    "a recording made with capillary bridges in the DEM is named capillary_cohesion and the DEM with "
+    "capillary_willett meets it",
+    "[cli][diagnose][confirm-dem]") {
   std::filesystem::remove_all(out_dir);
   std::filesystem::create_directories(out_dir);
   const auto plain = out_dir / "plain.toml", wet = out_dir / "wet.toml", plan = out_dir / "plan.toml";
   write(plain, strip_toml("confirm-test-strip", ""));
   // Bridges of Γ = 0.5 N/m: F0 = π d Γ cos 40° = 2.2e-4 N, a Bond number F0/(σ d t) of 0.8 at 8.3 kPa.
   write(wet, strip_toml("confirm-test-wet", "extra-parts = [\"capillary_willett\"]\nsurface-tension = 0.5\n"));
-  write(plan, "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
-              "[speeds]\nrpm = [30, 90, 180]\nmin_dwell_s = 15\nrecord_s = 20\n"
-              "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n");
+  write(plan,
+        "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
+        "[speeds]\nrpm = [30, 90, 180]\nmin_dwell_s = 15\nrecord_s = 20\n"
+        "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n");
   const auto db = out_dir / "confirm.sqlite";
   // Dead weights of 0, 12 and 30 N: σ_n = (W + 1.5 N at rest + load − tare)/A ≈ 8.3, 14.0, 22.6 kPa.
   const std::vector<std::pair<double, double>> load_sigma = {{0, 8272}, {12, 14017}, {30, 22634}};
@@ -86,10 +87,10 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
                                  " --normal-stress-Pa " + std::to_string(sigma) + " --quiet --json " + curve.string());
     INFO(sim.err);
     REQUIRE(sim.exit_status == 0);
-    const auto dry = run_command(rheo_binary() + " dryrun --plan " + plan.string() + " --db " + db.string() +
-                                 " --simulated " + curve.string() + " --added-load-N " + std::to_string(load) +
-                                 " --seed " + std::to_string(seed++) + " --speedup 100 --report " +
-                                 (out_dir / "dryrun").string());
+    const auto dry =
+        run_command(rheo_binary() + " dryrun --plan " + plan.string() + " --db " + db.string() + " --simulated " +
+                    curve.string() + " --added-load-N " + std::to_string(load) + " --seed " + std::to_string(seed++) +
+                    " --speedup 100 --report " + (out_dir / "dryrun").string());
     INFO(dry.err);
     REQUIRE(dry.exit_status == 0);
   }
@@ -106,7 +107,8 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
   REQUIRE(j.contains("dem_confirmation"));
   const auto& c = j["dem_confirmation"];
   REQUIRE(c["part"] == "capillary_willett");
-  for (const char* key : {"rmse_before", "rmse_after", "r_squared_before", "r_squared_after"}) CHECK(c[key].is_number());
+  for (const char* key : {"rmse_before", "rmse_after", "r_squared_before", "r_squared_after"})
+    CHECK(c[key].is_number());
   CHECK(c["parameters"]["surface_tension_N_m"].get<double>() > 0);
   CHECK(c["levels"].size() == 3);
   CHECK(!c["mapping"].get<std::string>().empty());
@@ -117,8 +119,9 @@ TEST_CASE("a recording made with capillary bridges in the DEM is named capillary
   CHECK(std::filesystem::file_size(report / "diagnosis.png") > 1000);
 
   // A second confirmation runs no DEM: every curve is in the store.
-  const auto again = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
-                                 plain.string() + " --dem-rates 3 --confirm-dem --json -");
+  const auto again =
+      run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
+                  plain.string() + " --dem-rates 3 --confirm-dem --json -");
   REQUIRE(again.exit_status == 0);
   CHECK(again.err.find("running the DEM") == std::string::npos);
   CHECK(nlohmann::json::parse(again.out)["dem_confirmation"]["rmse_after"] == c["rmse_after"]);

@@ -1,10 +1,9 @@
 // `rheo diagnose` and `rheo prove` end to end through the built binary, on cases made by the
 // blind generator (prove/): the JSON's fields, the report folder, the store, the suggested plan
 // that `rheo plan check` accepts, clear errors, and a 10-case proof.
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -46,8 +45,8 @@ TEST_CASE("rheo diagnose writes the JSON the issue names, a report with the figu
   const auto db = out_dir / "diagnose.sqlite";
   std::filesystem::remove_all(report);
   std::filesystem::remove(db);
-  const auto r = run_command(rheo_binary() + " diagnose" + logs_of(4) + " --simulated " + curve + " --json - --report " +
-                             report.string() + " --db " + db.string());
+  const auto r = run_command(rheo_binary() + " diagnose" + logs_of(4) + " --simulated " + curve +
+                             " --json - --report " + report.string() + " --db " + db.string());
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -150,8 +149,8 @@ TEST_CASE("a dry run whose bed follows the simulated curve is stored, and its di
                                " --simulated " + curve + " --speedup 100 --report " + (out_dir / "dryrun").string());
   INFO(dry.err);
   REQUIRE(dry.exit_status == 0);
-  const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --simulated " + curve +
-                             " --json - -q");
+  const auto r =
+      run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --simulated " + curve + " --json - -q");
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
   const auto j = nlohmann::json::parse(r.out);

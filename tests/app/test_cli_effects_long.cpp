@@ -39,8 +39,9 @@ TEST_CASE("capillary cohesion concealed in a σ series of dry runs is named, its
   // on 30 % of the contacts: 187 Pa; the diagnosis fits a cohesion over σ, a form of its own.
   const auto plan = plan_at(3);
   const std::string effect = "--effect capillary_cohesion:wet_contact_share=0.3";
-  const auto j = dry_run_and_diagnose("cohesion", flat_curve,
-                                      {{plan, effect}, {plan, effect + " --added-load-N 12"}, {plan, effect + " --added-load-N 30"}});
+  const auto j = dry_run_and_diagnose(
+      "cohesion", flat_curve,
+      {{plan, effect}, {plan, effect + " --added-load-N 12"}, {plan, effect + " --added-load-N 30"}});
   INFO(j.dump(1).substr(0, 3000));
   CHECK(j["verdict"] == "effect");
   CHECK(names(j, "capillary_cohesion"));
@@ -49,8 +50,7 @@ TEST_CASE("capillary cohesion concealed in a σ series of dry runs is named, its
   CHECK(j["parameters"]["cohesion_Pa"]["ci95_high"].get<double>() > 187);
 }
 
-TEST_CASE("a loaded seal concealed in dry runs at two bed heights is named seal_friction",
-          "[cli][dryrun][effects]") {
+TEST_CASE("a loaded seal concealed in dry runs at two bed heights is named seal_friction", "[cli][dryrun][effects]") {
   const auto j = dry_run_and_diagnose("seal", flat_curve,
                                       {{plan_at(3), "--effect seal_friction"}, {plan_at(5), "--effect seal_friction"}});
   INFO(j.dump(1).substr(0, 3000));

@@ -1,7 +1,6 @@
 // `rheo prove make` end to end: case folders with their logs, case.json and truth.json apart,
 // the cases.json index, logs that `rheo reduce` reads, and a clear error for an unknown effect.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -30,7 +29,8 @@ TEST_CASE("rheo prove make writes the case folders and their index", "[cli][prov
   const auto first_log = dir / index["cases"][0]["logs"][0].get<std::string>();
   CHECK(run_command(rheo_binary() + " reduce --quiet " + first_log.string()).exit_status == 0);
 
-  const auto bad = run_command(rheo_binary() + " prove make --cases 2 --effects telepathy --out " + (dir / "bad").string());
+  const auto bad =
+      run_command(rheo_binary() + " prove make --cases 2 --effects telepathy --out " + (dir / "bad").string());
   CHECK(bad.exit_status == 1);
   CHECK(bad.err.find("telepathy") != std::string::npos);
 }

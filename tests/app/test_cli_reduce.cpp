@@ -1,11 +1,9 @@
 // `rheo reduce` and `rheo profile` as a user runs them: exit status, standard output, messages.
-#include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
 
@@ -78,7 +76,8 @@ TEST_CASE("rheo reduce names the file and line of a bad log and exits non-zero")
     std::ifstream in(source_path("examples/semolina-14pct.csv"));
     std::ofstream out(bad);
     std::string line;
-    for (int i = 1; std::getline(in, line) && i <= 40; ++i) out << (i == 20 ? "1.9,abc,0.3,3,5,work,5,1,0" : line) << "\n";
+    for (int i = 1; std::getline(in, line) && i <= 40; ++i)
+      out << (i == 20 ? "1.9,abc,0.3,3,5,work,5,1,0" : line) << "\n";
   }
   const auto r = run_command(rheo_binary() + " reduce " + bad.string());
   CHECK(r.exit_status == 1);
@@ -88,15 +87,17 @@ TEST_CASE("rheo reduce names the file and line of a bad log and exits non-zero")
 
 TEST_CASE("rheo profile check accepts the bundled rigs and names the key of a broken one") {
   CHECK(run_command(rheo_binary() + " profile check opalinski-2016").exit_status == 0);
-  const auto shown = run_command(rheo_binary() + " profile show " + source_path("hw-profiles/hypothetical-wide-cell.toml"));
+  const auto shown =
+      run_command(rheo_binary() + " profile show " + source_path("hw-profiles/hypothetical-wide-cell.toml"));
   CHECK(shown.exit_status == 0);
   CHECK_THAT(shown.out, Contains("R_o 75 mm") && Contains("(hypothetical)"));
   const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-profile";
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir / "broken.toml");
-    out << slurp(source_path("hw-profiles/opalinski-2016.toml")).replace(
-        slurp(source_path("hw-profiles/opalinski-2016.toml")).find("moment_arm_mm = 175.0"), 21, "moment_arm_mm = -175");
+    out << slurp(source_path("hw-profiles/opalinski-2016.toml"))
+               .replace(slurp(source_path("hw-profiles/opalinski-2016.toml")).find("moment_arm_mm = 175.0"), 21,
+                        "moment_arm_mm = -175");
   }
   const auto r = run_command(rheo_binary() + " profile check " + (dir / "broken.toml").string());
   CHECK(r.exit_status == 1);

@@ -5,9 +5,9 @@
 
 #include "run_command.hpp"
 
+using Catch::Matchers::Contains;
 using rheo::test::rheo_binary;
 using rheo::test::run_command;
-using Catch::Matchers::Contains;
 
 TEST_CASE("rheo serve lists both simulated devices; rheo sim names its new name") {
   const auto help = run_command(rheo_binary() + " serve --help");

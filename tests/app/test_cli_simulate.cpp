@@ -1,12 +1,10 @@
 // `rheo simulate` with the moist-grain parts as a user runs it: bad values refused before any
 // work, naming the option and its range; a short wet strip that records its parts in the JSON.
 #include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
 
@@ -22,7 +20,8 @@ const std::string small_strip =
 }  // namespace
 
 TEST_CASE("rheo simulate refuses a bad moist-grain option naming it and its range") {
-  const auto angle = run_command(rheo_binary() + small_strip + " --extra-parts capillary_willett --contact-angle-deg 95");
+  const auto angle =
+      run_command(rheo_binary() + small_strip + " --extra-parts capillary_willett --contact-angle-deg 95");
   CHECK(angle.exit_status != 0);
   CHECK_THAT(angle.err, Contains("contact-angle-deg") && Contains("[0, 90)") && Contains("got 95"));
   const auto moisture = run_command(rheo_binary() + small_strip + " --moisture-pct -3");

@@ -11,11 +11,13 @@ using Catch::Matchers::Contains;
 TEST_CASE("rheo sweep stores each run once and a grown design runs only the new runs") {
   const auto dir = fresh_dir("cli-sweep");
   const auto db = (dir / "s.sqlite").string();
-  const auto one_seed = write_file(dir / "one.toml", tiny_design("grow", "design = \"sobol\"\npoints = 2\n"
-                                                                         "dem_seeds = [1]") +
+  const auto one_seed = write_file(dir / "one.toml", tiny_design("grow",
+                                                                 "design = \"sobol\"\npoints = 2\n"
+                                                                 "dem_seeds = [1]") +
                                                          "[free.mu]\nlow = 0.2\nhigh = 0.6\n");
-  const auto two_seeds = write_file(dir / "two.toml", tiny_design("grow", "design = \"sobol\"\npoints = 2\n"
-                                                                          "dem_seeds = [1, 3]") +
+  const auto two_seeds = write_file(dir / "two.toml", tiny_design("grow",
+                                                                  "design = \"sobol\"\npoints = 2\n"
+                                                                  "dem_seeds = [1, 3]") +
                                                           "[free.mu]\nlow = 0.2\nhigh = 0.6\n");
   const auto first = run_command(rheo_binary() + " sweep --design " + one_seed.string() + " --db " + db);
   INFO(first.err);
@@ -51,11 +53,13 @@ TEST_CASE("rheo sweep skips a run that rheo simulate --db stored with the same p
       rheo_binary() +
       " simulate --quiet --particles 160 --strip-length-mm 2 --min-layer-diameters 10 --kappa 2000 --max-strain 0.3"
       " --transient-strain 0.05 --sample-strain 0.01 --settle-time-s 0.001 --compaction-time-s 0.001"
-      " --normal-stress-Pa 2000 --rates 200 --mu 0.4 --mu-rol 0.1 --seed 1 --db " + db);
+      " --normal-stress-Pa 2000 --rates 200 --mu 0.4 --mu-rol 0.1 --seed 1 --db " +
+      db);
   INFO(simulate.err);
   REQUIRE(simulate.exit_status == 0);
-  const auto design = write_file(dir / "d.toml", tiny_design("after simulate", "design = \"points\"\n"
-                                                                               "dem_seeds = [1]") +
+  const auto design = write_file(dir / "d.toml", tiny_design("after simulate",
+                                                             "design = \"points\"\n"
+                                                             "dem_seeds = [1]") +
                                                      "[[point]]\nmu = 0.4\nmu-rol = 0.1\n"
                                                      "[[point]]\nmu = 0.5\nmu-rol = 0.1\n");
   const auto sweep = run_command(rheo_binary() + " sweep -q --design " + design.string() + " --db " + db);
@@ -67,15 +71,17 @@ TEST_CASE("rheo sweep skips a run that rheo simulate --db stored with the same p
 TEST_CASE("rheo sweep refuses a bad design before any work, naming the file, the key and the range") {
   const auto dir = fresh_dir("cli-sweep-bad");
   const auto db = dir / "s.sqlite";
-  const auto bad = write_file(dir / "bad.toml", tiny_design("bad", "design = \"sobol\"\npoints = 2\n"
-                                                                   "dem_seeds = [1]") +
+  const auto bad = write_file(dir / "bad.toml", tiny_design("bad",
+                                                            "design = \"sobol\"\npoints = 2\n"
+                                                            "dem_seeds = [1]") +
                                                     "[free.mu]\nlow = 0.6\nhigh = 0.2\n");
   const auto r = run_command(rheo_binary() + " sweep --design " + bad.string() + " --db " + db.string());
   CHECK(r.exit_status != 0);
   CHECK_THAT(r.err, Contains("bad.toml") && Contains("free.mu") && Contains("low < high"));
   CHECK_FALSE(std::filesystem::exists(db));  // refused before the store was created
-  const auto value = write_file(dir / "value.toml", tiny_design("bad", "design = \"sobol\"\npoints = 2\n"
-                                                                       "dem_seeds = [1]") +
+  const auto value = write_file(dir / "value.toml", tiny_design("bad",
+                                                                "design = \"sobol\"\npoints = 2\n"
+                                                                "dem_seeds = [1]") +
                                                         "[free.restitution]\nlow = 0.5\nhigh = 1.5\n");
   const auto v = run_command(rheo_binary() + " sweep --design " + value.string() + " --db " + db.string());
   CHECK(v.exit_status != 0);
@@ -85,8 +91,8 @@ TEST_CASE("rheo sweep refuses a bad design before any work, naming the file, the
 TEST_CASE("rheo store merge joins two stores and leaves out the runs the target holds") {
   const auto dir = fresh_dir("cli-store-merge");
   const auto a = (dir / "a.sqlite").string(), b = (dir / "b.sqlite").string(), all = (dir / "all.sqlite").string();
-  const auto d1 = write_file(dir / "1.toml", tiny_design("m", "design = \"points\"\ndem_seeds = [1]") +
-                                                 "[[point]]\nmu = 0.3\n");
+  const auto d1 =
+      write_file(dir / "1.toml", tiny_design("m", "design = \"points\"\ndem_seeds = [1]") + "[[point]]\nmu = 0.3\n");
   const auto d2 = write_file(dir / "2.toml", tiny_design("m", "design = \"points\"\ndem_seeds = [1]") +
                                                  "[[point]]\nmu = 0.3\n[[point]]\nmu = 0.45\n");
   REQUIRE(run_command(rheo_binary() + " sweep -q --design " + d1.string() + " --db " + a).exit_status == 0);
@@ -95,8 +101,7 @@ TEST_CASE("rheo store merge joins two stores and leaves out the runs the target 
   INFO(merged.err);
   REQUIRE(merged.exit_status == 0);
   CHECK_THAT(merged.out, Contains("a.sqlite: 1 simulation(s) copied, 0 already present") &&
-                             Contains("b.sqlite: 1 simulation(s) copied, 1 already present") &&
-                             Contains("2 in all"));
+                             Contains("b.sqlite: 1 simulation(s) copied, 1 already present") && Contains("2 in all"));
   const auto merged_runs = runs_of(all), b_runs = runs_of(b);
   REQUIRE(merged_runs.size() == 2);
   for (const auto& [key, run] : b_runs) {

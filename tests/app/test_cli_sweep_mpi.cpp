@@ -10,8 +10,9 @@ using Catch::Matchers::Contains;
 TEST_CASE("mpirun -np 2 rheo sweep stores the same runs as a single process") {
   const auto dir = fresh_dir("cli-sweep-mpi");
   const auto one = (dir / "one.sqlite").string(), two = (dir / "two.sqlite").string();
-  const auto design = write_file(dir / "d.toml", tiny_design("mpi", "design = \"lhs\"\npoints = 3\nseed = 4\n"
-                                                                    "dem_seeds = [1, 2]",
+  const auto design = write_file(dir / "d.toml", tiny_design("mpi",
+                                                             "design = \"lhs\"\npoints = 3\nseed = 4\n"
+                                                             "dem_seeds = [1, 2]",
                                                              "[100, 300]") +
                                                      "[free.mu]\nlow = 0.2\nhigh = 0.8\n"
                                                      "[free.mu-rol]\nlow = 0.0\nhigh = 0.3\n");

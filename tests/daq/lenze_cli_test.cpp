@@ -1,8 +1,6 @@
 // The real binary: `rheo lenze set-speed` against `rheo serve lenze --link tcp:0`, ended normally,
 // by SIGINT, by SIGTERM and by kill -9; afterwards the simulated drive is asked over LECOM whether
 // it is inhibited. Also the speed the program reports, with and without slip compensation.
-#include <catch2/catch.hpp>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -10,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -238,7 +237,8 @@ TEST_CASE("cli: set-speed reports the speed under load honestly", "[lenze][cli][
     CHECK(std::abs(reported_error_pct(line)) < 0.5);
   }
   SECTION("no compensation: the slip shows as a speed error of about -14 %") {
-    std::string profile = patched_profile("slip_compensation = true", "slip_compensation = false", "lenze-no-slip-comp");
+    std::string profile =
+        patched_profile("slip_compensation = true", "slip_compensation = false", "lenze-no-slip-comp");
     Sim sim({"--profile", profile, "--load-Nm", "6.12"});
     Child run = set_speed(sim, 100, 2.0, profile);
     CHECK(run.wait() == 0);
@@ -279,8 +279,9 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 // What a new user does first: `rheo serve lenze` (a pty by default) and `rheo lenze status` on it,
 // with the rig's own profile (9600-7E1). A pty carries bytes, not a character format: the
 // transport accepts 7E1 there and says so once. The same over TCP, where there is no UART at all.
-TEST_CASE("lenze cli: rheo lenze status and set-speed on rheo serve lenze with the rig's 7E1 profile, on a pty and on TCP",
-          "[lenze][cli]") {
+TEST_CASE(
+    "lenze cli: rheo lenze status and set-speed on rheo serve lenze with the rig's 7E1 profile, on a pty and on TCP",
+    "[lenze][cli]") {
   const std::string link = GENERATE(std::string("pty"), std::string("tcp:0"));
   INFO("link " << link);
   Sim sim({"--profile", profile_path()}, link);
@@ -294,7 +295,8 @@ TEST_CASE("lenze cli: rheo lenze status and set-speed on rheo serve lenze with t
   if (link == "pty") {
     CHECK_THAT(status.output(), Catch::Contains("drive 01 on pty:" + sim.port + "@9600-7E1"));
     CHECK(count_of(status.output(), sim.port + " is a pty") == 1);
-    CHECK_THAT(status.output(), Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
+    CHECK_THAT(status.output(),
+               Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
   } else {
     CHECK(count_of(status.output(), "is a pty") == 0);
   }

@@ -1,8 +1,7 @@
 // The Lenze driver against the simulated drive: one suite, run over a pty and through the
 // fault-injecting loopback; then the loopback's faults (corruption, silence, a cut link).
-#include <catch2/catch.hpp>
-
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <thread>
 
@@ -26,7 +25,7 @@ TEST_CASE("driver suite over a pty and through the loopback", "[lenze][driver]")
     CHECK_THROWS_AS(d.read({1002, 0, true}), NoSuchCode);
     CHECK_THROWS_WITH(d.write({46}, Value::decimal(100)), Catch::Contains("NAK") && Catch::Contains("C0046"));
     CHECK_THROWS_AS(d.write({50}, Value::decimal(1)), Refused);  // read-only
-    CHECK(d.repeats() == 4);  // each NAK was repeated twice
+    CHECK(d.repeats() == 4);                                     // each NAK was repeated twice
   }
 
   SECTION("ramps, enable, speed and normal stop") {

@@ -2,7 +2,6 @@
 // (crashes found by libFuzzer, once fixed, and the seeds) through the same invariant checks as
 // the fuzz targets.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>

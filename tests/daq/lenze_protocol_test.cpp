@@ -1,8 +1,7 @@
 // LECOM codec against the byte fixtures of docs/reference/lecom-protocol.md §2 (worked examples
 // and the Lenze 2102 / motrona manual examples with their printed BCC values).
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "daq/lenze/protocol.hpp"
 
@@ -102,9 +101,20 @@ TEST_CASE("manual examples with their BCC values", "[lenze][protocol]") {
 }
 
 TEST_CASE("code characters of standard and extended addressing", "[lenze][protocol]") {
-  auto chars = GENERATE(table<int, const char*>({{46, "46"}, {0, "00"}, {9, "09"}, {105, ":5"}, {125, "<5"},
-                                                  {126, "<6"}, {135, "=5"}, {150, "?0"}, {161, "@1"}, {162, "@2"},
-                                                  {200, "D0"}, {248, "H8"}, {249, "H9"}, {1002, "E<"}}));
+  auto chars = GENERATE(table<int, const char*>({{46, "46"},
+                                                 {0, "00"},
+                                                 {9, "09"},
+                                                 {105, ":5"},
+                                                 {125, "<5"},
+                                                 {126, "<6"},
+                                                 {135, "=5"},
+                                                 {150, "?0"},
+                                                 {161, "@1"},
+                                                 {162, "@2"},
+                                                 {200, "D0"},
+                                                 {248, "H8"},
+                                                 {249, "H9"},
+                                                 {1002, "E<"}}));
   CodeRef code{std::get<0>(chars)};
   CHECK(encode_code(code) == std::get<1>(chars));
   REQUIRE(decode_code(std::get<1>(chars)).has_value());
@@ -218,7 +228,7 @@ TEST_CASE("reply decoder: unknown code, NAK, damaged replies", "[lenze][protocol
 }
 
 TEST_CASE("request decoder: resynchronises on EOT, reports bad writes, ignores noise", "[lenze][protocol]") {
-  Bytes stream{'x', 0x06, 0x04, 0x30};                    // noise, then a telegram cut short
+  Bytes stream{'x', 0x06, 0x04, 0x30};  // noise, then a telegram cut short
   Bytes read = encode(ReadRequest{12, {54}});
   stream.insert(stream.end(), read.begin(), read.end());
   Bytes write = encode(WriteRequest{12, {40}, Value::decimal(1)});

@@ -6,8 +6,8 @@
 #include <memory>
 #include <thread>
 
-#include "daq/lenze/driver.hpp"
 #include "daq/lenze/device_server.hpp"
+#include "daq/lenze/driver.hpp"
 #include "daq/lenze/simulated_device.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
@@ -63,7 +63,8 @@ struct Bench {
       pty = rheo::daq::open_device_endpoint("pty");
       endpoint = pty.get();
       // 8E1: the pty slave refuses 7 data bits through the serial transport (EINVAL).
-      host_owned = rheo::daq::open_transport(pty->address(), rheo::daq::SerialSettings{9600, 8, rheo::daq::Parity::even, 1});
+      host_owned =
+          rheo::daq::open_transport(pty->address(), rheo::daq::SerialSettings{9600, 8, rheo::daq::Parity::even, 1});
       host = host_owned.get();
     } else {
       loop = std::make_unique<rheo::daq::LoopbackLink>(7);

@@ -4,7 +4,6 @@
 // real binary: lenze_cli_test.cpp; std::exit and std::terminate a child process running the engine:
 // tests/run/test_exit_hooks.cpp.
 #include <catch2/catch.hpp>
-
 #include <stdexcept>
 
 #include "daq/lenze/safety.hpp"

@@ -1,7 +1,6 @@
 // The motor model (ramps, slip, current) with hand-computed values, the code table, and the
 // simulated drive's replies and faults, byte for byte, in simulated time.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <memory>
 
@@ -137,7 +136,8 @@ TEST_CASE("code table: defaults, profile overrides, status word round trip", "[l
   CHECK(o.fault_name(62) == "CE0");
   CHECK(o.decode_status(0x4000).ready);
   d.codes = {{"ouput_frequency", 51}};
-  CHECK_THROWS_WITH(CodeTable::for_drive(d, "lab.toml"), Catch::Contains("lab.toml") && Catch::Contains("drive.codes.ouput_frequency"));
+  CHECK_THROWS_WITH(CodeTable::for_drive(d, "lab.toml"),
+                    Catch::Contains("lab.toml") && Catch::Contains("drive.codes.ouput_frequency"));
 
   StatusWord s = t.decode_status(0x8600);
   CHECK(s.ready);
@@ -170,10 +170,10 @@ TEST_CASE("simulated drive: enable, setpoint, ramp, read-back", "[lenze][sim]") 
 
 TEST_CASE("simulated drive: refuses what a drive refuses", "[lenze][sim]") {
   Bench b;
-  CHECK(b.write(46, Value::decimal(61)) == Bytes{ctl::nak});   // above C0011 = 60 Hz
-  CHECK(b.write(40, Value::decimal(2)) == Bytes{ctl::nak});    // C0040 is 0 or 1
-  CHECK(b.write(50, Value::decimal(10)) == Bytes{ctl::nak});   // read-only
-  CHECK(b.write(999, Value::decimal(1)) == Bytes{ctl::nak});   // no such code
+  CHECK(b.write(46, Value::decimal(61)) == Bytes{ctl::nak});  // above C0011 = 60 Hz
+  CHECK(b.write(40, Value::decimal(2)) == Bytes{ctl::nak});   // C0040 is 0 or 1
+  CHECK(b.write(50, Value::decimal(10)) == Bytes{ctl::nak});  // read-only
+  CHECK(b.write(999, Value::decimal(1)) == Bytes{ctl::nak});  // no such code
   CHECK(b.send(encode(ReadRequest{1, {999}})) == Bytes{0x02, 'D', 'C', 0x04});
   Reply unknown = b.read(999);
   CHECK(unknown.kind == ReplyKind::unknown_code);
@@ -182,8 +182,8 @@ TEST_CASE("simulated drive: refuses what a drive refuses", "[lenze][sim]") {
   broken.back() ^= 0x20;
   CHECK(b.send(broken) == Bytes{ctl::nak});
   CHECK_FALSE(b.drive.state().controller_enable);
-  CHECK(b.send(encode(ReadRequest{2, {50}})).empty());   // another drive's address
-  CHECK(b.send(encode(ReadRequest{0, {50}})).empty());   // group addresses are never answered
+  CHECK(b.send(encode(ReadRequest{2, {50}})).empty());  // another drive's address
+  CHECK(b.send(encode(ReadRequest{0, {50}})).empty());  // group addresses are never answered
 }
 
 TEST_CASE("simulated drive: parity errors give '?' and NAK, then normal replies", "[lenze][sim]") {

@@ -8,8 +8,10 @@ using Catch::Matchers::Contains;
 
 TEST_CASE("a profile's [amplifier.assumptions] override the defaults by name") {
   Assumptions a;
-  apply_overrides(a, {{"ring_rows", 20000}, {"settling_ms", 250}, {"bdr_code_76800", 1416}, {"reset_state_refuses_other_commands", 0}},
-                  "lab.toml");
+  apply_overrides(
+      a,
+      {{"ring_rows", 20000}, {"settling_ms", 250}, {"bdr_code_76800", 1416}, {"reset_state_refuses_other_commands", 0}},
+      "lab.toml");
   CHECK(a.ring_rows == 20000);
   CHECK(a.settling == std::chrono::milliseconds(250));
   CHECK(a.bdr_codes.at(76800) == 1416);

@@ -1,6 +1,4 @@
 // End to end: the built `rheo serve spider8` serves a pty, `rheo spider8 read` reads rows from it.
-#include <catch2/catch.hpp>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -8,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -96,10 +95,12 @@ TEST_CASE("rheo spider8 read streams rows from rheo serve spider8 over a pty") {
 
   const auto probe = run(rheo + " spider8 probe --port " + sim.address);
   CHECK(probe.status == 0);
-  CHECK_THAT(probe.out, Catch::Contains("HBM,Spider8-55/01,F00197,P24") && Catch::Contains("SR55 carrier-frequency module"));
+  CHECK_THAT(probe.out,
+             Catch::Contains("HBM,Spider8-55/01,F00197,P24") && Catch::Contains("SR55 carrier-frequency module"));
 
-  const auto read = run(rheo + " spider8 read --port " + sim.address +
-                        " --channels 0,1,2 --rate 50 --count 12 --range-mVV 3,3,125 --bridge full,full,full --baud 76800 --csv");
+  const auto read =
+      run(rheo + " spider8 read --port " + sim.address +
+          " --channels 0,1,2 --rate 50 --count 12 --range-mVV 3,3,125 --bridge full,full,full --baud 76800 --csv");
   REQUIRE(read.status == 0);
   const auto rows = csv_rows(read.out);
   REQUIRE(rows.size() == 12);
@@ -116,9 +117,9 @@ TEST_CASE("rheo spider8 read streams rows from rheo serve spider8 over a pty") {
     REQUIRE(phys.status == 0);
     const auto prow = csv_rows(phys.out);
     REQUIRE(prow.size() == 3);
-    CHECK(prow[0][1] == Approx(30.0));   // 200 N * 0.15 mV/V / 1 mV/V
+    CHECK(prow[0][1] == Approx(30.0));  // 200 N * 0.15 mV/V / 1 mV/V
     CHECK(prow[0][2] == Approx(-96.0));
-    CHECK(prow[0][3] == Approx(5.0));    // 10 mm * 40 / 80
+    CHECK(prow[0][3] == Approx(5.0));  // 10 mm * 40 / 80
   }
   SECTION("a request the device cannot honour exits non-zero with the reason") {
     const auto bad = run(rheo + " spider8 read --port " + sim.address + " --channels 0 --rate 55 --count 1");

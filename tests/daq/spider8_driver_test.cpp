@@ -1,7 +1,6 @@
 // One driver suite, run against the simulated SPIDER8 over a pty and through the fault-injecting
 // loopback (GENERATE picks the link).
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -62,7 +61,8 @@ std::shared_ptr<SequenceSignal> sequence_source() {
 }
 
 std::size_t count(const std::vector<DriverEvent>& events, DriverEvent::Kind kind) {
-  return static_cast<std::size_t>(std::count_if(events.begin(), events.end(), [&](const auto& e) { return e.kind == kind; }));
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [&](const auto& e) { return e.kind == kind; }));
 }
 
 }  // namespace
@@ -116,9 +116,9 @@ TEST_CASE("configured channels stream in mV/V and, through the calibration, in N
       CHECK(b.raw[b.at(r, 1)] == -5000);
       CHECK(b.raw[b.at(r, 2)] == 8000);
       CHECK(b.mV_per_V[b.at(r, 0)] == Approx(0.150));
-      CHECK(b.physical[b.at(r, 0)] == Approx(30.0));   // 200 N * 0.150 / 1.0
+      CHECK(b.physical[b.at(r, 0)] == Approx(30.0));  // 200 N * 0.150 / 1.0
       CHECK(b.physical[b.at(r, 1)] == Approx(-120.0));
-      CHECK(b.physical[b.at(r, 2)] == Approx(5.0));    // 10 mm * 40 / 80
+      CHECK(b.physical[b.at(r, 2)] == Approx(5.0));  // 10 mm * 40 / 80
     }
     CHECK(b.units == std::vector<std::string>{"N", "N", "mm"});
     CHECK(b.time_s(0) == Approx(static_cast<double>(rows) / 50.0));
@@ -310,5 +310,6 @@ TEST_CASE("a link with nothing on it is a clear error naming the port") {
   config.retries = 1;
   config.reply_timeout = 20ms;
   Driver amp(link.host(), config);
-  CHECK_THROWS_WITH(amp.start_session(), Catch::Contains("no SPIDER8 answers EST?") && Catch::Contains("loopback:host"));
+  CHECK_THROWS_WITH(amp.start_session(),
+                    Catch::Contains("no SPIDER8 answers EST?") && Catch::Contains("loopback:host"));
 }

@@ -2,7 +2,6 @@
 // (compiled here without libFuzzer): a crash found once stays fixed. The target aborts on a
 // broken invariant, so a regression fails this test.
 #include <catch2/catch.hpp>
-
 #include <cstdint>
 #include <filesystem>
 #include <fstream>

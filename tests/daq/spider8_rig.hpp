@@ -6,8 +6,8 @@
 #include <string>
 #include <thread>
 
-#include "daq/spider8/driver.hpp"
 #include "daq/spider8/device_server.hpp"
+#include "daq/spider8/driver.hpp"
 #include "daq/transport/device_endpoint.hpp"
 #include "daq/transport/loopback.hpp"
 #include "daq/transport/serial_transport.hpp"

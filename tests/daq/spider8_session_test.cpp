@@ -3,7 +3,6 @@
 // §8 worked example): every byte the driver sends is compared with the fixture, and the fixture's
 // replies are what it gets back.
 #include <catch2/catch.hpp>
-
 #include <deque>
 #include <string>
 #include <vector>
@@ -60,8 +59,8 @@ class ScriptedTransport final : public Transport {
       return;
     }
     if (got != script_.front().host)
-      mismatches.push_back("expected '" + std::string(script_.front().host.begin(), script_.front().host.end()) + "', got '" +
-                           std::string(got.begin(), got.end()) + "'");
+      mismatches.push_back("expected '" + std::string(script_.front().host.begin(), script_.front().host.end()) +
+                           "', got '" + std::string(got.begin(), got.end()) + "'");
     replies_.insert(replies_.end(), script_.front().device.begin(), script_.front().device.end());
     script_.pop_front();
   }
@@ -102,8 +101,8 @@ TEST_CASE("documented session: 3 channels at 50 Hz, 100 rows, byte for byte") {
   REQUIRE(block.size() == 2 * 150 + 4);
   std::vector<Exchange> script{
       {hex("45 53 54 3F 0A"), hex("31 30 30 30 30 0D 0A")},  // EST? -> 10000 (§8)
-      {text("BDR1415\n"), ok},                                // to 76800 baud [ITOM codes]
-      {text("EST?\n"), text("10000\r\n")},                    // reset after BDR (§1)
+      {text("BDR1415\n"), ok},                               // to 76800 baud [ITOM codes]
+      {text("EST?\n"), text("10000\r\n")},                   // reset after BDR (§1)
       {text("IDN?\n"), text("\"HBM,Spider8-55/01,F00197,P24\"\r\n")},
       {text("AID?\n"), text("0,5051,1,5051,2,5052,3,5052,4,5053,5,5054,6,5050,7,5050,8,5055,9,5056\r\n")},
       {text("STP\n"), ok},
@@ -114,8 +113,8 @@ TEST_CASE("documented session: 3 channels at 50 Hz, 100 rows, byte for byte") {
       {text("ACT0,6203\n"), ok},
       {text("ACT1,6203\n"), ok},
       {text("ACT2,6203\n"), ok},
-      {text("ICR6305\n"), ok},      // 50 /s (§4)
-      {text("ASF142,935\n"), ok},   // Bessel, 5 Hz (§4)
+      {text("ICR6305\n"), ok},        // 50 /s (§4)
+      {text("ASF142,935\n"), ok},     // Bessel, 5 Hz (§4)
       {text("MSV0,1,6100,1\n"), ok},  // continuous (§8)
       {text("MSV?\n"), text("4,50,0\r\n")},
       {hex("4F 4D 42 3F 35 30 0A"), block},  // OMB?50
@@ -159,12 +158,12 @@ TEST_CASE("documented session: 3 channels at 50 Hz, 100 rows, byte for byte") {
   CHECK(b.raw[b.at(49, 0)] == 1250);
   CHECK(b.raw[b.at(49, 1)] == -4000);
   CHECK(b.raw[b.at(49, 2)] == 8000);
-  CHECK(b.mV_per_V[b.at(0, 0)] == Approx(0.150));    // 3 * 1250 / 25000 (§8)
-  CHECK(b.mV_per_V[b.at(0, 1)] == Approx(-0.480));   // 3 * -4000 / 25000
-  CHECK(b.mV_per_V[b.at(0, 2)] == Approx(40.0));     // 125 * 8000 / 25000
-  CHECK(b.physical[b.at(0, 0)] == Approx(30.0));     // 200 N * 0.150 / 1.0
+  CHECK(b.mV_per_V[b.at(0, 0)] == Approx(0.150));   // 3 * 1250 / 25000 (§8)
+  CHECK(b.mV_per_V[b.at(0, 1)] == Approx(-0.480));  // 3 * -4000 / 25000
+  CHECK(b.mV_per_V[b.at(0, 2)] == Approx(40.0));    // 125 * 8000 / 25000
+  CHECK(b.physical[b.at(0, 0)] == Approx(30.0));    // 200 N * 0.150 / 1.0
   CHECK(b.physical[b.at(0, 1)] == Approx(-96.0));
-  CHECK(b.physical[b.at(0, 2)] == Approx(5.0));      // 10 mm * 40 / 80
+  CHECK(b.physical[b.at(0, 2)] == Approx(5.0));  // 10 mm * 40 / 80
   CHECK(amp.events().empty());
 }
 

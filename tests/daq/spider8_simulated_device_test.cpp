@@ -1,7 +1,6 @@
 // The simulated SPIDER8's state machine, driven line by line with the time passed in: the
 // reference's rules (§1-§3) and the §9 assumptions it is built on.
 #include <catch2/catch.hpp>
-
 #include <map>
 #include <string>
 
@@ -116,10 +115,10 @@ TEST_CASE("parity errors: EST? answers 10001, anything else is refused (§1 step
 TEST_CASE("signal sources: replay interpolates at index / rate and holds its ends") {
   ReplaySignal replay({{0, {{0.0, 1.0, 3.0}, {0.0, 2.0, -2.0}}}});
   CHECK(replay.mV_per_V(0, 0, 10) == Approx(0.0));
-  CHECK(replay.mV_per_V(0, 5, 10) == Approx(1.0));    // t = 0.5 s: halfway from 0 to 2
-  CHECK(replay.mV_per_V(0, 20, 10) == Approx(0.0));   // t = 2 s: halfway from 2 to -2
-  CHECK(replay.mV_per_V(0, 100, 10) == Approx(-2.0)); // held after the end
-  CHECK(replay.mV_per_V(3, 5, 10) == 0.0);            // no trace: 0 mV/V
+  CHECK(replay.mV_per_V(0, 5, 10) == Approx(1.0));     // t = 0.5 s: halfway from 0 to 2
+  CHECK(replay.mV_per_V(0, 20, 10) == Approx(0.0));    // t = 2 s: halfway from 2 to -2
+  CHECK(replay.mV_per_V(0, 100, 10) == Approx(-2.0));  // held after the end
+  CHECK(replay.mV_per_V(3, 5, 10) == 0.0);             // no trace: 0 mV/V
   CHECK_THROWS_AS(ReplaySignal({{0, {{0.0, 0.0}, {1.0, 2.0}}}}), std::invalid_argument);
   ReplaySignal looped({{1, {{0.0, 1.0}, {0.0, 4.0}}}}, true);
   CHECK(looped.mV_per_V(1, 15, 10) == Approx(2.0));  // t = 1.5 s wraps to 0.5 s

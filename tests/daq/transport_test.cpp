@@ -1,8 +1,7 @@
-#include <catch2/catch.hpp>
-
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <numeric>
 #include <string>
@@ -96,7 +95,9 @@ TEST_CASE("pty: the serial transport accepts the rig's 9600-7E1 on a pty slave, 
     CHECK(peer->data_bits == 8);  // what the pty carries
     CHECK(peer->parity == Parity::even);
     CHECK(peer->baud == 9600);
-    host.write(std::string_view{"\x04" "01C50\x05"});  // a LECOM read: 7-bit characters arrive unchanged
+    host.write(
+        std::string_view{"\x04"
+                         "01C50\x05"});  // a LECOM read: 7-bit characters arrive unchanged
     CHECK(read_exactly(master, 7) == std::vector<std::uint8_t>{0x04, '0', '1', 'C', '5', '0', 0x05});
     host.configure({19200, 7, Parity::odd, 2});
     host.reopen();
@@ -107,8 +108,9 @@ TEST_CASE("pty: the serial transport accepts the rig's 9600-7E1 on a pty slave, 
   }
   set_link_note_sink(nullptr);
   REQUIRE(link_notes.size() == 1);  // once per transport, not per configure or reopen
-  CHECK_THAT(link_notes[0], Catch::Contains(master.slave_path() + " is a pty") &&
-                                Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
+  CHECK_THAT(link_notes[0],
+             Catch::Contains(master.slave_path() + " is a pty") &&
+                 Catch::Contains("9600-7E1 is accepted as asked (its 7-bit characters travel in 8-bit bytes)"));
 }
 
 TEST_CASE("pty: is_pty_slave tells a pty slave from other character devices") {

@@ -133,24 +133,21 @@ std::vector<Case> effect_cases() {
     Design d;
     d.sigma_Pa = {8000, 8000};
     d.delta_mm = {3.0, 6.0};
-    cases.push_back({"centrifugal_vibration", d, [](const VisitConditions& c, std::mt19937_64&) {
-                       return -0.05 * std::pow(c.n_rpm / 300.0, 2);
-                     }});
+    cases.push_back({"centrifugal_vibration", d,
+                     [](const VisitConditions& c, std::mt19937_64&) { return -0.05 * std::pow(c.n_rpm / 300.0, 2); }});
   }
   // C17: drying that takes τ/σ down linearly with elapsed time, in up-down sweeps (time and rate part).
   Design drying;
   drying.up_down = true;
   drying.repetitions = 2;
-  cases.push_back({"moisture_loss", drying, [](const VisitConditions& c, std::mt19937_64&) {
-                     return -0.06 * c.elapsed_s / 3000.0;
-                   }});
+  cases.push_back({"moisture_loss", drying,
+                   [](const VisitConditions& c, std::mt19937_64&) { return -0.06 * c.elapsed_s / 3000.0; }});
   // C18: τ/σ falling by 0.004 per K of the recorded band temperature.
   {
     Design d;
     d.temperature = true;
-    cases.push_back({"frictional_heating", d, [](const VisitConditions& c, std::mt19937_64&) {
-                       return -0.004 * (c.temp_c - 20);
-                     }});
+    cases.push_back(
+        {"frictional_heating", d, [](const VisitConditions& c, std::mt19937_64&) { return -0.004 * (c.temp_c - 20); }});
   }
   return cases;
 }
@@ -179,8 +176,10 @@ TEST_CASE("on data with nothing added the diagnosis answers none in at least 95 
           d.fill_sd = 1.5 * sd;
           const auto r = diagnose(make_input(d, {}, ++seed));
           ++cases;
-          if (r.verdict == "none") ++none;
-          else named[r.verdict + ":" + (r.effects.empty() ? "" : r.effects.front())]++;
+          if (r.verdict == "none")
+            ++none;
+          else
+            named[r.verdict + ":" + (r.effects.empty() ? "" : r.effects.front())]++;
         }
       }
   for (const auto& [what, count] : named) std::printf("null cases answered %s: %d\n", what.c_str(), count);
@@ -201,7 +200,8 @@ TEST_CASE("each effect, made in another form, is named in a design that can iden
       found += ok;
       wrong += !ok && with.verdict != "none";
       std::printf("%-24s seed %llu: %s [%s]; without: %s\n", c.id.c_str(), static_cast<unsigned long long>(seed),
-                  with.verdict.c_str(), with.effects.empty() ? "" : with.effects.front().c_str(), without.verdict.c_str());
+                  with.verdict.c_str(), with.effects.empty() ? "" : with.effects.front().c_str(),
+                  without.verdict.c_str());
       INFO(c.id << " seed " << seed << " without the effect: " << without.text);
       CHECK(without.verdict == "none");
     }
@@ -217,7 +217,8 @@ TEST_CASE("each effect, made in another form, is named in a design that can iden
 TEST_CASE("an effect that only moves the level is absorbed by the calibration and said so", "[diagnose][effects]") {
   // Rolling resistance raises τ/σ at every rate: no candidate may claim it, and the diagnosis says
   // which candidates these data cannot test.
-  const auto r = diagnose(make_input(Design{}, [](const VisitConditions&, std::mt19937_64&) { return 0.07; }, 5));
+  const auto r = diagnose(make_input(
+      Design{}, [](const VisitConditions&, std::mt19937_64&) { return 0.07; }, 5));
   CHECK(r.verdict == "none");
   bool rolling_said = false;
   for (const auto& c : r.candidates)
@@ -241,9 +242,8 @@ TEST_CASE("cohesion at one normal stress lost above a rate cannot be told from r
 }
 
 TEST_CASE("the fitted cohesion's interval covers the value put in", "[diagnose][parameters]") {
-  const auto r = diagnose(make_input(two_stresses(), [](const VisitConditions& c, std::mt19937_64&) {
-    return 300.0 / c.sigma_Pa;
-  }, 31));
+  const auto r = diagnose(make_input(
+      two_stresses(), [](const VisitConditions& c, std::mt19937_64&) { return 300.0 / c.sigma_Pa; }, 31));
   REQUIRE(r.verdict == "effect");
   REQUIRE(r.parameters.contains("cohesion_Pa"));
   const auto& p = r.parameters.at("cohesion_Pa");

@@ -17,12 +17,12 @@ namespace rheo::diagnose::testing {
 
 struct Design {
   std::vector<double> sigma_Pa = {8000};
-  std::vector<double> delta_mm = {3.0};   // one per log (cycled)
+  std::vector<double> delta_mm = {3.0};  // one per log (cycled)
   std::vector<double> speeds_rpm = {5, 10, 20, 30, 50, 75, 100, 125, 150, 200, 250, 300};
   int repetitions = 3;
   bool up_down = false;
-  double visit_sd = 0.004;       // τ/σ scatter of a visit beyond its window SE
-  double fill_sd = 0.006;        // τ/σ offset of a fill
+  double visit_sd = 0.004;  // τ/σ scatter of a visit beyond its window SE
+  double fill_sd = 0.006;   // τ/σ offset of a fill
   double window_se = 0.0015;
   double level = 0.05, scale = 1.1;  // calibration offset: measured = level + scale · sim
   double dwell_s = 60;
@@ -52,7 +52,8 @@ inline double test_curve_at(const SimulatedCurve& c, double g) {
   if (g >= p.back().gamma_dot_per_s) return p.back().ratio;
   for (std::size_t k = 1; k < p.size(); ++k) {
     if (g <= p[k].gamma_dot_per_s) {
-      const double w = std::log(g / p[k - 1].gamma_dot_per_s) / std::log(p[k].gamma_dot_per_s / p[k - 1].gamma_dot_per_s);
+      const double w =
+          std::log(g / p[k - 1].gamma_dot_per_s) / std::log(p[k].gamma_dot_per_s / p[k - 1].gamma_dot_per_s);
       return p[k - 1].ratio + w * (p[k].ratio - p[k - 1].ratio);
     }
   }
@@ -65,7 +66,7 @@ struct VisitConditions {
   int log, rep;
   double moisture_pct, temp_c, Ft_N;
   double lowest_rpm, highest_rpm;
-  double scale;                                // the calibration scale, for effects on the simulated curve
+  double scale;                               // the calibration scale, for effects on the simulated curve
   std::function<double(double)> sim_at_rate;  // the simulated τ/σ at a rate, at this visit's σ
 };
 using Effect = std::function<double(const VisitConditions&, std::mt19937_64&)>;
@@ -99,7 +100,8 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
       std::vector<std::pair<double, reduction::Leg>> order;
       for (double n : d.speeds_rpm) order.push_back({n, d.up_down ? reduction::Leg::up : reduction::Leg::single});
       if (d.up_down)
-        for (auto it = d.speeds_rpm.rbegin() + 1; it != d.speeds_rpm.rend(); ++it) order.push_back({*it, reduction::Leg::down});
+        for (auto it = d.speeds_rpm.rbegin() + 1; it != d.speeds_rpm.rend(); ++it)
+          order.push_back({*it, reduction::Leg::down});
       const double work_total = static_cast<double>(order.size()) * d.dwell_s;
       int k = 0;
       for (const auto& [n, leg] : order) {
@@ -111,9 +113,20 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
         // The band's temperature: first-order approach to 20 °C + 0.4 K per kW/m³ of shear power.
         const double power_kW_m3 = (d.level + d.scale * sim) * sigma * gamma / 1000.0;
         temp_c = temp_c + (20 + 0.4 * power_kW_m3 - temp_c) * (1 - std::exp(-d.dwell_s / 240.0));
-        VisitConditions c{gamma, sigma, n, delta, t, -(work_total - k * d.dwell_s) - 60, static_cast<int>(log), rep,
-                          moisture, temp_c, (d.level + d.scale * sim) * sigma / 1800.0,
-                          d.speeds_rpm.front(), d.speeds_rpm.back(), d.scale,
+        VisitConditions c{gamma,
+                          sigma,
+                          n,
+                          delta,
+                          t,
+                          -(work_total - k * d.dwell_s) - 60,
+                          static_cast<int>(log),
+                          rep,
+                          moisture,
+                          temp_c,
+                          (d.level + d.scale * sim) * sigma / 1800.0,
+                          d.speeds_rpm.front(),
+                          d.speeds_rpm.back(),
+                          d.scale,
                           [&curve, &curve_sigma = curve.sigma_Pa, sigma](double g) {
                             return test_curve_at(curve, g * std::sqrt(curve_sigma / sigma));
                           }};

@@ -3,7 +3,6 @@
 // through the bundled emulator; then repeated noisy trials at the same truths over the rig's
 // eleven speeds, for the coverage of the 95 % intervals (printed; the README reports it).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <iostream>
 

@@ -3,7 +3,6 @@
 // through the bundled emulator: each true value inside its 95 % interval, and over repeated noisy
 // trials the intervals cover the truth in 90-99 % of trials.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -96,11 +95,11 @@ TEST_CASE("two parameters that move the curve alike are reported as trading off"
   e.particle_d_mm = d_mm;
   e.particle_density_kg_m3 = rho;
   std::vector<MeasuredPoint> m;
-  for (const double r : {20.0, 60.0, 120.0, 300.0}) m.push_back({r, sigma, 0.2 + 0.2 * 0.8 + 0.03 * (log_i_of(r) + 3), 0.005});
+  for (const double r : {20.0, 60.0, 120.0, 300.0})
+    m.push_back({r, sigma, 0.2 + 0.2 * 0.8 + 0.03 * (log_i_of(r) + 3), 0.005});
   const auto c = calibrate(e, m);
   CHECK(c.correlation(0, 1) < -0.9);
   bool warned = false;
   for (const auto& w : c.warnings) warned = warned || w.find("trade off") != std::string::npos;
   CHECK(warned);
 }
-

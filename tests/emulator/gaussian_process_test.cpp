@@ -2,12 +2,11 @@
 // marginal likelihood's gradient against finite differences, the closed-form leave-one-out against
 // a refit without the point, the nugget found from scatter of known size, and the coverage of its
 // 95 % bands on held-out points of a smooth function.
-#include <catch2/catch.hpp>
+#include "emulator/gaussian_process.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-
-#include "emulator/gaussian_process.hpp"
 
 using rheo::emulator::FitOptions;
 using rheo::emulator::GaussianProcess;

@@ -1,7 +1,6 @@
 #pragma once
 // Repeated noisy calibrations at a known truth, for the coverage of the 95 % intervals.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -18,8 +17,9 @@ struct Coverage {
 
 // Curves at `truth` with Gaussian noise of SD `noise` (+ the emulator's own uncertainty drawn per
 // point, as the likelihood assumes), calibrated `trials` times.
-inline void noisy_trials(const Emulator& e, double sigma, const std::map<std::string, double>& truth, const std::vector<double>& rates,
-                  double noise, int trials, std::uint64_t seed, Coverage& coverage, const CalibrationOptions& options) {
+inline void noisy_trials(const Emulator& e, double sigma, const std::map<std::string, double>& truth,
+                         const std::vector<double>& rates, double noise, int trials, std::uint64_t seed,
+                         Coverage& coverage, const CalibrationOptions& options) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0, 1);
   std::vector<double> x(e.inputs().size());
@@ -49,6 +49,5 @@ inline nlohmann::json read(const std::string& path) {
   in >> j;
   return j;
 }
-
 
 }  // namespace rheo::emulator::testing

@@ -69,7 +69,8 @@ inline std::pair<unsigned, unsigned> png_size(const fs::path& file) {
 
 // A 1280x900 screenshot of `url` into `png` (replaced); returns its width and height (0 x 0 if
 // Chromium wrote none).
-inline std::pair<unsigned, unsigned> take_screenshot(const std::string& url, const fs::path& png, const fs::path& profile_dir) {
+inline std::pair<unsigned, unsigned> take_screenshot(const std::string& url, const fs::path& png,
+                                                     const fs::path& profile_dir) {
   fs::remove(png);
   run_chromium(fmt::format("--virtual-time-budget=4000 --hide-scrollbars --window-size=1280,900 --screenshot={} {}",
                            png.string(), url),

@@ -10,14 +10,13 @@
 #include "live/run_feed.hpp"
 #include "live/web_view.hpp"
 #include "rig/simulated_rig.hpp"
+#include "run/auto_operator.hpp"
 #include "run/engine.hpp"
 #include "tests/run/short_plan.hpp"
-#include "run/auto_operator.hpp"
 
 namespace fs = std::filesystem;
 using namespace rheo;
 using namespace rheo::testing;
-
 
 int main() {
   if (!fs::exists(chromium)) {
@@ -49,7 +48,8 @@ int main() {
   const auto steps = run::expand_plan(plan).size();
   std::cout << "live page at " << view.url() << " after a dry run of " << steps << " steps, "
             << run_feed.points_published() << " points\n";
-  check(run_feed.points_published() == 4, fmt::format("{} points published (2 speeds x 2 repetitions)", run_feed.points_published()));
+  check(run_feed.points_published() == 4,
+        fmt::format("{} points published (2 speeds x 2 repetitions)", run_feed.points_published()));
 
   const auto dom = run_chromium(fmt::format("--virtual-time-budget=4000 --dump-dom {}", view.url()),
                                 out_dir / "chromium-profile-dryrun");

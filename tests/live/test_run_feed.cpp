@@ -2,7 +2,6 @@
 // means once the tare at the same setpoint is in, statuses counted as steps completed, and
 // events in words.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -36,9 +35,9 @@ TEST_CASE("a working speed becomes a point when its tare is recorded, by Eqs. 1-
   const auto& g = rig.geometry;
   const double Ro = g.outer_radius_mm / 1000, Ri = g.inner_radius_mm / 1000, L = g.moment_arm_mm / 1000;
   const double area = std::numbers::pi * (Ro * Ro - Ri * Ri);
-  const double sigma = (g.plate_weight_N + 20.0 - 1.5) / area;                                  // Eq. 1
+  const double sigma = (g.plate_weight_N + 20.0 - 1.5) / area;                                       // Eq. 1
   const double tau = 3 * (35.0 - 4.0) * L / (2 * std::numbers::pi * (Ro * Ro * Ro - Ri * Ri * Ri));  // Eq. 3
-  const double gamma_dot = std::numbers::pi * g.mean_diameter_mm * (100.0 / 60) / 3.1;         // Eq. 4
+  const double gamma_dot = std::numbers::pi * g.mean_diameter_mm * (100.0 / 60) / 3.1;               // Eq. 4
   CHECK(p.setpoint_rpm == 100);
   CHECK(p.rep == 1);
   CHECK(p.sigma_Pa == Approx(sigma).epsilon(1e-12));

@@ -2,7 +2,6 @@
 // parsing and its errors, every effect's parameters inside their ranges, and each mechanism in the
 // plant against a hand-computed value or an exact solution.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -20,7 +19,8 @@ using namespace rheo;
 namespace {
 
 const profile::RigProfile& rig() {
-  static const auto r = profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml");
+  static const auto r =
+      profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml");
   return r;
 }
 
@@ -82,11 +82,23 @@ TEST_CASE("a bad effect spec is refused naming the option, the id, the parameter
 }
 
 TEST_CASE("every effect is a catalogue id with parameters whose defaults lie in their ranges") {
-  const std::set<std::string> catalogue = {
-      "capillary_cohesion", "bridge_lubrication", "rate_dependent_friction", "rolling_resistance", "grain_softening",
-      "inertial_rheology", "cohesive_rheology", "shear_localisation", "dilatancy", "motor_slip", "seal_friction",
-      "wall_slip", "radial_rate_variation", "load_cell_drift", "centrifugal_vibration", "moisture_loss",
-      "frictional_heating"};
+  const std::set<std::string> catalogue = {"capillary_cohesion",
+                                           "bridge_lubrication",
+                                           "rate_dependent_friction",
+                                           "rolling_resistance",
+                                           "grain_softening",
+                                           "inertial_rheology",
+                                           "cohesive_rheology",
+                                           "shear_localisation",
+                                           "dilatancy",
+                                           "motor_slip",
+                                           "seal_friction",
+                                           "wall_slip",
+                                           "radial_rate_variation",
+                                           "load_cell_drift",
+                                           "centrifugal_vibration",
+                                           "moisture_loss",
+                                           "frictional_heating"};
   std::set<std::string> seen;
   REQUIRE(plant::effect_types().size() >= 10);
   for (const auto& t : plant::effect_types()) {
@@ -138,7 +150,8 @@ TEST_CASE("the seal's load part acts only with the plate on, its Stribeck part i
   run_at(p, 40, 80);
   const auto s = plant::steady_truth(rig(), {}, {}, 40);
   const double e = std::exp(-1.0);  // at n = v_S
-  CHECK(p.state().Ft_N == Approx(Ft_at_ratio(40, s.ratio, 0.1 * e + 0.02 * s.sigma_Pa / 1000 * (1 + 2 * e))).epsilon(1e-6));
+  CHECK(p.state().Ft_N ==
+        Approx(Ft_at_ratio(40, s.ratio, 0.1 * e + 0.02 * s.sigma_Pa / 1000 * (1 + 2 * e))).epsilon(1e-6));
   p.lift_plate();
   run_at(p, 40, 80);
   CHECK(p.state().Ft_N == Approx(s.tare_Ft_N + 0.1 * e).epsilon(1e-6));
@@ -190,7 +203,8 @@ TEST_CASE("the bed heats to T_amb + P/h under the shear power, and τ/σ falls w
   const double T = p.temperature_C();
   const auto s = plant::steady_truth(rig(), {}, {}, 300);
   const double ratio = s.ratio - 0.002 * (T - 22);
-  const double power_W = ratio * s.sigma_Pa * reduction::annulus_area_m2(rig().geometry) * std::numbers::pi * 0.095 * 300 / 60;
+  const double power_W =
+      ratio * s.sigma_Pa * reduction::annulus_area_m2(rig().geometry) * std::numbers::pi * 0.095 * 300 / 60;
   CHECK(T == Approx(22 + power_W / 0.5).epsilon(1e-4));
   CHECK(T > 40);
   CHECK(p.state().Ft_N == Approx(Ft_at_ratio(300, ratio)).epsilon(1e-4));
@@ -209,8 +223,8 @@ TEST_CASE("a bed at rest dries as Lewis's law and τ/σ follows its moisture") {
 }
 
 TEST_CASE("softening drops the contacts' friction as T passes Gordon–Taylor's Tg(X)") {
-  // Tg at 14 %: (0.86 · 410 + 4.3 · 0.14 · 136)/(0.86 + 4.3 · 0.14) − 273.15 = 434.47/1.462 − 273.15 = 24.0 °C; at 22 °C the
-  // Fermi share is 1/(1 + e^{(24.0 − 22)/8}) = 0.437.
+  // Tg at 14 %: (0.86 · 410 + 4.3 · 0.14 · 136)/(0.86 + 4.3 · 0.14) − 273.15 = 434.47/1.462 − 273.15 = 24.0 °C; at 22
+  // °C the Fermi share is 1/(1 + e^{(24.0 − 22)/8}) = 0.437.
   auto p = plant_with("grain_softening:friction_drop=0.1,width_K=8,bulk_per_contact=0.5");
   run_at(p, 5, 60);
   const auto s = plant::steady_truth(rig(), {}, {}, 5);

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -69,9 +68,11 @@ TEST_CASE("a profile error names the file, the line and the key") {
              Catch::Matches("bad.toml:\\d+: 'geometry.moment_arm_mm': missing key"));
   CHECK_THAT(error_of(with_line("parity = \"even\"", "parity = \"mark\"")),
              Catch::Contains("'amplifier.parity': expected \"none\", \"even\" or \"odd\", got \"mark\""));
-  CHECK_THAT(error_of(with_line("amplifier_channel = 1", "amplifier_channel = 0")),
-             Catch::Contains("'channels.tangential_force.amplifier_channel': channel 0 is already used by normal_force"));
-  CHECK_THAT(error_of(with_line("address = 1", "address = 20")), Catch::Contains("'drive.address': expected a single LECOM address"));
+  CHECK_THAT(
+      error_of(with_line("amplifier_channel = 1", "amplifier_channel = 0")),
+      Catch::Contains("'channels.tangential_force.amplifier_channel': channel 0 is already used by normal_force"));
+  CHECK_THAT(error_of(with_line("address = 1", "address = 20")),
+             Catch::Contains("'drive.address': expected a single LECOM address"));
   CHECK_THAT(error_of(with_line("inner_radius_mm = 44.0", "inner_radius_mm = 60.0")),
              Catch::Contains("'geometry.inner_radius_mm': expected inner_radius_mm < outer_radius_mm"));
   CHECK_THAT(error_of("[rig\nname = 1"), Catch::StartsWith("bad.toml:1: not valid TOML"));
@@ -93,8 +94,9 @@ TEST_CASE("amplifier assumptions can be overridden from the profile") {
   auto p = profile::parse_profile(text, "with-assumptions.toml");
   CHECK(p.amplifier.assumptions.at("ring_rows") == 20000);
   CHECK(p.amplifier.assumptions.at("bdr_code_76800") == 1416);
-  CHECK_THROWS_WITH(profile::parse_profile(read_file(kDefault) + "\n[amplifier.assumptions]\nring_rows = \"many\"\n", "bad.toml"),
-                    Catch::Matchers::Contains("'amplifier.assumptions.ring_rows'"));
+  CHECK_THROWS_WITH(
+      profile::parse_profile(read_file(kDefault) + "\n[amplifier.assumptions]\nring_rows = \"many\"\n", "bad.toml"),
+      Catch::Matchers::Contains("'amplifier.assumptions.ring_rows'"));
 }
 
 TEST_CASE("steady_state.drift_z is read when present, defaults to 4 when absent, and must not be negative") {

@@ -1,8 +1,7 @@
 // Cases: drawn as specified, reproducible from their seed, written with the truth apart, read back
 // through the forcelog reader unchanged, and reducible whatever the effect and design.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -109,7 +108,8 @@ TEST_CASE("a case is reproducible from its seed and changes with it", "[prove]")
   CHECK_FALSE(tiny.truth.detectable);
   CHECK_FALSE(tiny.truth.identifiable);
   CHECK(tiny.truth.signal_ratio < 0.003);
-  CHECK(std::any_of(tiny.truth.expected.begin(), tiny.truth.expected.end(), [](const auto& e) { return e.verdict == "none"; }));
+  CHECK(std::any_of(tiny.truth.expected.begin(), tiny.truth.expected.end(),
+                    [](const auto& e) { return e.verdict == "none"; }));
   const auto big = make_case({"centrifugal_vibration", 0.08, "two_heights", 9}, curve, rig);
   CHECK(big.truth.identifiable);
   CHECK(big.truth.signal_ratio > 0.01);

@@ -1,8 +1,7 @@
 // Each hidden effect moves what its mechanism says it moves, seen through the whole chain
 // (record_log -> rheo-forcelog/1 in memory -> reduction::reduce_log), on the synthetic test curve.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 
@@ -96,8 +95,10 @@ TEST_CASE("capillary cohesion raises τ/σ more at low σ, as 1/σ", "[prove]") 
 
   // Formation-limited bridges: the cohesion is lost above γ̇* = k_t/τ_f.
   h.formation_time_s = h.contact_time_k / 50;
-  const double slow = bed_ratio(h, {}, curve, m, 5, 7600, 14, 22, 14) - bed_ratio(Hidden{}, {}, curve, m, 5, 7600, 14, 22, 14);
-  const double fast = bed_ratio(h, {}, curve, m, 500, 7600, 14, 22, 14) - bed_ratio(Hidden{}, {}, curve, m, 500, 7600, 14, 22, 14);
+  const double slow =
+      bed_ratio(h, {}, curve, m, 5, 7600, 14, 22, 14) - bed_ratio(Hidden{}, {}, curve, m, 5, 7600, 14, 22, 14);
+  const double fast =
+      bed_ratio(h, {}, curve, m, 500, 7600, 14, 22, 14) - bed_ratio(Hidden{}, {}, curve, m, 500, 7600, 14, 22, 14);
   CHECK(slow > 0.9 * 400 / 7600);
   CHECK(fast < 0.2 * 400 / 7600);
 }
@@ -126,7 +127,8 @@ TEST_CASE("motor slip lowers the true speed more at high torque, and the current
       REQUIRE(log.n_rpm[i] == log.setpoint_rpm[i]);
   auto mean_current = [](const RecordedLog& r, double rpm) {
     const auto& l = r.log;
-    const auto it = std::find_if(l.extra.begin(), l.extra.end(), [](const auto& c) { return c.first == "drive_current_a"; });
+    const auto it =
+        std::find_if(l.extra.begin(), l.extra.end(), [](const auto& c) { return c.first == "drive_current_a"; });
     REQUIRE(it != l.extra.end());
     double sum = 0;
     int n = 0;
@@ -187,7 +189,8 @@ TEST_CASE("frictional heating warms the bed with the shear power and lowers τ/�
   const auto null = run(d, hidden("none"));
   const auto hot = run(d, h);
   CHECK(null.recorded.max_temperature_C > 24);  // the bed warms in every case ...
-  CHECK(null.ratio.at(300) == Approx(run(plain_design(), hidden("none")).ratio.at(300)).margin(0.004));  // ... the null does not care
+  CHECK(null.ratio.at(300) ==
+        Approx(run(plain_design(), hidden("none")).ratio.at(300)).margin(0.004));  // ... the null does not care
   CHECK(null.ratio.at(300) - hot.ratio.at(300) > 0.005);
   CHECK(null.ratio.at(5) - hot.ratio.at(5) < 0.5 * (null.ratio.at(300) - hot.ratio.at(300)));
   const auto& log = hot.recorded.log;
@@ -272,7 +275,7 @@ TEST_CASE("the bulk effects move τ/σ the way their laws say", "[prove]") {
 
   Hidden soft = hidden("grain_softening");
   soft.soft_friction_drop = 0.2;
-  CHECK(excess(soft, 50, 7600, 17) < excess(soft, 50, 7600, 11) - 0.05);  // wetter: Tg below the test temperature
+  CHECK(excess(soft, 50, 7600, 17) < excess(soft, 50, 7600, 11) - 0.05);   // wetter: Tg below the test temperature
   CHECK(excess(soft, 50, 7600, 14, 35) < excess(soft, 50, 7600, 14, 22));  // warmer: same
 
   Hidden roll = hidden("rolling_resistance");

@@ -32,9 +32,14 @@ TEST_CASE("right and wrong, case by case", "[prove]") {
   CHECK_FALSE(score_case(truth("motor_slip", 0.3), diagnosis("effect", {"wall_slip", "motor_slip"})).right);
   CHECK_FALSE(score_case(truth("motor_slip", 0.3), diagnosis("none")).right);
   // Unidentifiable naming the truth is right only where the design could not identify it.
-  CHECK(score_case(truth("capillary_cohesion", 100, false), diagnosis("unidentifiable", {"cohesive_rheology", "capillary_cohesion"})).right);
-  CHECK_FALSE(score_case(truth("capillary_cohesion", 100, true), diagnosis("unidentifiable", {"cohesive_rheology", "capillary_cohesion"})).right);
-  CHECK_FALSE(score_case(truth("capillary_cohesion", 100, false), diagnosis("unidentifiable", {"cohesive_rheology"})).right);
+  CHECK(score_case(truth("capillary_cohesion", 100, false),
+                   diagnosis("unidentifiable", {"cohesive_rheology", "capillary_cohesion"}))
+            .right);
+  CHECK_FALSE(score_case(truth("capillary_cohesion", 100, true),
+                         diagnosis("unidentifiable", {"cohesive_rheology", "capillary_cohesion"}))
+                  .right);
+  CHECK_FALSE(
+      score_case(truth("capillary_cohesion", 100, false), diagnosis("unidentifiable", {"cohesive_rheology"})).right);
   // Naming it outright is right even where the design was blind.
   CHECK(score_case(truth("capillary_cohesion", 100, false), diagnosis("effect", {"capillary_cohesion"})).right);
   const auto named = score_case(truth("wall_slip", 0.1), diagnosis("unidentifiable", {"wall_slip"}));
@@ -50,9 +55,10 @@ TEST_CASE("right and wrong, case by case", "[prove]") {
 }
 
 TEST_CASE("the main parameter's relative error, by name or effect-qualified name", "[prove]") {
-  const auto a = score_case(truth("capillary_cohesion", 200, true, "cohesion_Pa"),
-                            diagnosis("effect", {"capillary_cohesion"},
-                                      {{"cohesion_Pa", {{"value", 250.0}, {"ci95_low", 200.0}, {"ci95_high", 300.0}, {"unit", "Pa"}}}}));
+  const auto a = score_case(
+      truth("capillary_cohesion", 200, true, "cohesion_Pa"),
+      diagnosis("effect", {"capillary_cohesion"},
+                {{"cohesion_Pa", {{"value", 250.0}, {"ci95_low", 200.0}, {"ci95_high", 300.0}, {"unit", "Pa"}}}}));
   REQUIRE(a.relative_error);
   CHECK(*a.relative_error == Approx(0.25));
   const auto b = score_case(truth("motor_slip", 0.5, true, "slip_rpm_per_N"),

@@ -1,7 +1,6 @@
 // End to end: logs generated from a stated bed model (examples/synthetic_rheometer) are reduced,
 // and the result must return the model's steady stresses, on both bundled rigs.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 
@@ -97,8 +96,8 @@ TEST_CASE("a work setpoint outside every tare is refused") {
   auto log = examples::generate_log(r, {}, {}, short_plan(r), "semolina");
   for (std::size_t i = 0; i < log.rows(); ++i)
     if (log.phase[i] == forcelog::Phase::tare && log.setpoint_rpm[i] == 300) log.phase[i] = forcelog::Phase::idle;
-  CHECK_THROWS_WITH(reduction::reduce_log(log, r),
-                    Contains("cannot correct the work segments at 300 rpm: no tare brackets 300 rpm (tares recorded at: 10, 50, 150 rpm)"));
+  CHECK_THROWS_WITH(reduction::reduce_log(log, r), Contains("cannot correct the work segments at 300 rpm: no tare "
+                                                            "brackets 300 rpm (tares recorded at: 10, 50, 150 rpm)"));
 }
 
 TEST_CASE("a work segment that never settles stops the reduction, or is left out on request") {
@@ -107,10 +106,11 @@ TEST_CASE("a work segment that never settles stops the reduction, or is left out
   log.source = "creep.csv";
   // Creep on the tangential cell during the second repetition at 50 rpm.
   for (std::size_t i = 0; i < log.rows(); ++i)
-    if (log.phase[i] == forcelog::Phase::work && log.setpoint_rpm[i] == 50 && log.rep[i] == 2) log.Ft_N[i] += 0.05 * log.t_s[i] - 0.05 * 300;
-  CHECK_THROWS_WITH(reduction::reduce_log(log, r),
-                    Contains("1 segment(s) never reach steady state") && Contains("creep.csv: work segment at 50 rpm (rep 2") &&
-                        Contains("Ft_N drifts"));
+    if (log.phase[i] == forcelog::Phase::work && log.setpoint_rpm[i] == 50 && log.rep[i] == 2)
+      log.Ft_N[i] += 0.05 * log.t_s[i] - 0.05 * 300;
+  CHECK_THROWS_WITH(reduction::reduce_log(log, r), Contains("1 segment(s) never reach steady state") &&
+                                                       Contains("creep.csv: work segment at 50 rpm (rep 2") &&
+                                                       Contains("Ft_N drifts"));
   reduction::ReduceOptions skip;
   skip.skip_unsteady = true;
   const auto out = reduction::reduce_log(log, r, skip);
@@ -150,7 +150,8 @@ TEST_CASE("moisture levels reduced together get a one-way ANOVA at every shared 
   const auto same = reduction::reduce_logs({a, b}, {r, r});
   int separated = 0;
   for (const auto& row : same.anova) {
-    UNSCOPED_INFO("p(ratio) at " << row.setpoint_rpm << " rpm = " << row.ratio->p_value << ", p(tau) = " << row.tau->p_value);
+    UNSCOPED_INFO("p(ratio) at " << row.setpoint_rpm << " rpm = " << row.ratio->p_value
+                                 << ", p(tau) = " << row.tau->p_value);
     separated += row.ratio->p_value < 0.01;
   }
   CHECK(separated == 0);

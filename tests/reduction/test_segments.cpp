@@ -22,8 +22,7 @@ forcelog::ForceLog log_of(const std::vector<double>& n_rpm, const std::vector<Ph
 
 TEST_CASE("segments are maximal runs of one phase and one rounded speed, revisits are repetitions") {
   const Phase W = Phase::work, T = Phase::tare, I = Phase::idle;
-  auto log = log_of({10.2, 9.9, 10.1, 20, 20, 0, 10, 10, 10, 20},
-                    {W, W, W, W, W, I, T, T, W, W});
+  auto log = log_of({10.2, 9.9, 10.1, 20, 20, 0, 10, 10, 10, 20}, {W, W, W, W, W, I, T, T, W, W});
   auto s = reduction::split_segments(log, 1.0);
   REQUIRE(s.size() == 6);
   CHECK(s[0].phase == W);
@@ -42,8 +41,8 @@ TEST_CASE("segments are maximal runs of one phase and one rounded speed, revisit
 }
 
 TEST_CASE("a measured speed that wobbles across a rounding boundary does not split the dwell") {
-  auto log = log_of({49.4, 49.6, 49.4, 49.7, 49.3, 100.2}, {Phase::work, Phase::work, Phase::work, Phase::work,
-                                                            Phase::work, Phase::work});
+  auto log = log_of({49.4, 49.6, 49.4, 49.7, 49.3, 100.2},
+                    {Phase::work, Phase::work, Phase::work, Phase::work, Phase::work, Phase::work});
   log.speed_is_measured = true;
   auto s = reduction::split_segments(log, 1.0);
   REQUIRE(s.size() == 2);

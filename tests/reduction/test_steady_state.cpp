@@ -1,6 +1,5 @@
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -91,8 +90,10 @@ TEST_CASE("a segment that never settles is refused, saying which channel and why
     const auto Fn = transient(5.0, 0.0, 1.0, 0.01, 60, 10, 6);
     auto v = detect(Fn, Ft);
     CHECK_FALSE(v.window);
-    CHECK_THAT(v.reason, Catch::Matches("never settles: Ft_N drifts \\+0\\.(19|20)\\d N over the last 10 s window \\(limit 0\\.050 N; "
-                                        "\\d+\\.\\d standard errors of the noise, limit 4\\)"));
+    CHECK_THAT(
+        v.reason,
+        Catch::Matches("never settles: Ft_N drifts \\+0\\.(19|20)\\d N over the last 10 s window \\(limit 0\\.050 N; "
+                       "\\d+\\.\\d standard errors of the noise, limit 4\\)"));
   }
   SECTION("scatter") {
     const auto Fn = transient(5.0, 0.0, 1.0, 0.5, 60, 10, 7);
@@ -141,7 +142,8 @@ Signal ar1_signal(double final_value, double start_value, double tau_s, double p
     const double t = i / rate_hz;
     if (i > 0) e = phi * e + std::sqrt(1 - phi * phi) * sd * gauss(rng);
     s.t.push_back(t);
-    const double deterministic = tau_s > 0 ? final_value + (start_value - final_value) * std::exp(-t / tau_s) : final_value;
+    const double deterministic =
+        tau_s > 0 ? final_value + (start_value - final_value) * std::exp(-t / tau_s) : final_value;
     s.y.push_back(deterministic + e);
   }
   return s;
@@ -202,11 +204,12 @@ TEST_CASE("a first-order transient (tau = 20 s) under AR(1) noise is refused unt
   std::sort(starts.begin(), starts.end());
   INFO("refused until 3 tau in " << refused << " of " << seeds << " seeds");
   WARN("transient: refused until 3 tau in " << refused << " of " << seeds << "; median start "
-       << (starts.empty() ? 0.0 : starts[starts.size() / 2]) << " s");
+                                            << (starts.empty() ? 0.0 : starts[starts.size() / 2]) << " s");
   CHECK(static_cast<double>(refused) / seeds >= 0.95);
 }
 
-TEST_CASE("the live check (trailing_window_unsteady) refuses the transient until 3 tau and accepts the stationary signal") {
+TEST_CASE(
+    "the live check (trailing_window_unsteady) refuses the transient until 3 tau and accepts the stationary signal") {
   // As the run engine calls it: after every amplifier block (here 0.2 s, two samples), on the
   // samples of the dwell so far.
   constexpr double tau_s = 20.0;
@@ -226,10 +229,11 @@ TEST_CASE("the live check (trailing_window_unsteady) refuses the transient until
     if (first_steady_s >= 3 * tau_s) ++refused;
     const auto S = ar1_signal(level_N, level_N, 0, phi, noise_sd_N, 60, rate_hz, 9000 + 2 * seed);
     const auto T = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 60, rate_hz, 9001 + 2 * seed);
-    if (!reduction::trailing_window_unsteady(S.t, {S.y, T.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria())) ++steady_at_end;
+    if (!reduction::trailing_window_unsteady(S.t, {S.y, T.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria()))
+      ++steady_at_end;
   }
-  WARN("live check: transient not called steady before 3 tau in " << refused << " of " << live_seeds
-                                                                 << "; stationary steady at 60 s in " << steady_at_end);
+  WARN("live check: transient not called steady before 3 tau in "
+       << refused << " of " << live_seeds << "; stationary steady at 60 s in " << steady_at_end);
   CHECK(refused >= live_seeds * 95 / 100);
   CHECK(steady_at_end >= live_seeds * 95 / 100);
 }

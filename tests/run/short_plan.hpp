@@ -23,7 +23,8 @@ record_s = 12
 mode = "automatic"
 record_s = 12
 [repetitions]
-count = )" + std::to_string(repetitions) + "\n" + more_tables;
+count = )" +
+         std::to_string(repetitions) + "\n" + more_tables;
 }
 
 }  // namespace rheo::testing

@@ -1,16 +1,15 @@
 // The real run engine and the real drivers against the simulated rig over ptys: a short plan
 // must complete, every row must be in the store, and its reduction must return the plant's input.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 
 #include "plant/bed_model.hpp"
 #include "reduction/reduce.hpp"
-#include "short_plan.hpp"
-#include "run/auto_operator.hpp"
 #include "rig/simulated_rig.hpp"
+#include "run/auto_operator.hpp"
 #include "run/engine.hpp"
+#include "short_plan.hpp"
 #include "store/forcelog_io.hpp"
 
 using namespace rheo;
@@ -21,7 +20,8 @@ using run::AutoOperator;
 }  // namespace
 
 TEST_CASE("a dry run of a short plan completes and its reduction returns the plant's input") {
-  const auto profile = profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml");
+  const auto profile =
+      profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml");
   rig::SimulatedRigOptions options;
   options.time_scale = 50;
   options.seed = 7;

@@ -3,9 +3,8 @@
 // that fails mid-run leaves the drive inhibited (never stopped normally) with every block before
 // the failure committed; a drive trip does the same; a plan that completes stops the drive
 // normally and records one steady event per dwell.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <stdexcept>
 
@@ -119,7 +118,8 @@ struct Bench {
 
 }  // namespace
 
-TEST_CASE("engine on fakes: an amplifier that fails mid-run leaves the drive inhibited and every earlier block stored") {
+TEST_CASE(
+    "engine on fakes: an amplifier that fails mid-run leaves the drive inhibited and every earlier block stored") {
   Bench bench("amplifier-fails");
   const std::size_t fail_at = 200;  // well into the first dwell (the prompts take a few blocks)
   FakeAmplifier amp(bench.rig, fail_at);

@@ -4,12 +4,11 @@
 // its first speed. Afterwards the simulated drive must be inhibited, not tripped: the child turns
 // the drive's communication monitoring off, so CE0 cannot be what stopped it. The control,
 // std::_Exit, skips every hook and must leave the drive enabled: it shows the check can fail.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -89,7 +88,8 @@ void check_inhibited_not_tripped(const ChildEnd& end) {
 
 }  // namespace
 
-TEST_CASE("run: std::exit mid-run leaves the simulated Lenze drive inhibited (the safety's atexit hook)", "[run][lenze][safety]") {
+TEST_CASE("run: std::exit mid-run leaves the simulated Lenze drive inhibited (the safety's atexit hook)",
+          "[run][lenze][safety]") {
   const ChildEnd end = run_child_against_rig("exit");
   INFO(end.log);
   REQUIRE(WIFEXITED(end.status));
@@ -98,7 +98,8 @@ TEST_CASE("run: std::exit mid-run leaves the simulated Lenze drive inhibited (th
   check_inhibited_not_tripped(end);
 }
 
-TEST_CASE("run: std::terminate mid-run leaves the simulated Lenze drive inhibited (the safety's terminate hook)", "[run][lenze][safety]") {
+TEST_CASE("run: std::terminate mid-run leaves the simulated Lenze drive inhibited (the safety's terminate hook)",
+          "[run][lenze][safety]") {
   const ChildEnd end = run_child_against_rig("terminate");
   INFO(end.log);
   REQUIRE(WIFSIGNALED(end.status));
@@ -107,7 +108,8 @@ TEST_CASE("run: std::terminate mid-run leaves the simulated Lenze drive inhibite
   check_inhibited_not_tripped(end);
 }
 
-TEST_CASE("run: control for the lenze exit hooks: std::_Exit runs no hook and leaves the drive enabled", "[run][lenze][safety]") {
+TEST_CASE("run: control for the lenze exit hooks: std::_Exit runs no hook and leaves the drive enabled",
+          "[run][lenze][safety]") {
   const ChildEnd end = run_child_against_rig("_Exit");
   INFO(end.log);
   REQUIRE(WIFEXITED(end.status));

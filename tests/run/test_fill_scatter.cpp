@@ -2,7 +2,6 @@
 // draws have the stated SDs over many seeds, τ/σ_n scatters as the model predicts through μ(I),
 // a seed reproduces its fills, and the plant answers with the bed of the latest fill.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -63,7 +62,8 @@ TEST_CASE("plant: fill-to-fill scatter of packing, mu_s and bed height has the s
   CHECK(h.mean == Approx(3.0).margin(0.003));
 }
 
-TEST_CASE("plant: tau/sigma_n scatters between fills by 1-3 % at low speed, as mu(I) predicts from the stated SDs", "[plant]") {
+TEST_CASE("plant: tau/sigma_n scatters between fills by 1-3 % at low speed, as mu(I) predicts from the stated SDs",
+          "[plant]") {
   const auto rig = rig_profile();
   const plant::PowderModel nominal;
   const plant::FillScatter scatter;
@@ -118,7 +118,8 @@ TEST_CASE("plant: a seed reproduces its fills, and another seed or the next fill
   }
 }
 
-TEST_CASE("plant: the rig plant answers with the latest fill's bed, and two plants with one seed fill alike", "[plant][rig]") {
+TEST_CASE("plant: the rig plant answers with the latest fill's bed, and two plants with one seed fill alike",
+          "[plant][rig]") {
   const auto rig = rig_profile();
   const plant::PowderModel nominal;
   const plant::SealFriction seal;

@@ -1,18 +1,16 @@
 // Reliability: kill -9 of `rheo dryrun` (and of `rheo acquire`) mid-run. The store must open, every block committed
 // before the kill must be intact (all streams the same length, readable end to end), and the run
 // must be marked aborted on the next open.
-#include <catch2/catch.hpp>
-
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "profile/rig_profile.hpp"
 #include "rig/simulated_rig.hpp"

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -85,7 +84,8 @@ TEST_CASE("plan errors name the file, the line and the key") {
         "plan.toml:8: 'speeds.rpm': expected a non-empty array of numbers");
   CHECK(error_of(replaced("count = 2", "count = 2.5")) ==
         "plan.toml:15: 'repetitions.count': expected a whole number from 1 to 100, got 2.5");
-  CHECK_THAT(error_of(replaced("[tare]\nmode = \"prompt\"\nrecord_s = 15\n", "")), Contains("'tare': missing table [tare]"));
+  CHECK_THAT(error_of(replaced("[tare]\nmode = \"prompt\"\nrecord_s = 15\n", "")),
+             Contains("'tare': missing table [tare]"));
   // A misspelt key or table is named, with what the table may hold.
   CHECK(error_of(replaced("record_s = 20", "recrod_s = 20")) ==
         "plan.toml:10: 'speeds.recrod_s': unknown key; [speeds] has if_unsteady, max_dwell_s, min_dwell_s, order, "
@@ -133,6 +133,7 @@ TEST_CASE("a plan that may not fit on the disk is said before it runs") {
   CHECK_FALSE(run::disk_space_warning(plan, rig, "out/x.sqlite", static_cast<std::uintmax_t>(needed) + 1));
   const auto warning = run::disk_space_warning(plan, rig, "out/x.sqlite", 5'000'000);
   REQUIRE(warning);
-  CHECK(*warning == "only 5.0 MB free where the store is (out/x.sqlite); the plan may record up to 22.4 MB. The run "
-                    "stops cleanly if the disk fills, but free space first");
+  CHECK(*warning ==
+        "only 5.0 MB free where the store is (out/x.sqlite); the plan may record up to 22.4 MB. The run "
+        "stops cleanly if the disk fills, but free space first");
 }

@@ -2,16 +2,14 @@
 // or stop as the plan says), a full disk, and a drive trip. Each ends with the simulated drive
 // inhibited, the stored streams consistent, and a message that says what happened.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <functional>
-
 #include <nlohmann/json.hpp>
 
-#include "short_plan.hpp"
-#include "run/auto_operator.hpp"
 #include "rig/simulated_rig.hpp"
+#include "run/auto_operator.hpp"
 #include "run/engine.hpp"
+#include "short_plan.hpp"
 #include "store/forcelog_io.hpp"
 
 using namespace rheo;
@@ -48,12 +46,13 @@ std::string plan_text(const std::string& faults_table = "") { return testing::sh
 struct Bench {
   explicit Bench(const std::string& name, store::OpenOptions store_options = {})
       : profile(profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml")),
-        rig(profile, [] {
-          rig::SimulatedRigOptions o;
-          o.time_scale = 50;
-          o.seed = 3;
-          return o;
-        }()),
+        rig(profile,
+            [] {
+              rig::SimulatedRigOptions o;
+              o.time_scale = 50;
+              o.seed = 3;
+              return o;
+            }()),
         db_path(prepare(name)),
         db(store::Store::open(db_path, store_options)),
         amp(daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link))),
@@ -70,7 +69,8 @@ struct Bench {
   run::RunOutcome run(const std::string& plan, run::RunObserver* observer) {
     run::EngineOptions options;
     options.device_clock_scale = rig.options().time_scale;
-    return run::execute_plan(run::parse_plan(plan, "faults.toml"), rig.profile(), *amp, *drive, db, op, observer, options);
+    return run::execute_plan(run::parse_plan(plan, "faults.toml"), rig.profile(), *amp, *drive, db, op, observer,
+                             options);
   }
 
   std::vector<std::string> event_kinds(store::RunId run) const {
@@ -107,7 +107,8 @@ TEST_CASE("amplifier link lost mid-run: reconnect, record the gap, continue, the
   Bench bench("link-lost-continue");
   // 1.5 s of a dead cable with a power cycle: longer than the drive's 1 s watchdog, and the
   // device comes back reset, so its samples in between are lost.
-  FaultDuringWork fault(4.0, [&] { bench.rig.amplifier().faults().disconnect_for(std::chrono::milliseconds(1500), true); });
+  FaultDuringWork fault(4.0,
+                        [&] { bench.rig.amplifier().faults().disconnect_for(std::chrono::milliseconds(1500), true); });
   const auto outcome = bench.run(plan_text(), &fault);
   INFO(outcome.reason);
   REQUIRE(fault.fired);
@@ -135,7 +136,8 @@ TEST_CASE("amplifier link lost mid-run: reconnect, record the gap, continue, the
 
 TEST_CASE("amplifier link lost mid-run with [faults] amplifier_link_lost = stop: stop, drive inhibited") {
   Bench bench("link-lost-stop");
-  FaultDuringWork fault(4.0, [&] { bench.rig.amplifier().faults().disconnect_for(std::chrono::milliseconds(1500), true); });
+  FaultDuringWork fault(4.0,
+                        [&] { bench.rig.amplifier().faults().disconnect_for(std::chrono::milliseconds(1500), true); });
   const auto outcome = bench.run(plan_text("[faults]\namplifier_link_lost = \"stop\"\n"), &fault);
   REQUIRE(fault.fired);
   CHECK(outcome.status == store::ExitStatus::failed);
@@ -156,7 +158,8 @@ TEST_CASE("the disk fills up mid-run: drive inhibited, clean stop, clear message
   const auto outcome = bench.run(plan_text(), nullptr);
   INFO(outcome.reason);
   CHECK(outcome.status == store::ExitStatus::failed);
-  CHECK_THAT(outcome.reason, Contains("disk holding the store is full") && Contains("committed before this one is intact"));
+  CHECK_THAT(outcome.reason,
+             Contains("disk holding the store is full") && Contains("committed before this one is intact"));
   CHECK(outcome.rows > 500);  // it did record for a while
   CHECK_FALSE(bench.rig.drive().state().controller_enable);
   CHECK_FALSE(bench.rig.drive().state().running);
@@ -182,7 +185,8 @@ TEST_CASE("a drive trip mid-run: stop, record the fault, say what it means, driv
   CHECK(outcome.status == store::ExitStatus::failed);
   CHECK_THAT(outcome.reason, Contains("the drive tripped") && Contains("Ixt overload") && Contains("reset the trip"));
   const auto events = bench.db.events(outcome.run);
-  const auto fault_event = std::find_if(events.begin(), events.end(), [](const auto& e) { return e.kind == "drive_fault"; });
+  const auto fault_event =
+      std::find_if(events.begin(), events.end(), [](const auto& e) { return e.kind == "drive_fault"; });
   REQUIRE(fault_event != events.end());
   CHECK_THAT(fault_event->payload_json, Contains("\"fault\":15"));
   CHECK(bench.has_event(outcome.run, "drive_inhibited"));

@@ -4,14 +4,13 @@
 // s_e^2 / (1 - phi^2); e.g. Flyvbjerg & Petersen 1989, or any text on AR(1)). Over many seeds the
 // true mean (0) must lie within +-1.96 SE in about 95 % of the series, and the SE must be right
 // on average; the naive SE of a correlated series fails the same check.
-#include <catch2/catch.hpp>
+#include "sim/block_average.hpp"
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include "sim/block_average.hpp"
 
 using rheo::sim::block_average;
 using rheo::sim::BlockAverage;
@@ -71,8 +70,8 @@ TEST_CASE("sim blocking: white noise has SE sigma/sqrt(n) and 95 % coverage", "[
 
 TEST_CASE("sim blocking: AR(1) phi = 0.9 has SE^2 sigma^2/n (1+phi)/(1-phi) and 95 % coverage", "[sim][blocking]") {
   const Coverage c = coverage(0.9, 16384, 2000);
-  INFO("coverage " << c.covered << ", naive " << c.naive_covered << ", se/true " << c.mean_se_ratio
-                   << ", blocks " << c.mean_blocks << ", plateau " << c.plateau);
+  INFO("coverage " << c.covered << ", naive " << c.naive_covered << ", se/true " << c.mean_se_ratio << ", blocks "
+                   << c.mean_blocks << ", plateau " << c.plateau);
   // 2000 seeds (binomial sd 0.5 %). Expected a little under 95 %: the chosen blocks keep a bias
   // ~ n_corr / B of the variance (se/true 0.975 here) and ~60 blocks make the ratio Student-t.
   CHECK(c.covered > 0.915);

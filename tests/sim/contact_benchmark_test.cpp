@@ -1,9 +1,9 @@
 // Contact-level benchmarks after Chung & Ooi (2011), Granular Matter 13:643, run by one generic
 // runner from the data files in contact_benchmarks/: each file names a scenario, its inputs, and
 // the expected values with their tolerance and the closed form they come from.
-#include <catch2/catch.hpp>
 #include <toml++/toml.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -137,7 +137,8 @@ Results normal_impact(const toml::table& t) {
   const double kinetic_before_J = kinetic_J(dem.particles());
   // A law with a range (a liquid bridge) still acts after the grains part: run until the gap is
   // beyond it (for contact-only laws, until they part, as before).
-  const double reach_m = dem.law().range_m(r * (wall_radius > 0 ? wall_radius : r) / (r + (wall_radius > 0 ? wall_radius : r)));
+  const double reach_m =
+      dem.law().range_m(r * (wall_radius > 0 ? wall_radius : r) / (r + (wall_radius > 0 ? wall_radius : r)));
   for (int k = 0; k < 10'000'000; ++k) {
     dem.step();
     const auto& q = dem.particles();
@@ -182,8 +183,10 @@ Results oblique_impact(const toml::table& t) {
     dem.step();
     const auto& q = dem.particles();
     const double overlap = q.radius_m[0] + q.radius_m[1] - std::hypot(q.x_m[0] - q.x_m[1], q.y_m[0] - q.y_m[1]);
-    if (overlap > 0) touched = true;
-    else if (touched) break;
+    if (overlap > 0)
+      touched = true;
+    else if (touched)
+      break;
   }
   const auto& q = dem.particles();
   Results out;
@@ -371,8 +374,8 @@ TEST_CASE("contact benchmarks from data files match their closed forms", "[sim][
     for (const auto& [key, node] : *expect) {
       const auto& row = *node.as_table();
       const std::string name(key.str());
-      INFO(entry.path().filename().string() << ": " << name << " ("
-           << row["formula"].value<std::string>().value_or("") << ")");
+      INFO(entry.path().filename().string()
+           << ": " << name << " (" << row["formula"].value<std::string>().value_or("") << ")");
       REQUIRE(got.count(name) == 1);
       const double expected = row["value"].value<double>().value();
       const double rel = row["rel_tol"].value<double>().value_or(0);

@@ -1,6 +1,5 @@
 // The contact law's parts one by one against hand-computed values, and the extension seam.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "core/error.hpp"
@@ -91,7 +90,7 @@ TEST_CASE("the law runs parts stage by stage and names the part that limits the 
   CHECK(dt < hertz_dt);
   CHECK(dt == Approx(hertz_dt * std::sqrt(2 * m.shear_modulus_Pa / (1 - m.poisson) / 3 /
                                           (8 * m.shear_modulus_Pa / (2 * (2 - m.poisson)))))
-                 .epsilon(1e-9));
+                  .epsilon(1e-9));
 }
 
 TEST_CASE("an unknown part name is an error listing the known ones", "[sim][contact]") {

@@ -5,7 +5,6 @@
 // mapping is for rigid grains; κ held, the only group left is I, up to gravity). Four seeds each;
 // the means must agree within 2.5 standard errors of their difference. Label slow: ~15 s of CPU.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -55,7 +54,7 @@ TEST_CASE("sim: a curve at 2 kPa predicts 4 kPa at the same inertial number", "[
   const Pooled mapped = tau_over_sigma(4000, rate_low_sigma * std::sqrt(2.0));
   const double se = std::hypot(at_2kPa.se, mapped.se);
   INFO("tau/sigma at 2 kPa, 600 1/s: " << at_2kPa.mean << " ± " << at_2kPa.se << "; at 4 kPa, 849 1/s: " << mapped.mean
-                                        << " ± " << mapped.se);
+                                       << " ± " << mapped.se);
   CHECK(std::abs(at_2kPa.mean - mapped.mean) < 2.5 * se);
   CHECK(se < 0.03);  // the comparison must be able to fail: a 10 % miss would show
 }

@@ -3,14 +3,14 @@
 // moisture, the lubrication dashpot and its time step, the rate-dependent friction replacing
 // Coulomb, the softening factors and their effect on the law; bad values refused; and a short
 // strip where strong bridges raise tau/sigma.
-#include <catch2/catch.hpp>
+#include "sim/moist_parts.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "sim/contact_registry.hpp"
 #include "sim/material_file.hpp"
-#include "sim/moist_parts.hpp"
 #include "sim/shear_cell.hpp"
 
 using namespace rheo::sim;
@@ -37,8 +37,10 @@ std::string error_of(const SimulationConfig& c) {
 
 }  // namespace
 
-TEST_CASE("moist contact parts: capillary_willett: F0 = 2 pi R_h Gamma cos(theta) with R_h = 2R* (pi d Gamma cos for equal grains)",
-          "[sim][contact][moist]") {
+TEST_CASE(
+    "moist contact parts: capillary_willett: F0 = 2 pi R_h Gamma cos(theta) with R_h = 2R* (pi d Gamma cos for equal "
+    "grains)",
+    "[sim][contact][moist]") {
   const Material m = wet(0.072, 30, 0.01);
   const CapillaryWillett bridge(bridge_liquid(m), m.surface_tension_N_m, 0);
   // Two equal grains of r = 90 um: R* = 45 um, R_h = 90 um;
@@ -118,7 +120,8 @@ TEST_CASE("moist contact parts: bridge_viscous: Pitois squeeze force, Goldman-Co
   // 6 pi 0.1 (2.5e-4)^2 (1e-3/1e-5) [1 - 1/sqrt(1 + 5.23599e-12/(pi 2.5e-4 1e-10))]^2 = 9.09074e-6 N
   CHECK(f.normal_N == Approx(9.09074e-6).epsilon(1e-5));
   // -6 pi 0.1 2.5e-4 2e-3 [(8/15) ln(25) + 0.9588] = -2.52163e-6 N
-  CHECK(f.tangential_N == Approx(-6 * M_PI * 0.1 * 2.5e-4 * 2e-3 * (8.0 / 15 * std::log(25.0) + 0.9588)).epsilon(1e-12));
+  CHECK(f.tangential_N ==
+        Approx(-6 * M_PI * 0.1 * 2.5e-4 * 2e-3 * (8.0 / 15 * std::log(25.0) + 0.9588)).epsilon(1e-12));
   CHECK(f.tangential_N == Approx(-2.52163e-6).epsilon(1e-5));
   // Below h_min the gap is h_min; beyond s_c nothing.
   CHECK(lub.normal_coefficient_Ns_m(r, -1e-6) == lub.normal_coefficient_Ns_m(r, 1e-7));
@@ -135,7 +138,8 @@ TEST_CASE("moist contact parts: bridge_viscous: Pitois squeeze force, Goldman-Co
   CHECK(lub.critical_time_step_s(s) == Approx(std::min(1e-6 / cn, 1e-6 / 3 / ct)));
 }
 
-TEST_CASE("moist contact parts: friction_rate replaces coulomb with mu_d + (mu_s - mu_d) exp(-v/v_c)", "[sim][contact][moist]") {
+TEST_CASE("moist contact parts: friction_rate replaces coulomb with mu_d + (mu_s - mu_d) exp(-v/v_c)",
+          "[sim][contact][moist]") {
   Material m;
   m.friction = 0.2;
   m.friction_mu_static = 0.5;
@@ -177,7 +181,8 @@ TEST_CASE("moist contact parts: softening: Gordon-Taylor Tg and the Fermi factor
   CHECK(adjusted.shear_modulus_Pa == Approx(m.shear_modulus_Pa * 0.7585052).epsilon(1e-6));
   CHECK(adjusted.friction == Approx(m.friction * 0.8658362).epsilon(1e-6));
   ContactLaw law = build_contact_law(m);
-  CHECK(law.part_names() == std::vector<std::string>{"softening", "hertz", "tsuji", "mindlin", "coulomb", "rolling_eq16"});
+  CHECK(law.part_names() ==
+        std::vector<std::string>{"softening", "hertz", "tsuji", "mindlin", "coulomb", "rolling_eq16"});
   // Hertz's step at a fixed force goes as E*^(-1/3): the softer grains get a longer step.
   Material dry = m;
   dry.extra_parts.clear();
@@ -196,7 +201,8 @@ TEST_CASE("moist contact parts: softening: Gordon-Taylor Tg and the Fermi factor
         Approx(1000).epsilon(1e-9));
 }
 
-TEST_CASE("moist contact parts: bad moist-grain values are refused naming the option and the range", "[sim][input][moist]") {
+TEST_CASE("moist contact parts: bad moist-grain values are refused naming the option and the range",
+          "[sim][input][moist]") {
   SimulationConfig c;
   c.cell.strip_length_mm = 29.85;
   REQUIRE(error_of(c).empty());
@@ -218,7 +224,8 @@ TEST_CASE("moist contact parts: bad moist-grain values are refused naming the op
         std::string::npos);
 }
 
-TEST_CASE("moist contact parts: a material file takes the moist-grain keys and names the key of a bad value", "[sim][input][moist]") {
+TEST_CASE("moist contact parts: a material file takes the moist-grain keys and names the key of a bad value",
+          "[sim][input][moist]") {
   SimulationConfig c;
   c.cell.strip_length_mm = 29.85;
   apply_material_text(R"([material]
@@ -254,7 +261,8 @@ friction-v-c = 0.03
                     Catch::Contains("surface-tension") && Catch::Contains("expected a number"));
 }
 
-TEST_CASE("moist contact parts: a strip with strong capillary bridges has a higher tau/sigma than the dry strip", "[sim][moist]") {
+TEST_CASE("moist contact parts: a strip with strong capillary bridges has a higher tau/sigma than the dry strip",
+          "[sim][moist]") {
   auto run = [](bool bridges, int threads = 1) {
     SimulationConfig c;
     c.numerics.threads = threads;

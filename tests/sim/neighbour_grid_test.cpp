@@ -1,11 +1,10 @@
 // The linked-cell search lists exactly the pairs a brute-force search finds, across the period.
-#include <catch2/catch.hpp>
+#include "sim/neighbour_grid.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <set>
-
-#include "sim/neighbour_grid.hpp"
 
 using namespace rheo::sim;
 

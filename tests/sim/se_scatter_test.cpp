@@ -6,7 +6,6 @@
 // Label slow: ~9 s of CPU. Measured 16 Dec 2026: seed sd 0.0137, rms SE 0.0111 (factor 1.23); the
 // solid fraction's seed sd 0.0080 against its rms SE 0.0020.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -57,8 +56,8 @@ TEST_CASE("sim: the blocked SE of tau/sigma matches the seed-to-seed scatter", "
   const double ratio_factor = sd(ratio) / rms(se);
   // The solid fraction's SE is of the time average of one bed; beds of different seeds differ by
   // more (their grains are other draws of the size distribution): reported, not asserted.
-  INFO("tau/sigma: seed sd " << sd(ratio) << ", rms SE " << rms(se) << " (factor " << ratio_factor
-                             << "); phi: seed sd " << sd(phi) << ", rms SE " << rms(phi_se));
+  INFO("tau/sigma: seed sd " << sd(ratio) << ", rms SE " << rms(se) << " (factor " << ratio_factor << "); phi: seed sd "
+                             << sd(phi) << ", rms SE " << rms(phi_se));
   CHECK(ratio_factor > 0.5);
   CHECK(ratio_factor < 2.0);
 }

@@ -1,7 +1,8 @@
 // The shear cell on a small strip: bad input refused before work, seeds reproduce bit for bit
 // (also across thread counts), blow-ups named, and the measurement helpers on known profiles.
-#include <catch2/catch.hpp>
+#include "sim/shear_cell.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
@@ -11,7 +12,6 @@
 #include "sim/curve.hpp"
 #include "sim/material_file.hpp"
 #include "sim/measurement.hpp"
-#include "sim/shear_cell.hpp"
 #include "sim/steady_state.hpp"
 
 using namespace rheo::sim;
@@ -217,17 +217,19 @@ TEST_CASE("compare interpolates on log rate and sums up R^2 and RMSE", "[sim][co
   CHECK_THROWS_WITH(simulated_points(nlohmann::json::parse(R"({"points": [{"ratio": 0.3}]})"), "s.json"),
                     Catch::Contains("points[0].gamma_dot_per_s"));
   // ratio_se is optional: read when present, nullopt when absent or null (an older file).
-  const auto with_se = simulated_points(nlohmann::json::parse(
-      R"({"points": [{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": 0.012}, {"gamma_dot_per_s": 20, "ratio": 0.31},
-                     {"gamma_dot_per_s": 30, "ratio": 0.32, "ratio_se": null}]})"), "s.json");
+  const auto with_se = simulated_points(
+      nlohmann::json::parse(
+          R"({"points": [{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": 0.012}, {"gamma_dot_per_s": 20, "ratio": 0.31},
+                     {"gamma_dot_per_s": 30, "ratio": 0.32, "ratio_se": null}]})"),
+      "s.json");
   REQUIRE(with_se.size() == 3);
   REQUIRE(with_se[0].ratio_se.has_value());
   CHECK(*with_se[0].ratio_se == 0.012);
   CHECK_FALSE(with_se[1].ratio_se.has_value());
   CHECK_FALSE(with_se[2].ratio_se.has_value());
-  CHECK_THROWS_WITH(simulated_points(nlohmann::json::parse(
-                        R"([{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": -1}])"), "s.json"),
-                    Catch::Contains("points[0].ratio_se"));
+  CHECK_THROWS_WITH(
+      simulated_points(nlohmann::json::parse(R"([{"gamma_dot_per_s": 10, "ratio": 0.3, "ratio_se": -1}])"), "s.json"),
+      Catch::Contains("points[0].ratio_se"));
 }
 
 TEST_CASE("sim: a point carries finite positive SEs, and a target SE runs a rate longer until it is met",

@@ -3,7 +3,6 @@
 // it). A small strip, three seeds per stiffness; every run is bit-reproducible, so this test is not
 // flaky: it fails only if the physics changes.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 

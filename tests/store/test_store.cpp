@@ -397,10 +397,23 @@ TEST_CASE("the visits of a reduction are stored with it and read back as written
   const auto file = dir.path / "runs.sqlite";
   ReductionRecord r;
   r.inputs = {InputRef{std::nullopt, "logs/semolina-14pct.csv", std::string(64, 'b')}};
-  VisitRecord up{.log_index = 0, .log_source = "logs/semolina-14pct.csv", .setpoint_rpm = 20, .rep = 1, .leg = "up",
-                 .visit_in_leg = 1, .t_begin_s = 30.2, .t_end_s = 44.8, .t_mid_s = 37.5, .elapsed_s = 37.5,
-                 .strain = 1234.5678901234567, .gamma_dot_per_s = 32.9, .sigma_Pa = 8318.25, .tau_Pa = 5084.125,
-                 .ratio = 0.6112, .ratio_se = 1.5e-4, .row_json = R"({"leg":"up","temp_c_mean":21.5})"};
+  VisitRecord up{.log_index = 0,
+                 .log_source = "logs/semolina-14pct.csv",
+                 .setpoint_rpm = 20,
+                 .rep = 1,
+                 .leg = "up",
+                 .visit_in_leg = 1,
+                 .t_begin_s = 30.2,
+                 .t_end_s = 44.8,
+                 .t_mid_s = 37.5,
+                 .elapsed_s = 37.5,
+                 .strain = 1234.5678901234567,
+                 .gamma_dot_per_s = 32.9,
+                 .sigma_Pa = 8318.25,
+                 .tau_Pa = 5084.125,
+                 .ratio = 0.6112,
+                 .ratio_se = 1.5e-4,
+                 .row_json = R"({"leg":"up","temp_c_mean":21.5})"};
   VisitRecord down = up;
   down.leg = "down";
   down.visit_in_leg = 0;
@@ -425,7 +438,8 @@ TEST_CASE("the visits of a reduction are stored with it and read back as written
   // reduction it came with is not stored either.
   auto bad = r;
   bad.visits[1].row_json = "{";
-  CHECK_THAT(message_of([&] { store.add_reduction(bad); }), Catch::Contains("visits.row_json: expected a JSON document"));
+  CHECK_THAT(message_of([&] { store.add_reduction(bad); }),
+             Catch::Contains("visits.row_json: expected a JSON document"));
   bad = r;
   bad.visits[0].leg = "sideways";
   CHECK_THAT(message_of([&] { store.add_reduction(bad); }), Catch::Contains("CHECK constraint failed"));

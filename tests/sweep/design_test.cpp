@@ -1,11 +1,11 @@
 // Reading design files: the agreed format, the points of each kind of design in parameter units,
 // and bad files refused naming the file, the line, the key and what was expected.
-#include <catch2/catch.hpp>
+#include "sweep/design.hpp"
 
+#include <catch2/catch.hpp>
 #include <string>
 
 #include "core/error.hpp"
-#include "sweep/design.hpp"
 
 using namespace rheo::sweep;
 using Catch::Matchers::Contains;
@@ -118,8 +118,7 @@ mu = 0.3
 TEST_CASE("bad design files are refused naming the file, the key and what was expected") {
   CHECK_THAT(error_of(replaced(good, "design = \"sobol\"", "design = \"grid\"")),
              Contains("d.toml:4") && Contains("sweep.design") && Contains("\"sobol\", \"lhs\" or \"points\""));
-  CHECK_THAT(error_of(replaced(good, "points = 4", "points = 0")),
-             Contains("sweep.points") && Contains("[1, 100000]"));
+  CHECK_THAT(error_of(replaced(good, "points = 4", "points = 0")), Contains("sweep.points") && Contains("[1, 100000]"));
   CHECK_THAT(error_of(replaced(good, "low = 0.1\nhigh = 0.9", "low = 0.9\nhigh = 0.1")),
              Contains("free.mu") && Contains("low < high") && Contains("low = 0.9"));
   CHECK_THAT(error_of(replaced(good, "[free.mu]", "[free.friction]")),
@@ -153,7 +152,7 @@ high = 0.9
 [[point]]
 mu = 0.95
 )";
-  CHECK_THAT(error_of(rows), Contains("d.toml:12") && Contains("point[1].mu") && Contains("[0.1, 0.9]") &&
-                                 Contains("0.95"));
+  CHECK_THAT(error_of(rows),
+             Contains("d.toml:12") && Contains("point[1].mu") && Contains("[0.1, 0.9]") && Contains("0.95"));
   CHECK_THAT(error_of(replaced(rows, "mu = 0.95", "mu-rol = 0.1")), Contains("point[1].mu") && Contains("missing"));
 }

@@ -1,10 +1,10 @@
 // `rheo store merge`: shards joined with each run once, and sources merge cannot carry refused.
-#include <catch2/catch.hpp>
+#include "sweep/merge.hpp"
 
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "store/store.hpp"
-#include "sweep/merge.hpp"
 #include "tests/store/temp_dir.hpp"
 
 using namespace rheo;
@@ -13,9 +13,8 @@ using Catch::Matchers::Contains;
 namespace {
 
 store::SimulationRecord dem_run(double mu, double rate) {
-  const nlohmann::json parameters = {{"material", {{"mu", mu}}},
-                                     {"numerics", {{"threads", 1}}},
-                                     {"sweep", {{"name", "s"}, {"point", 0}}}};
+  const nlohmann::json parameters = {
+      {"material", {{"mu", mu}}}, {"numerics", {{"threads", 1}}}, {"sweep", {{"name", "s"}, {"point", 0}}}};
   const nlohmann::json result = {{"points", {{{"gamma_dot_per_s", rate}, {"ratio", mu / 2}}}}};
   store::SimulationRecord r;
   r.kind = "dem-shear-cell-2d";

@@ -1,10 +1,11 @@
 // The runs of a sweep: one per point, normal stress and seed, each config built as `rheo
 // simulate` would build it, and the identity that recognises a run already stored.
+#include "sweep/plan.hpp"
+
 #include <catch2/catch.hpp>
 
 #include "core/error.hpp"
 #include "sim/curve.hpp"
-#include "sweep/plan.hpp"
 
 using namespace rheo::sweep;
 using Catch::Matchers::Contains;

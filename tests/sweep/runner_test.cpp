@@ -1,15 +1,14 @@
 // The runner's dispatch without MPI: a stand-in for another rank (it runs what it is given when
 // polled) must get runs, have its results stored by the runner, and be told to stop; a second
 // sweep over the same store finds nothing to do.
-#include <catch2/catch.hpp>
-
-#include <nlohmann/json.hpp>
+#include "sweep/runner.hpp"
 
 #include <algorithm>
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "store/store.hpp"
-#include "sweep/runner.hpp"
 #include "tests/store/temp_dir.hpp"
 
 using namespace rheo;

@@ -1,10 +1,9 @@
 // The unit-cube designs: Sobol points checked against the sequence's known first points, the
 // Latin hypercube against its defining property (one point in every slice of every dimension).
-#include <catch2/catch.hpp>
-
-#include <set>
-
 #include "sweep/space_filling.hpp"
+
+#include <catch2/catch.hpp>
+#include <set>
 
 using namespace rheo::sweep;
 

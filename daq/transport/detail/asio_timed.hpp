@@ -1,14 +1,13 @@
 #pragma once
 // Synchronous reads with a deadline on top of Asio's asynchronous operations: start the
 // operation, run the io_context for at most the timeout, cancel what has not completed.
-#include "daq/transport/detail/asio.hpp"
-
 #include <chrono>
 #include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
 
+#include "daq/transport/detail/asio.hpp"
 #include "daq/transport/transport.hpp"
 
 namespace rheo::daq::detail {

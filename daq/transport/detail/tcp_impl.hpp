@@ -1,6 +1,5 @@
 #pragma once
 #include "daq/transport/detail/asio.hpp"
-
 #include "daq/transport/tcp_transport.hpp"
 
 namespace rheo::daq {
