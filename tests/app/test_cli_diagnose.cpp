@@ -141,6 +141,7 @@ TEST_CASE("a dry run whose bed follows the simulated curve is stored, and its di
   // that follows the DEM curve (rheo dryrun --simulated), the store, then rheo diagnose --run.
   const auto db = out_dir / "dryrun.sqlite";
   const auto plan = out_dir / "short-plan.toml";
+  std::filesystem::create_directories(out_dir);  // ctest runs this case alone, before any other made it
   std::filesystem::remove(db);
   std::ofstream(plan) << "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
                          "[speeds]\nrpm = [5, 20, 50, 100, 200, 300]\nmin_dwell_s = 15\nrecord_s = 20\n"
