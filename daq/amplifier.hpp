@@ -4,7 +4,9 @@
 // (sample index / rate = time since the acquisition started), each with what happened on the
 // link while it was read. daq/spider8/amplifier.hpp puts the SPIDER8 driver behind it; a second
 // amplifier model is a new folder with its own adapter, not an engine edit.
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -43,6 +45,13 @@ struct AmplifierBlock {
   std::vector<double> physical;
   // What happened since the previous block (or since the session started, for the first).
   std::vector<AmplifierIncident> incidents;
+  // The rows the device still held beyond this block when it was last asked, and when it was asked
+  // (host clock): a reader that falls behind learns from them where the device's sample clock is
+  // now (first_sample + rows + backlog_rows, plus the time since), so that the engine files what it
+  // does (a new setpoint, a phase) under the sample index at which it happened, not under the old
+  // block it happens to be reading. Without `counted_at` the engine takes the block's end as "now".
+  std::uint64_t backlog_rows = 0;
+  std::optional<std::chrono::steady_clock::time_point> counted_at;
 
   double time_s(std::size_t row) const { return static_cast<double>(first_sample + row) / rate_hz; }
   std::size_t at(std::size_t row, std::size_t channel_position) const { return row * channels.size() + channel_position; }

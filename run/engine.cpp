@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "reduction/steady_state.hpp"
 #include "run/events.hpp"
 #include "run/recorder.hpp"
+#include "run/sample_schedule.hpp"
 
 namespace rheo::run {
 namespace {
@@ -75,7 +77,7 @@ class Engine {
   Engine(const Plan& plan, const profile::RigProfile& rig, daq::Amplifier& amp, daq::Drive& drive, store::Store& store,
          Operator& op, RunObserver* observer, const EngineOptions& options, store::RunId run)
       : plan_(plan), rig_(rig), op_(op), observer_(observer), options_(options), recorder_(store, run, rig), amp_(amp),
-        drive_(drive) {
+        drive_(drive), rate_hz_(rig.amplifier.sample_rate_hz) {
     amp_.while_waiting([this] { keep_drive_alive(); });
   }
   ~Engine() { amp_.while_waiting({}); }
@@ -96,6 +98,11 @@ class Engine {
       status_.step = i + 1;
       const Step& step = steps[i];
       status_.rep = step.rep;
+      if (step.rep != commanded_.latest().rep) {
+        Commanded next = commanded_.latest();
+        next.rep = step.rep;
+        commanded_.set(sample_now(), next);
+      }
       switch (step.kind) {
         case StepKind::prompt: run_prompt(step); break;
         case StepKind::dwell: run_dwell(step); break;
@@ -103,8 +110,14 @@ class Engine {
       }
     }
     set_speed(0);
-    phase_ = Phase::idle;
+    // Whatever the device measured up to the last setpoint is read and stored before the drive
+    // stops: a reader that fell behind leaves no backlog unrecorded.
+    const std::uint64_t last_sample = sample_now();
     status_.phase = StatusPhase::done;
+    while (next_sample_ < last_sample) {
+      acquire();
+      publish_status("plan complete; storing the amplifier's backlog");
+    }
     publish_status("plan complete");
     const auto outcome = drive_.stop();
     event(event::DriveStopped{outcome.acknowledged, outcome.broadcast_sent});
@@ -112,8 +125,9 @@ class Engine {
   }
 
   // The amplifier's driver calls back while it waits on the device (a reply, a reconnect that
-  // takes seconds); the drive hears from us at least every few hundred ms meanwhile, so that its
-  // communication watchdog (about 1 s) does not trip the motor while the amplifier link is down.
+  // takes seconds), and the engine calls it around each block's commit (SQLite on a loaded disk);
+  // the drive hears from us at least every few hundred ms meanwhile, so that its communication
+  // watchdog (about 1 s) does not trip the motor while the amplifier link is down.
   void keep_drive_alive() noexcept {
     if (std::chrono::steady_clock::now() - last_drive_contact_ < std::chrono::milliseconds(300)) return;
     try {
@@ -128,19 +142,64 @@ class Engine {
   daq::DriveStopOutcome inhibit_now() noexcept { return drive_.inhibit_now(); }
   std::int64_t rows() const { return recorder_.rows(); }
   std::uint64_t gaps() const { return gaps_; }
+  // An event now: at the device's sample index as far as the host can tell (sample_now()).
   template <class Payload>
   void event(const Payload& payload) {
-    emit(Payload::kind, payload);
+    event_at(sample_now(), payload);
+  }
+  // An event at amplifier sample `sample` (one the engine has read, or one it has yet to read).
+  template <class Payload>
+  void event_at(std::uint64_t sample, const Payload& payload) {
+    emit(Payload::kind, payload, sample);
   }
   template <class Payload>
-  void emit(EventKind kind, const Payload& payload) {
+  void emit(EventKind kind, const Payload& payload, std::uint64_t sample) {
     const std::string text = json(payload).dump();
-    recorder_.event(kind, text);
+    recorder_.event(kind, text, row_of(sample));
     if (observer_) observer_->on_event(kind, text);
   }
 
  private:
-  // Reads one amplifier block, records it, polls the drive; returns the amplifier time.
+  // What the engine commanded, filed with every row from the sample at which it was commanded.
+  struct Commanded {
+    Phase phase = Phase::idle;
+    double setpoint_rpm = 0;
+    int rep = 0;
+  };
+  // The drive's latest poll, filed with every row from the sample at which it was polled.
+  struct DriveReading {
+    double cell_rpm = 0, output_frequency_hz = 0;
+  };
+
+  // The device's sample clock now, as far as the host can tell: its count when last asked plus the
+  // time since on its clock (device seconds per host second: options_.device_clock_scale), never
+  // before the next sample to be read. The count is taken before the query was sent, so the
+  // estimate errs late by the query's latency, never early: a change is never dated before it
+  // happened.
+  std::uint64_t sample_now() const {
+    std::uint64_t now = std::max(next_sample_, device_sample_);
+    if (device_counted_at_) {
+      const double since_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - *device_counted_at_).count();
+      const double more = std::ceil(std::max(0.0, since_s) * options_.device_clock_scale * rate_hz_);
+      now = std::max(now, device_sample_ + static_cast<std::uint64_t>(more));
+    }
+    return now;
+  }
+  double sample_now_s() const { return static_cast<double>(sample_now()) / rate_hz_; }
+
+  // The stored row of amplifier sample `sample` (rows count the samples read; a gap's lost samples
+  // have none): for a sample not read yet, the row it will get if nothing is lost before it.
+  std::int64_t row_of(std::uint64_t sample) const {
+    const auto offset = static_cast<std::int64_t>(sample) - static_cast<std::int64_t>(next_sample_);
+    return std::max<std::int64_t>(0, recorder_.rows() + offset);
+  }
+
+  static std::uint64_t samples_in(double seconds, double rate_hz) {
+    return static_cast<std::uint64_t>(std::ceil(std::max(0.0, seconds) * rate_hz - 1e-9));
+  }
+
+  // Reads one amplifier block, records it, polls the drive; returns the time of its last row
+  // (amplifier time). Each row is filed under what held at its own sample index.
   double acquire() {
     if (options_.stop_requested && options_.stop_requested())
       throw RunStopped(store::ExitStatus::aborted, "stopped by the operator");
@@ -151,7 +210,7 @@ class Engine {
       using Kind = daq::AmplifierIncident::Kind;
       if (e.kind == Kind::gap || e.kind == Kind::overrun) ++gaps_;
       link_lost = link_lost || e.kind == Kind::link_lost;
-      emit(incident_event_kind(e.kind), event::AmplifierIncident{e.message, e.at_sample, e.lost_samples});
+      emit(incident_event_kind(e.kind), event::AmplifierIncident{e.message, e.at_sample, e.lost_samples}, next_sample_);
     }
     if (link_lost && plan_.stop_on_amplifier_link_loss)
       throw RunStopped(store::ExitStatus::failed,
@@ -165,7 +224,12 @@ class Engine {
     RecordedRows rows;
     std::vector<LiveSample> live;
     for (std::size_t r = 0; r < block.rows; ++r) {
+      const std::uint64_t sample = block.first_sample + r;
       const double t = block.time_s(r);
+      Commanded commanded = commanded_.at(sample);
+      // Past the end of the hold in progress (known before its rows are read): no longer its rows.
+      if (commanded.phase != Phase::idle && hold_last_sample_ && sample > *hold_last_sample_) commanded.phase = Phase::idle;
+      const DriveReading& drive = drive_readings_.at(sample);
       const double Fn = block.physical[block.at(r, pos_Fn_)], Ft = block.physical[block.at(r, pos_Ft_)];
       const double delta = block.physical[block.at(r, pos_delta_)];
       rows.t.push_back(t);
@@ -175,23 +239,35 @@ class Engine {
       // A drive without an encoder knows its speed only through the slip arithmetic; while it
       // holds a setpoint the setpoint is the record (rheo-forcelog/1 speed_source: setpoint) and
       // the estimate goes beside it.
-      const bool holding = phase_ != Phase::idle;
-      rows.n.push_back(holding ? setpoint_rpm_ : cell_rpm_);
-      rows.n_est.push_back(cell_rpm_);
-      rows.phase.push_back(phase_);
-      rows.setpoint.push_back(setpoint_rpm_);
-      rows.rep.push_back(status_.rep);
+      const bool holding = commanded.phase != Phase::idle;
+      rows.n.push_back(holding ? commanded.setpoint_rpm : drive.cell_rpm);
+      rows.n_est.push_back(drive.cell_rpm);
+      rows.phase.push_back(commanded.phase);
+      rows.setpoint.push_back(commanded.setpoint_rpm);
+      rows.rep.push_back(commanded.rep);
       rows.Fn_raw.push_back(block.raw[block.at(r, pos_Fn_)]);
       rows.Ft_raw.push_back(block.raw[block.at(r, pos_Ft_)]);
       rows.delta_raw.push_back(block.raw[block.at(r, pos_delta_)]);
-      rows.drive_hz.push_back(drive_hz_);
+      rows.drive_hz.push_back(drive.output_frequency_hz);
       live.push_back({t, Fn, Ft, delta, rows.n.back()});
-      if (holding) segment_.add(t, Fn, Ft, delta, setpoint_rpm_);
+      if (holding) {
+        segment_.add(t, Fn, Ft, delta, commanded.setpoint_rpm);
+        segment_last_sample_ = sample;
+      }
       last_delta_mm_ = delta;
     }
+    // The commit may wait on the disk; the drive's watchdog must not wait with it.
+    keep_drive_alive();
     recorder_.append(rows);
+    if (block.rows > 0) {
+      now_s_ = block.time_s(block.rows - 1);
+      next_sample_ = block.first_sample + block.rows;
+    }
+    device_sample_ = std::max(device_sample_, next_sample_ + block.backlog_rows);
+    device_counted_at_ = block.counted_at;
+    commanded_.forget_before(next_sample_);
+    drive_readings_.forget_before(next_sample_);
     if (observer_ && !live.empty()) observer_->on_samples(live);
-    if (block.rows > 0) now_s_ = block.time_s(block.rows - 1);
     poll_drive();
     status_.t_s = now_s_;
     return now_s_;
@@ -201,8 +277,8 @@ class Engine {
     last_drive_contact_ = std::chrono::steady_clock::now();
     const daq::DrivePoll reading = drive_.poll();
     cell_rpm_ = reading.cell_rpm;
-    drive_hz_ = reading.output_frequency_hz;
     at_setpoint_ = reading.at_setpoint;
+    drive_readings_.set(sample_now(), {reading.cell_rpm, reading.output_frequency_hz});
     if (reading.fault) {
       event(event::DriveFault{reading.fault->code, reading.fault->meaning});
       throw RunStopped(store::ExitStatus::failed, "the drive tripped: " + reading.fault->meaning +
@@ -211,23 +287,26 @@ class Engine {
     }
   }
 
+  // A new setpoint, filed from the sample at which the drive took it; the rows until then keep
+  // the previous one.
   void set_speed(double rpm) {
     drive_.set_cell_speed_rpm(rpm);
-    setpoint_rpm_ = rpm;
-    event(event::SpeedSet{rpm, drive_.frequency_for_cell_rpm(rpm)});
+    const std::uint64_t at = sample_now();
+    commanded_.set(at, {Phase::idle, rpm, commanded_.latest().rep});
+    event_at(at, event::SpeedSet{rpm, drive_.frequency_for_cell_rpm(rpm)});
   }
 
   void run_prompt(const Step& step) {
-    phase_ = Phase::idle;
     status_.phase = StatusPhase::prompt;
     status_.time_to_steady_s.reset();
     set_speed(0);
     event(event::Prompt{step.message, step.rep});
     publish_status(step.message);
-    const double opened = now_s_;
+    // Amplifier time since the prompt opened: rows from before it (a backlog) count as none.
+    const double opened = sample_now_s();
     for (;;) {
       const double t = acquire();
-      if (op_.prompt_done(step, t - opened, last_delta_mm_)) break;
+      if (op_.prompt_done(step, std::max(0.0, t - opened), last_delta_mm_)) break;
       publish_status(step.show_bed_height ? fmt::format("{} — δ = {:.2f} mm", step.message, last_delta_mm_) : step.message);
     }
     event(event::PromptDone{step.message, last_delta_mm_, step.plate_lifted});
@@ -237,9 +316,8 @@ class Engine {
   }
 
   void run_pause(const Step& step) {
-    phase_ = Phase::idle;
     status_.phase = StatusPhase::pause;
-    const double start = now_s_;
+    const double start = sample_now_s();
     event(event::Pause{step.duration_s});
     while (acquire() - start < step.duration_s) publish_status(step.message);
   }
@@ -254,19 +332,20 @@ class Engine {
   }
 
   // Idle rows until the drive reports the setpoint (its ramp generator's status bit) or its speed
-  // estimate agrees; both are read after the new setpoint was written.
+  // estimate agrees; both are read after the new setpoint was written. The timeout counts on the
+  // device's clock now, not on the (possibly old) rows read meanwhile.
   void ramp_to(const Step& step) {
-    phase_ = Phase::idle;
     status_.phase = StatusPhase::idle;
     status_.setpoint_rpm = step.setpoint_rpm;
     status_.time_to_steady_s.reset();  // unknown until the speed is reached
     set_speed(step.setpoint_rpm);
     publish_status(fmt::format("ramping to {:g} rpm", step.setpoint_rpm));
-    const double ramp_start = now_s_;
+    const double ramp_start = sample_now_s();
     const auto off_speed = [&] { return std::abs(cell_rpm_ - step.setpoint_rpm) > options_.speed_tolerance * step.setpoint_rpm; };
     acquire();
     while (!at_setpoint_ && off_speed()) {
-      if (acquire() - ramp_start > plan_.ramp_timeout_s) {
+      acquire();
+      if (sample_now_s() - ramp_start > plan_.ramp_timeout_s) {
         event(event::SpeedNotReached{step.setpoint_rpm, cell_rpm_});
         throw RunStopped(store::ExitStatus::failed,
                          fmt::format("the cell did not reach {:g} rpm within {:g} s (drive reports {:.1f} rpm)",
@@ -277,36 +356,57 @@ class Engine {
       event(event::SpeedEstimate{step.setpoint_rpm, cell_rpm_, 100.0 * (cell_rpm_ - step.setpoint_rpm) / step.setpoint_rpm});
   }
 
-  // The working (or tare) phase: rows of that phase until steady plus the record time, or until
-  // the longest dwell without becoming steady. Returns when it became steady (amplifier time).
+  // The working (or tare) phase: its rows are those from the sample at which the drive was seen
+  // at the setpoint; it lasts until steady plus the record time, or until the longest dwell without
+  // becoming steady, all counted in sample time on the rows of the phase themselves. A backlog of
+  // older rows read first is filed as what it was (the ramp) and judged by nothing. Returns when it
+  // became steady (amplifier time).
   std::optional<double> hold_and_record(const Step& step) {
-    phase_ = recorded_phase(step.phase);
-    status_.phase = phase_ == Phase::tare ? StatusPhase::tare : StatusPhase::work;
+    const Phase phase = recorded_phase(step.phase);
+    status_.phase = phase == Phase::tare ? StatusPhase::tare : StatusPhase::work;
     segment_.clear();
-    event(event::Phase{step.phase, step.setpoint_rpm, step.rep});
-    const double start = now_s_;
+    const std::uint64_t first_sample = sample_now();
+    commanded_.set(first_sample, {phase, step.setpoint_rpm, step.rep});
+    event_at(first_sample, event::Phase{step.phase, step.setpoint_rpm, step.rep});
+    const double start = static_cast<double>(first_sample) / rate_hz_;
     const double min_dwell = effective_min_dwell_s(plan_, rig_), max_dwell = effective_max_dwell_s(plan_, rig_);
-    const double record = phase_ == Phase::tare ? plan_.tare_record_s : plan_.record_s;
+    const double record = phase == Phase::tare ? plan_.tare_record_s : plan_.record_s;
+    hold_last_sample_ = first_sample + samples_in(max_dwell, rate_hz_);
+    // The phase's rows end at its last sample; the rows after it (still at the setpoint, until
+    // the next command) are idle.
+    const auto end_hold = [&] {
+      commanded_.set(*hold_last_sample_ + 1, {Phase::idle, step.setpoint_rpm, step.rep});
+      hold_last_sample_.reset();
+    };
     std::optional<double> steady_at;
     for (;;) {
-      const double t = acquire();
+      acquire();
+      if (segment_.t.empty()) {
+        publish_status("reading the amplifier's backlog");
+        continue;
+      }
+      const double t = segment_.t.back();
       const double elapsed = t - start;
       if (!steady_at && elapsed >= min_dwell &&
           !reduction::trailing_window_unsteady(segment_.t, {segment_.Fn, segment_.Ft}, {"Fn_N", "Ft_N"}, rig_.steady_state)) {
         steady_at = t;
-        event(event::Steady{step.setpoint_rpm, elapsed});
+        hold_last_sample_ = segment_last_sample_ + samples_in(record, rate_hz_);
+        event_at(segment_last_sample_, event::Steady{step.setpoint_rpm, elapsed});
       }
       status_.time_to_steady_s = steady_at ? std::optional<double>(0.0) : std::optional<double>(std::max(0.0, min_dwell - elapsed));
       publish_status(steady_at ? fmt::format("steady; recording {:.0f} s more", std::max(0.0, record - (t - *steady_at)))
                                : fmt::format("waiting for steady state ({:.0f} s)", elapsed));
-      if (steady_at && t - *steady_at >= record) return steady_at;
-      if (!steady_at && elapsed >= max_dwell) {
-        event(event::NotSteady{step.setpoint_rpm, elapsed});
-        if (plan_.stop_if_unsteady)
-          throw RunStopped(store::ExitStatus::failed,
-                           fmt::format("{} at {:g} rpm not steady after {:g} s", step.phase, step.setpoint_rpm, max_dwell));
-        return std::nullopt;
+      if (segment_last_sample_ < *hold_last_sample_) continue;
+      if (steady_at) {
+        end_hold();
+        return steady_at;
       }
+      event_at(segment_last_sample_, event::NotSteady{step.setpoint_rpm, elapsed});
+      end_hold();
+      if (plan_.stop_if_unsteady)
+        throw RunStopped(store::ExitStatus::failed,
+                         fmt::format("{} at {:g} rpm not steady after {:g} s", step.phase, step.setpoint_rpm, max_dwell));
+      return std::nullopt;
     }
   }
 
@@ -334,9 +434,16 @@ class Engine {
   Recorder recorder_;
   daq::Amplifier& amp_;
   daq::Drive& drive_;
+  const double rate_hz_;
   std::size_t pos_Fn_ = npos, pos_Ft_ = npos, pos_delta_ = npos;
-  Phase phase_ = Phase::idle;
-  double setpoint_rpm_ = 0, cell_rpm_ = 0, drive_hz_ = 0, now_s_ = 0, last_delta_mm_ = 0;
+  SampleSchedule<Commanded> commanded_{Commanded{}};
+  SampleSchedule<DriveReading> drive_readings_{DriveReading{}};
+  std::uint64_t next_sample_ = 0;    // the first sample not read yet
+  std::uint64_t device_sample_ = 0;  // the device's sample count when it was last asked
+  std::optional<std::chrono::steady_clock::time_point> device_counted_at_;
+  std::optional<std::uint64_t> hold_last_sample_;  // the last sample of the hold in progress
+  std::uint64_t segment_last_sample_ = 0;
+  double cell_rpm_ = 0, now_s_ = 0, last_delta_mm_ = 0;  // the drive's latest poll; the last row read
   bool at_setpoint_ = false;
   std::chrono::steady_clock::time_point last_drive_contact_{};
   SegmentReadings segment_;

@@ -59,8 +59,8 @@ void Recorder::append(const RecordedRows& r) {
   rows_ += static_cast<std::int64_t>(r.t.size());
 }
 
-void Recorder::event(EventKind kind, const std::string& payload_json) {
-  store_.add_event(run_, store::RunEvent{.sample_index = rows_, .kind = std::string(to_string(kind)), .payload_json = payload_json});
+void Recorder::event(EventKind kind, const std::string& payload_json, std::int64_t row) {
+  store_.add_event(run_, store::RunEvent{.sample_index = row, .kind = std::string(to_string(kind)), .payload_json = payload_json});
 }
 
 store::StreamId Recorder::add(const char* name, const char* unit, store::SampleType type, double rate,

@@ -29,8 +29,10 @@ class Recorder {
 
   // One block of rows, committed before the call returns.
   void append(const RecordedRows& rows);
-  // An event at the current row; the payload is the JSON of its event::* type (run/events.hpp).
-  void event(EventKind kind, const std::string& payload_json);
+  // An event at stored row `row` (the engine's row of the sample at which it happened: one of a
+  // block already stored, or one yet to come when the reader is behind the device); the payload is
+  // the JSON of its event::* type (run/events.hpp).
+  void event(EventKind kind, const std::string& payload_json, std::int64_t row);
   std::int64_t rows() const { return rows_; }
 
  private:

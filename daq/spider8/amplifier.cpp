@@ -41,6 +41,8 @@ AmplifierBlock Spider8Amplifier::read() {
   out.raw.assign(block.raw.begin(), block.raw.end());
   out.physical = block.physical;
   out.incidents.swap(pending_);
+  out.backlog_rows = block.rows_waiting;
+  out.counted_at = block.counted_at;
   return out;
 }
 

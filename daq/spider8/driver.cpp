@@ -571,6 +571,7 @@ SampleBlock Driver::read() {
   for (;;) {
     try {
       if (omb_in_flight_) restart_after_loss(DriverEvent::Kind::gap, "a measurement block was lost in transit");
+      const auto asked = std::chrono::steady_clock::now();
       const auto text = transact(command::msv_query());
       if (text == "?") {
         const int c = read_error_code(command::msv_query());
@@ -598,7 +599,10 @@ SampleBlock Driver::read() {
       if (st.rows > 0 && (st.rows >= target || st.status != 4)) {
         SampleBlock block;
         switch (read_rows(std::min(st.rows, max_rows), block)) {
-          case BlockOutcome::ok: return block;
+          case BlockOutcome::ok:
+            block.rows_waiting = static_cast<std::uint64_t>(std::max(0L, st.rows - static_cast<long>(block.rows)));
+            block.counted_at = asked;
+            return block;
           case BlockOutcome::refused: ++stats_.retries; continue;
           case BlockOutcome::reread: continue;
           case BlockOutcome::unknown:

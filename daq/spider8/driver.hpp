@@ -116,6 +116,10 @@ struct SampleBlock {
   std::vector<double> mV_per_V;
   std::vector<double> physical;
   std::vector<std::string> units;  // per channel: the calibration's unit, or "mV/V"
+  // Rows still in the device after this block when its MSV? was sent, and when that was (host
+  // clock, taken before the query so that "now" estimated from it is never early).
+  std::uint64_t rows_waiting = 0;
+  std::chrono::steady_clock::time_point counted_at{};
 
   double time_s(std::size_t row) const { return static_cast<double>(first_sample + row) / rate_hz; }
   std::size_t at(std::size_t row, std::size_t channel_position) const { return row * channels.size() + channel_position; }
