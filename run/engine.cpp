@@ -128,8 +128,8 @@ class Engine {
   // takes seconds), and the engine calls it around each block's commit (SQLite on a loaded disk);
   // the drive hears from us at least every few hundred ms meanwhile, so that its communication
   // watchdog (about 1 s) does not trip the motor while the amplifier link is down.
-  void keep_drive_alive() noexcept {
-    if (std::chrono::steady_clock::now() - last_drive_contact_ < std::chrono::milliseconds(300)) return;
+  void keep_drive_alive(std::chrono::milliseconds quiet_for = std::chrono::milliseconds(300)) noexcept {
+    if (std::chrono::steady_clock::now() - last_drive_contact_ < quiet_for) return;
     try {
       drive_.keep_alive();
       last_drive_contact_ = std::chrono::steady_clock::now();
@@ -256,8 +256,9 @@ class Engine {
       }
       last_delta_mm_ = delta;
     }
-    // The commit may wait on the disk; the drive's watchdog must not wait with it.
-    keep_drive_alive();
+    // The commit may wait on the disk (fsync under load): the drive hears from us just before it,
+    // so that the commit has nearly the whole watchdog time (about 1 s) to itself.
+    keep_drive_alive(std::chrono::milliseconds(100));
     recorder_.append(rows);
     if (block.rows > 0) {
       now_s_ = block.time_s(block.rows - 1);
