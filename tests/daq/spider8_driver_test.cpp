@@ -127,6 +127,40 @@ TEST_CASE("configured channels stream in mV/V and, through the calibration, in N
   amp.stop();
 }
 
+TEST_CASE("a reader that falls behind is told how many rows the device still holds, and since when") {
+  auto signals = std::make_shared<ConstantSignal>(std::map<int, double>{{0, 0.150}, {1, -0.6}, {2, 40.0}});
+  SimulatedRig rig(LinkKind::pty, {}, signals);
+  auto config = rig_config();
+  config.assumptions.max_values_per_omb = 30;  // 10 rows of 3 channels per block: a backlog stays
+  Driver amp(rig.host(), config);
+  amp.start_session();
+  amp.configure();
+  const auto started = std::chrono::steady_clock::now();
+  amp.start();
+  std::this_thread::sleep_for(1s);  // 50 rows at 50 Hz, read nothing
+  const auto b = amp.read();
+  const auto after = std::chrono::steady_clock::now();
+  CHECK(b.rows == 10);
+  CHECK(b.counted_at >= started);
+  CHECK(b.counted_at <= after);
+  // The device's count when asked: what it measured by then (give or take one row of timing).
+  const double measured = std::chrono::duration<double>(b.counted_at - started).count() * 50.0;
+  const double counted = static_cast<double>(b.first_sample + b.rows + b.rows_waiting);
+  CHECK(counted >= 45);
+  CHECK(counted <= measured + 2);
+  // The backlog goes as the reader catches up (10 rows a read, the device adding 50 a second),
+  // each block continuing the last.
+  std::uint64_t expected_first = b.first_sample + b.rows, least_waiting = b.rows_waiting;
+  for (int i = 0; i < 50 && least_waiting >= 10; ++i) {
+    const auto next = amp.read();
+    CHECK(next.first_sample == expected_first);
+    expected_first += next.rows;
+    least_waiting = std::min(least_waiting, next.rows_waiting);
+  }
+  CHECK(least_waiting < 10);
+  amp.stop();
+}
+
 TEST_CASE("taring zeroes the tare-enabled channels") {
   const auto kind = GENERATE(LinkKind::pty, LinkKind::loopback);
   INFO("link: " << to_string(kind));
