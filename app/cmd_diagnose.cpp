@@ -9,7 +9,10 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/dem_confirmation.hpp"
 #include "app/diagnose_curves.hpp"
+#include "app/emulator_curve.hpp"
+#include "app/emulator_file.hpp"
 #include "core/version.hpp"
 #include "diagnose/candidate.hpp"
 #include "diagnose/diagnosis.hpp"
@@ -30,10 +33,11 @@ struct DiagnoseArgs {
   std::vector<std::string> logs, simulated;
   std::vector<std::int64_t> runs;
   std::string material, profile, json_path, report_dir, db_path, suggest_plan;
+  std::string emulator, calibration;  // the baseline from the DEM emulator instead of DEM runs
   std::optional<int> dem_particles, dem_threads, dem_rates;
   std::optional<double> dem_strip_mm;
   std::uint64_t seed = 1;
-  bool skip_unsteady = false, quiet = false;
+  bool skip_unsteady = false, quiet = false, confirm_dem = false;
 };
 
 void write_text(const std::string& path, const std::string& text) {
@@ -76,9 +80,10 @@ std::string suggested_plan(const diagnose::Diagnosis& d, const std::vector<force
   double bed = std::round(delta * 10) / 10;
   int reps = 3;
   if (kind == "sigma_series") {
-    name = fmt::format("second normal stress: add a dead weight to the plate so that σ_n is about {:.0f} Pa (twice "
-                       "the recorded {:.0f} Pa), same speeds",
-                       2 * sigma, sigma);
+    name = fmt::format(
+        "second normal stress: add a dead weight to the plate so that σ_n is about {:.0f} Pa (twice "
+        "the recorded {:.0f} Pa), same speeds",
+        2 * sigma, sigma);
   } else if (kind == "bed_heights") {
     bed = std::round(delta * 20) / 10;
     name = fmt::format("second bed height: {:.1f} mm instead of {:.1f} mm, same speeds", bed, delta);
@@ -112,7 +117,8 @@ std::string suggested_plan(const diagnose::Diagnosis& d, const std::vector<force
 }
 
 void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
-  out << fmt::format("verdict: {}{}\n", d.verdict, d.effects.empty() ? "" : " — " + fmt::format("{}", fmt::join(d.effects, ", ")));
+  out << fmt::format("verdict: {}{}\n", d.verdict,
+                     d.effects.empty() ? "" : " — " + fmt::format("{}", fmt::join(d.effects, ", ")));
   if (d.mismatch) out << "where: " << d.mismatch->text << "\n";
   for (const auto& [name, p] : d.parameters)
     out << fmt::format("  {:<24} {:.4g} [{:.4g}, {:.4g}] {}\n", name, p.value, p.ci95_low, p.ci95_high, p.unit);
@@ -132,12 +138,23 @@ void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
 }
 
 void run_diagnose(const DiagnoseArgs& args) {
-  if (args.simulated.empty() && args.material.empty())
-    throw std::runtime_error("rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json) "
-                             "or --material FILE (rheo runs the DEM)");
+  if (args.simulated.empty() && args.material.empty() && args.calibration.empty())
+    throw std::runtime_error(
+        "rheo diagnose: give the simulation: --simulated CURVE.json (from rheo simulate --json), "
+        "--material FILE (rheo runs the DEM), or --emulator E with --material or --calibration");
+  if (!args.emulator.empty() && args.material.empty() && args.calibration.empty())
+    throw std::runtime_error(
+        "rheo diagnose: --emulator needs the parameters: --calibration C.json (rheo calibrate "
+        "--json) or --material FILE");
+  if (!args.calibration.empty() && args.emulator.empty())
+    throw std::runtime_error("rheo diagnose: --calibration needs --emulator E");
   if (args.logs.empty() && args.runs.empty())
     throw std::runtime_error("rheo diagnose: give force logs (LOG...) or stored runs (--run ID with --db)");
   if (!args.runs.empty() && args.db_path.empty()) throw std::runtime_error("rheo diagnose: --run needs --db");
+  if (args.confirm_dem && args.material.empty())
+    throw std::runtime_error(
+        "rheo diagnose: --confirm-dem needs --material FILE (the DEM is run again with the named "
+        "effect's contact part)");
   std::optional<store::Store> db;
   if (!args.db_path.empty()) db.emplace(store::Store::open(args.db_path));
   auto say = [&](const std::string& line) {
@@ -156,8 +173,9 @@ void run_diagnose(const DiagnoseArgs& args) {
   for (const auto& log : logs) rigs.push_back(profile::resolve_profile(args.profile.empty() ? log.rig : args.profile));
   for (std::size_t k = 1; k < logs.size(); ++k)
     if (rigs[k].id != rigs[0].id)
-      throw std::runtime_error(fmt::format("{}: recorded on rig '{}', but {} on '{}': diagnose logs of one rig together",
-                                           logs[k].source, rigs[k].id, logs[0].source, rigs[0].id));
+      throw std::runtime_error(
+          fmt::format("{}: recorded on rig '{}', but {} on '{}': diagnose logs of one rig together", logs[k].source,
+                      rigs[k].id, logs[0].source, rigs[0].id));
   reduction::ReduceOptions reduce_options;
   reduce_options.skip_unsteady = args.skip_unsteady;
   diagnose::DiagnosisInput input;
@@ -166,20 +184,32 @@ void run_diagnose(const DiagnoseArgs& args) {
   input.seed = args.seed;
   for (const auto& log : logs) {
     input.log_sources.push_back(log.source);
-    if (const auto* after = log.find_metadata("moisture_after_pct")) input.log_metadata_moisture_after[log.source] = *after;
+    if (const auto* after = log.find_metadata("moisture_after_pct"))
+      input.log_metadata_moisture_after[log.source] = *after;
   }
   if (input.visits.visits.empty())
     throw std::runtime_error(fmt::format("{}: no work segment with a steady window to diagnose", logs.front().source));
 
+  DemRequest dem_base;  // the DEM strip of --material, for the baseline and the confirmation
+  dem_base.material_file = args.material;
+  dem_base.profile = rigs.front().source_path.empty() ? rigs.front().id : rigs.front().source_path;
+  dem_base.particles = args.dem_particles;
+  dem_base.threads = args.dem_threads;
+  dem_base.strip_length_mm = args.dem_strip_mm;
+  if (args.dem_rates) dem_base.rates = std::max(3, *args.dem_rates);
   input.curves = curves_from_files(args.simulated);
-  if (input.curves.empty()) {
-    // The DEM at the recordings' median normal stress, over their rate range mapped to it.
+  if (input.curves.empty() && !args.emulator.empty()) {
+    // The emulator at the calibrated (or the material file's) parameters, at the recordings' median
+    // normal stress over their rate range mapped to it: a curve like a --simulated one.
+    const auto e = read_emulator(args.emulator);
     std::vector<double> sigma;
     for (const auto& v : input.visits.visits) sigma.push_back(v.stresses.sigma_Pa);
     std::nth_element(sigma.begin(), sigma.begin() + static_cast<long>(sigma.size() / 2), sigma.end());
-    DemRequest request;
-    request.material_file = args.material;
-    request.profile = rigs.front().source_path.empty() ? rigs.front().id : rigs.front().source_path;
+    EmulatorCurveRequest request;
+    request.parameters = e.fixed_parameters();
+    for (const auto& [k, v] : args.calibration.empty() ? parameters_from_material(args.material)
+                                                       : parameters_from_calibration(args.calibration))
+      request.parameters[k] = v;
     request.sigma_Pa = sigma[sigma.size() / 2];
     request.rate_low_per_s = 1e300;
     request.rate_high_per_s = 0;
@@ -188,20 +218,56 @@ void run_diagnose(const DiagnoseArgs& args) {
       request.rate_low_per_s = std::min(request.rate_low_per_s, g);
       request.rate_high_per_s = std::max(request.rate_high_per_s, g);
     }
-    request.particles = args.dem_particles;
-    request.threads = args.dem_threads;
-    request.strip_length_mm = args.dem_strip_mm;
-    if (args.dem_rates) request.rates = std::max(3, *args.dem_rates);
+    std::string at;
+    for (const auto& [k, v] : request.parameters) at += fmt::format("{}{}={:g}", at.empty() ? "" : " ", k, v);
+    const std::string source = fmt::format("emulator {} at {}", args.emulator, at);
+    say("rheo diagnose: the baseline from the " + source);
+    input.curves.push_back(emulator_curve(e, request, source));
+  }
+  if (input.curves.empty()) {
+    // The DEM at the recordings' median normal stress, over their rate range mapped to it.
+    std::vector<double> sigma;
+    for (const auto& v : input.visits.visits) sigma.push_back(v.stresses.sigma_Pa);
+    std::nth_element(sigma.begin(), sigma.begin() + static_cast<long>(sigma.size() / 2), sigma.end());
+    DemRequest request = dem_base;
+    request.sigma_Pa = sigma[sigma.size() / 2];
+    request.rate_low_per_s = 1e300;
+    request.rate_high_per_s = 0;
+    for (const auto& v : input.visits.visits) {
+      const double g = v.stresses.gamma_dot_per_s * std::sqrt(request.sigma_Pa / v.stresses.sigma_Pa);
+      request.rate_low_per_s = std::min(request.rate_low_per_s, g);
+      request.rate_high_per_s = std::max(request.rate_high_per_s, g);
+    }
     input.curves.push_back(dem_curve(request, db ? &*db : nullptr, say));
   }
 
   const diagnose::Diagnosis d = diagnose::diagnose(input);
   nlohmann::json j = diagnose::to_json(d);
-  j["inputs"] = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material}};
+  j["inputs"] = {{"logs", input.log_sources},
+                 {"simulated", args.simulated},
+                 {"material", args.material},
+                 {"emulator", args.emulator},
+                 {"calibration", args.calibration}};
   j["software_version"] = software_version();
+  std::optional<DemConfirmation> confirmation;
+  if (args.confirm_dem) {
+    confirmation = confirm_with_dem(d, input.visits, dem_base, db ? &*db : nullptr, say);
+    j["dem_confirmation"] = to_json(*confirmation);
+  }
 
   const bool stdout_taken = args.json_path == "-";
   if (!args.quiet) print_summary(d, stdout_taken ? std::cerr : std::cout);
+  if (!args.quiet && confirmation) {
+    auto& out = stdout_taken ? std::cerr : std::cout;
+    if (!confirmation->part.empty()) {
+      out << fmt::format("\n{:<18} {:>8} {:>8} {:>10}\n", "DEM confirmation", "RMSE", "R²", "raw RMSE");
+      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM", confirmation->before.rmse,
+                         confirmation->before.r_squared, confirmation->before.rmse_raw);
+      out << fmt::format("{:<18} {:>8.4f} {:>8.3f} {:>10.4f}\n", "DEM + " + confirmation->part,
+                         confirmation->after.rmse, confirmation->after.r_squared, confirmation->after.rmse_raw);
+    }
+    out << "\n" << confirmation->text << "\n";
+  }
   if (!args.json_path.empty()) write_text(args.json_path, j.dump(2) + "\n");
   if (!args.report_dir.empty()) {
     const std::filesystem::path dir(args.report_dir);
@@ -212,7 +278,11 @@ void run_diagnose(const DiagnoseArgs& args) {
     std::vector<std::string> names;
     for (const auto& log : logs) names.push_back(std::filesystem::path(log.source).filename().string());
     try {
-      const auto files = report::draw_figure(report::diagnosis_figure(d, names), dir / "diagnosis");
+      std::optional<report::DemOverlay> overlay;
+      if (confirmation && !confirmation->part.empty())
+        overlay = report::DemOverlay{confirmation->part, confirmation->before.fitted, confirmation->after.fitted};
+      const auto files =
+          report::draw_figure(report::diagnosis_figure(d, names, overlay ? &*overlay : nullptr), dir / "diagnosis");
       say(fmt::format("rheo diagnose: report in {}: diagnosis.json, visits.csv, {}, {}", dir.string(),
                       files.png.filename().string(), files.svg.filename().string()));
     } catch (const std::exception& e) {
@@ -230,8 +300,11 @@ void run_diagnose(const DiagnoseArgs& args) {
   if (db) {
     store::DiagnosisRecord rec;
     if (args.runs.size() == 1) rec.run = args.runs.front();
-    nlohmann::json parameters = {{"logs", input.log_sources}, {"simulated", args.simulated}, {"material", args.material},
-                                 {"seed", args.seed}, {"profile", rigs.front().id}};
+    nlohmann::json parameters = {{"logs", input.log_sources},
+                                 {"simulated", args.simulated},
+                                 {"material", args.material},
+                                 {"seed", args.seed},
+                                 {"profile", rigs.front().id}};
     rec.parameters_json = parameters.dump();
     rec.report_json = j.dump();
     const auto id = db->add_diagnosis(rec);
@@ -250,6 +323,10 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--run", args.runs, "stored runs (with --db) instead of, or beside, log files");
   cmd->add_option("--simulated", args.simulated, "simulated curves (rheo simulate --json): one, or one per log");
   cmd->add_option("--material", args.material, "material file: rheo runs the DEM itself (cached in --db)");
+  cmd->add_option("--emulator", args.emulator,
+                  "DEM emulator (rheo emulator build): the baseline from it, at --calibration's or --material's "
+                  "parameters, instead of DEM runs");
+  cmd->add_option("--calibration", args.calibration, "parameters for --emulator: the JSON of rheo calibrate --json");
   cmd->add_option("--profile", args.profile, "rig profile (file or id) instead of the logs' `rig`");
   cmd->add_option("--json", args.json_path, "write the diagnosis as JSON ('-' = standard output)");
   cmd->add_option("--report", args.report_dir, "folder for diagnosis.json, visits.csv and the figure (PNG, SVG)");
@@ -259,8 +336,12 @@ void add_diagnose_command(CLI::App& rheo) {
   cmd->add_option("--seed", args.seed, "seed of the fits' multiple starts");
   cmd->add_option("--dem-particles", args.dem_particles, "grains of the DEM strip (with --material)");
   cmd->add_option("--dem-threads", args.dem_threads, "threads of the DEM (with --material)");
-  cmd->add_option("--dem-strip-mm", args.dem_strip_mm, "length of the DEM strip (with --material; default a tenth of the annulus)");
+  cmd->add_option("--dem-strip-mm", args.dem_strip_mm,
+                  "length of the DEM strip (with --material; default a tenth of the annulus)");
   cmd->add_option("--dem-rates", args.dem_rates, "how many rates the DEM simulates (with --material; default 6)");
+  cmd->add_flag("--confirm-dem", args.confirm_dem,
+                "re-run the DEM of --material with the named effect's contact part at the fitted parameters and "
+                "report its fit to the recording before and after (cached in --db)");
   cmd->add_flag("--skip-unsteady", args.skip_unsteady, "leave out segments that never settle, instead of failing");
   cmd->add_flag("-q,--quiet", args.quiet, "print nothing but errors (and the JSON with --json -)");
   cmd->callback([] { run_diagnose(args); });

@@ -13,6 +13,7 @@
 #include "core/version.hpp"
 #include "profile/rig_profile.hpp"
 #include "sim/compare.hpp"
+#include "sim/config_options.hpp"
 #include "sim/curve.hpp"
 #include "sim/figure.hpp"
 #include "sim/lammps_input.hpp"
@@ -28,80 +29,12 @@ struct SimulateArgs {
   std::vector<double> rates{6, 20, 50, 75, 100, 125, 150, 190, 225, 260, 300, 375};
   std::string json_path, plot_path, db_path, lammps_dir;
   std::optional<std::uint64_t> steps;
-  std::optional<double> kappa;
-  std::optional<double> target_se;
   bool quiet = false;
-  // Overrides of the file, by option name.
-  std::map<std::string, double> numbers;
-  std::optional<int> particles, threads, steady_count;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::string> rolling_model;
-  std::optional<std::vector<std::string>> extra_parts;
-  bool force = false;
+  // Overrides of the file, by option name (sim/config_options.hpp, shared with `rheo sweep`).
+  sim::ConfigOverrides overrides;
 };
 
-struct NumberOption {
-  const char* name;
-  const char* help;
-  double* (*field)(sim::SimulationConfig&);
-};
-
-// Every numeric parameter that can be given on the command line as well as in the file.
-const std::vector<NumberOption>& number_options() {
-  using C = sim::SimulationConfig;
-  static const std::vector<NumberOption> options = {
-      {"--mu", "sliding friction coefficient", [](C& c) { return &c.material.friction; }},
-      {"--mu-rol", "rolling friction coefficient (Eq. 16 or Ai et al.)", [](C& c) { return &c.material.rolling_friction; }},
-      {"--rolling-damping", "eta_r of the Ai type C rolling dashpot", [](C& c) { return &c.material.rolling_damping; }},
-      {"--damping", "PFC local damping C (Eq. 18), 0 = off", [](C& c) { return &c.material.local_damping; }},
-      {"--restitution", "normal restitution coefficient e (viscous damping, LAMMPS tsuji); 1 = off", [](C& c) { return &c.material.restitution; }},
-      {"--shear-modulus-Pa", "grain shear modulus G", [](C& c) { return &c.material.shear_modulus_Pa; }},
-      {"--poisson", "grain Poisson ratio", [](C& c) { return &c.material.poisson; }},
-      {"--density", "grain density, kg/m3", [](C& c) { return &c.material.density_kg_m3; }},
-      {"--normal-stress-Pa", "servo target on the lid", [](C& c) { return &c.cell.normal_stress_Pa; }},
-      {"--diameter-min-mm", "smallest grain diameter", [](C& c) { return &c.cell.diameter_min_mm; }},
-      {"--diameter-max-mm", "largest grain diameter", [](C& c) { return &c.cell.diameter_max_mm; }},
-      {"--diameter-mean-mm", "mean grain diameter", [](C& c) { return &c.cell.diameter_mean_mm; }},
-      {"--diameter-sd-mm", "standard deviation of the grain diameter", [](C& c) { return &c.cell.diameter_sd_mm; }},
-      {"--thickness-mm", "out-of-plane thickness of the disks (mass and stress)", [](C& c) { return &c.cell.thickness_mm; }},
-      {"--strip-length-mm", "length of the periodic strip (default: pi d / 10 of the profile)", [](C& c) { return &c.cell.strip_length_mm; }},
-      {"--min-layer-diameters", "least settled layer thickness, in mean diameters", [](C& c) { return &c.cell.min_layer_diameters; }},
-      {"--lid-mass-factor", "lid mass / bed mass", [](C& c) { return &c.cell.lid_mass_factor; }},
-      {"--stiffness-scale", "G used = G * scale, for speed (kappa is reported)", [](C& c) { return &c.numerics.stiffness_scale; }},
-      {"--kappa-min", "rigid limit of kappa", [](C& c) { return &c.numerics.kappa_min; }},
-      {"--dt-fraction", "time step / critical time step", [](C& c) { return &c.numerics.time_step_fraction; }},
-      {"--transient-strain", "strain dropped after each rate change", [](C& c) { return &c.protocol.transient_strain; }},
-      {"--sample-strain", "strain between values of the steady criterion", [](C& c) { return &c.protocol.sample_strain; }},
-      {"--steady-tolerance", "steady when the last values agree within this fraction", [](C& c) { return &c.protocol.steady_tolerance; }},
-      {"--max-strain", "give up on steadiness after this strain", [](C& c) { return &c.protocol.max_strain; }},
-      {"--settle-time-s", "gravity settling time", [](C& c) { return &c.protocol.settle_time_s; }},
-      {"--compaction-time-s", "compaction time under the lid", [](C& c) { return &c.protocol.compaction_time_s; }},
-      // Moist grains: read by the parts named in --extra-parts (docs/dem.md, sim/moist_parts.hpp).
-      {"--moisture-pct", "grain moisture, wet basis % w/w (bridge volume, softening)", [](C& c) { return &c.material.moisture_pct; }},
-      {"--bound-water-pct", "bound water not in bridges, g per 100 g dry solid", [](C& c) { return &c.material.bound_water_pct; }},
-      {"--wet-contacts", "bridges sharing a grain's free water Z_w", [](C& c) { return &c.material.wet_contacts; }},
-      {"--liquid-density", "bridge liquid density, kg/m3", [](C& c) { return &c.material.liquid_density_kg_m3; }},
-      {"--bridge-volume-fraction", "bridge volume / volume of the sphere of radius 2R* (0 = from the moisture)", [](C& c) { return &c.material.bridge_volume_fraction; }},
-      {"--surface-tension", "surface tension of the bridge liquid, N/m", [](C& c) { return &c.material.surface_tension_N_m; }},
-      {"--contact-angle-deg", "contact angle of the bridge liquid, degrees", [](C& c) { return &c.material.contact_angle_deg; }},
-      {"--formation-time-s", "bridge formation time tau_f (0 = instant)", [](C& c) { return &c.material.formation_time_s; }},
-      {"--viscosity-Pa-s", "viscosity of the bridge liquid (bridge_viscous)", [](C& c) { return &c.material.viscosity_Pa_s; }},
-      {"--lubrication-min-gap-m", "roughness cut-off h_min of the lubrication force, m", [](C& c) { return &c.material.lubrication_min_gap_m; }},
-      {"--friction-mu-static", "mu_s of friction_rate (--mu is mu_d)", [](C& c) { return &c.material.friction_mu_static; }},
-      {"--friction-v-c", "slip speed v_c of friction_rate, m/s", [](C& c) { return &c.material.friction_v_c_m_s; }},
-      {"--softening-temperature-K", "grain temperature T (softening)", [](C& c) { return &c.material.softening_temperature_K; }},
-      {"--tg-solid-K", "Gordon-Taylor Tg of the dry solid, K", [](C& c) { return &c.material.tg_solid_K; }},
-      {"--tg-water-K", "Gordon-Taylor Tg of water, K", [](C& c) { return &c.material.tg_water_K; }},
-      {"--gordon-taylor-k", "Gordon-Taylor constant k", [](C& c) { return &c.material.gordon_taylor_k; }},
-      {"--softening-width-K", "width a_T of the Fermi drop, K", [](C& c) { return &c.material.softening_width_K; }},
-      {"--stiffness-ratio-rubbery", "stiffness far above Tg / the material's (glassy) stiffness", [](C& c) { return &c.material.stiffness_ratio_rubbery; }},
-      {"--friction-ratio-rubbery", "friction far above Tg / the material's friction", [](C& c) { return &c.material.friction_ratio_rubbery; }},
-  };
-  return options;
-}
-
-sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source,
-                                   profile::RigProfile& rig) {
+sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source, profile::RigProfile& rig) {
   sim::SimulationConfig config;
   rig = profile::resolve_profile(args.profile);
   source = "command line";
@@ -109,36 +42,14 @@ sim::SimulationConfig build_config(const SimulateArgs& args, std::string& source
     sim::apply_material_file(args.material_file, config);
     source = args.material_file + " and the command line";
   }
-  for (const auto& option : number_options()) {
-    const auto it = args.numbers.find(option.name);
-    if (it != args.numbers.end()) *option.field(config) = it->second;
-  }
-  if (args.particles) config.cell.particles = *args.particles;
-  if (args.threads) config.numerics.threads = *args.threads;
-  if (args.seed) config.numerics.seed = *args.seed;
-  if (args.steady_count) config.protocol.steady_count = *args.steady_count;
-  if (args.rolling_model) config.material.rolling_model = *args.rolling_model;
-  if (args.extra_parts) config.material.extra_parts = *args.extra_parts;
-  if (args.force) config.numerics.force = true;
+  sim::apply_overrides(args.overrides, config, "command line");
   // One tenth of the annulus (the paper's strip): pi d_mean / 10 of the rig's mean diameter.
   if (config.cell.strip_length_mm <= 0) config.cell.strip_length_mm = M_PI * rig.geometry.mean_diameter_mm / 10;
-  if (args.kappa) {
-    if (!(*args.kappa > 0)) throw InputError({"command line", 0, "--kappa"}, "expected a positive stiffness number");
-    config.numerics.stiffness_scale =
-        std::min(1.0, sim::stiffness_scale_for_kappa(config.material, *args.kappa, config.cell.normal_stress_Pa));
-  }
-  if (args.target_se) {
-    // Given on the command line it asks for a target: 0 (off, as in a file) is refused here.
-    if (!(*args.target_se > 0 && *args.target_se < 1))
-      throw InputError({"command line", 0, "--target-se"},
-                       fmt::format("expected a relative standard error of tau/sigma in (0, 1), e.g. 0.01 for 1 %, "
-                                   "got {}", *args.target_se));
-    config.protocol.target_se = *args.target_se;
-  }
   for (std::size_t k = 0; k < args.rates.size(); ++k)
     if (!(args.rates[k] > 0) || !std::isfinite(args.rates[k]))
-      throw InputError({"command line", 0, "--rates"},
-                       fmt::format("expected positive shear rates in 1/s, got {} at position {}", args.rates[k], k + 1));
+      throw InputError(
+          {"command line", 0, "--rates"},
+          fmt::format("expected positive shear rates in 1/s, got {} at position {}", args.rates[k], k + 1));
   if (args.rates.empty()) throw InputError({"command line", 0, "--rates"}, "expected at least one rate");
   sim::validate(config, source);
   return config;
@@ -166,8 +77,10 @@ void run_simulate(const SimulateArgs& args) {
     if (!args.quiet) std::cerr << line << "\n";
   };
   if (kappa < config.numerics.kappa_min)
-    std::cerr << fmt::format("rheo: warning: kappa = {:.0f} is below the rigid limit {:.0f} (--force given): "
-                             "the curve may depend on the stiffness\n", kappa, config.numerics.kappa_min);
+    std::cerr << fmt::format(
+        "rheo: warning: kappa = {:.0f} is below the rigid limit {:.0f} (--force given): "
+        "the curve may depend on the stiffness\n",
+        kappa, config.numerics.kappa_min);
   if (!args.lammps_dir.empty()) {
     sim::ShearCell cell(config, source);
     cell.settle();
@@ -185,15 +98,22 @@ void run_simulate(const SimulateArgs& args) {
     const auto particles = cell.flow_particles() + cell.wall_particles();
     const double rate = static_cast<double>(*args.steps) * static_cast<double>(particles) / wall_s;
     const double per_cpu_s = static_cast<double>(*args.steps) * static_cast<double>(particles) / timing.cpu_s;
-    nlohmann::json j = {{"steps", *args.steps}, {"wall_s", wall_s}, {"particle_steps_per_s", rate},
-                        {"cpu_s", timing.cpu_s}, {"particle_steps_per_cpu_s", per_cpu_s},
-                        {"particles", particles}, {"flow_particles", cell.flow_particles()},
-                        {"threads", config.numerics.threads}, {"kappa", kappa},
-                        {"time_step_s", cell.time_step_s()}, {"gamma_dot_per_s", args.rates.front()},
+    nlohmann::json j = {{"steps", *args.steps},
+                        {"wall_s", wall_s},
+                        {"particle_steps_per_s", rate},
+                        {"cpu_s", timing.cpu_s},
+                        {"particle_steps_per_cpu_s", per_cpu_s},
+                        {"particles", particles},
+                        {"flow_particles", cell.flow_particles()},
+                        {"threads", config.numerics.threads},
+                        {"kappa", kappa},
+                        {"time_step_s", cell.time_step_s()},
+                        {"gamma_dot_per_s", args.rates.front()},
                         {"software_version", software_version()}};
-    std::cout << fmt::format("{} steps of {} particles in {:.3f} s wall, {:.3f} s CPU: {:.4g} particle-steps/s "
-                             "({:.4g} per CPU second) on {} thread(s)\n",
-                             *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads);
+    std::cout << fmt::format(
+        "{} steps of {} particles in {:.3f} s wall, {:.3f} s CPU: {:.4g} particle-steps/s "
+        "({:.4g} per CPU second) on {} thread(s)\n",
+        *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads);
     if (!args.json_path.empty()) write_json(args.json_path, j);
     return;
   }
@@ -201,8 +121,8 @@ void run_simulate(const SimulateArgs& args) {
                   config.cell.particles, config.cell.strip_length_mm, kappa, config.numerics.stiffness_scale,
                   config.numerics.seed));
   const sim::Curve curve = sim::run_curve(config, args.rates, say);
-  std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n",
-                           rig.id, software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
+  std::cout << fmt::format("# DEM 2D shear cell, {} ({}), kappa = {:.0f}, dt = {:.3g} s ({}), seed {}\n", rig.id,
+                           software_version(), curve.kappa, curve.time_step_s, curve.limiting_part,
                            config.numerics.seed);
   // "± SE": the standard error of tau/sigma from blocking the recording window (sim/block_average.hpp);
   // "blocks" its effective number of independent blocks, marked * where the blocking criterion did
@@ -212,12 +132,12 @@ void run_simulate(const SimulateArgs& args) {
                            "tau/sig", "± SE", "blocks", "sigma_Pa", "tau_Pa", "phi", "I", "band_mm", "Z", "steps",
                            "steady", target ? " SE_target" : "");
   for (const auto& p : curve.points)
-    std::cout << fmt::format("{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "
-                             "{:>9} {}{}\n",
-                             p.gamma_dot_per_s, p.ratio, p.ratio_se, p.independent_blocks, p.se_plateau ? " " : "*",
-                             p.sigma_Pa, p.tau_Pa, p.solid_fraction, p.inertial_number, p.band_width_mm,
-                             p.coordination, p.steps, p.steady ? "yes" : "NO",
-                             target ? (p.target_se_met ? " met" : " NOT met (max-strain)") : "");
+    std::cout << fmt::format(
+        "{:>10.4g} {:>8.4f} {:>8.4f} {:>6}{} {:>10.1f} {:>10.1f} {:>7.4f} {:>9.3g} {:>8.3f} {:>6.2f} "
+        "{:>9} {}{}\n",
+        p.gamma_dot_per_s, p.ratio, p.ratio_se, p.independent_blocks, p.se_plateau ? " " : "*", p.sigma_Pa, p.tau_Pa,
+        p.solid_fraction, p.inertial_number, p.band_width_mm, p.coordination, p.steps, p.steady ? "yes" : "NO",
+        target ? (p.target_se_met ? " met" : " NOT met (max-strain)") : "");
   std::cout << fmt::format("# preparation {:.1f} s, shear {:.1f} s (wall clock, {} thread(s))\n",
                            curve.preparation_wall_s, curve.shear_wall_s, config.numerics.threads);
   nlohmann::json j = sim::curve_json(config, curve);
@@ -255,12 +175,12 @@ void run_compare(const std::string& measured_path, const std::string& simulated_
   const auto measured = sim::measured_points(read_json_file(measured_path), measured_path);
   const auto simulated = sim::simulated_points(read_json_file(simulated_path), simulated_path);
   const auto c = sim::compare(measured, simulated);
-  std::cout << fmt::format("{:>12} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "material", "moist_%", "rate_1/s",
-                           "measured", "simulated", "residual");
+  std::cout << fmt::format("{:>12} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "material", "moist_%", "rate_1/s", "measured",
+                           "simulated", "residual");
   for (const auto& p : c.points)
     std::cout << fmt::format("{:>12} {:>8.1f} {:>10.4g} {:>10.4f} {:>10.4f} {:>+10.4f}\n", p.measured.material,
-                             p.measured.moisture_pct, p.measured.gamma_dot_per_s, p.measured.ratio,
-                             p.simulated_ratio, p.residual);
+                             p.measured.moisture_pct, p.measured.gamma_dot_per_s, p.measured.ratio, p.simulated_ratio,
+                             p.residual);
   std::cout << fmt::format("R^2 = {:.4f}, RMSE = {:.4f} over {} points ({} outside the simulated rates, left out)\n",
                            c.r_squared, c.rmse, c.points.size(), c.outside_range);
   if (c.points.empty()) throw std::runtime_error("no measured rate lies inside the simulated range");
@@ -273,35 +193,39 @@ void run_compare(const std::string& measured_path, const std::string& simulated_
 void add_simulate_commands(CLI::App& rheo) {
   auto args = std::make_shared<SimulateArgs>();
   auto* simulate = rheo.add_subcommand("simulate", "predict the tau/sigma curve with the bundled 2D DEM shear cell");
-  simulate->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")->capture_default_str();
+  simulate->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")
+      ->capture_default_str();
   simulate->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
-  simulate->add_option("--rates", args->rates, "nominal shear rates, 1/s (v_x / gap)")->delimiter(',')->capture_default_str();
+  simulate->add_option("--rates", args->rates, "nominal shear rates, 1/s (v_x / gap)")
+      ->delimiter(',')
+      ->capture_default_str();
   simulate->add_option("--json", args->json_path, "write the curve (or the benchmark) as JSON; - = stdout");
   simulate->add_option("--plot", args->plot_path, "write the curve as a gnuplot figure (PNG and SVG)");
   simulate->add_option("--db", args->db_path, "store the run (parameters, seed, software version) in this database");
   simulate->add_option("--steps", args->steps, "benchmark: exactly N shear steps at the first rate after preparation");
-  simulate->add_option("--lammps", args->lammps_dir, "write LAMMPS inputs of the prepared strip into this folder and stop");
-  simulate->add_option("--kappa", args->kappa, "choose the stiffness scale that gives this kappa");
-  simulate->add_option("--target-se", args->target_se,
+  simulate->add_option("--lammps", args->lammps_dir,
+                       "write LAMMPS inputs of the prepared strip into this folder and stop");
+  simulate->add_option("--kappa", args->overrides.kappa, "choose the stiffness scale that gives this kappa");
+  simulate->add_option("--target-se", args->overrides.target_se,
                        "continue each rate (beyond the steady criterion) until the relative standard error of "
                        "tau/sigma is below this, up to --max-strain; e.g. 0.01");
-  simulate->add_option("--particles", args->particles, "number of flowing grains");
-  simulate->add_option("--seed", args->seed, "random seed (recorded)");
-  simulate->add_option("--threads", args->threads, "OpenMP threads");
-  simulate->add_option("--steady-count", args->steady_count, "successive values that must agree (paper: 10)");
-  simulate->add_option("--rolling-model", args->rolling_model, "eq16 | ai_a | ai_c | none");
+  simulate->add_option("--particles", args->overrides.particles, "number of flowing grains");
+  simulate->add_option("--seed", args->overrides.seed, "random seed (recorded)");
+  simulate->add_option("--threads", args->overrides.threads, "OpenMP threads");
+  simulate->add_option("--steady-count", args->overrides.steady_count, "successive values that must agree (paper: 10)");
+  simulate->add_option("--rolling-model", args->overrides.rolling_model, "eq16 | ai_a | ai_c | none");
   simulate
       ->add_option_function<std::vector<std::string>>(
-          "--extra-parts", [args](const std::vector<std::string>& names) { args->extra_parts = names; },
+          "--extra-parts", [args](const std::vector<std::string>& names) { args->overrides.extra_parts = names; },
           "contact parts added to the law (replaces the file's list), e.g. capillary_willett,bridge_viscous,"
           "friction_rate,softening")
       ->delimiter(',');
-  simulate->add_flag("--force", args->force, "accept a stiffness scale below the rigid limit");
+  simulate->add_flag("--force", args->overrides.force, "accept a stiffness scale below the rigid limit");
   simulate->add_flag("--quiet", args->quiet, "no progress lines");
-  for (const auto& option : number_options()) {
-    simulate->add_option_function<double>(option.name, [args, name = std::string(option.name)](const double& v) {
-      args->numbers[name] = v;
-    }, option.help);
+  for (const auto& option : sim::number_options()) {
+    simulate->add_option_function<double>(
+        option.name, [args, name = std::string(option.name)](const double& v) { args->overrides.numbers[name] = v; },
+        option.help);
   }
   simulate->callback([args] { run_simulate(*args); });
 

@@ -1,11 +1,11 @@
 // The diagnosis pipeline: visits → baseline → locate → candidates → selection → verdict → text.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "diagnose/baseline.hpp"
 #include "diagnose/candidate.hpp"
@@ -35,6 +35,9 @@ constexpr double isolated_outlier_robust_sd = 4.5;
 // τ/σ) to be named: below it, it is smaller than the rig's repeatability from fill to fill and
 // no lab decision would change.
 constexpr double minimum_footprint = 0.002;
+// ... or the predicted bed height by this much (RMS, mm): the visit scatter floor of the height
+// (model.hpp), below which a height change is the LVDT's resolution, not the bed [E].
+constexpr double minimum_height_footprint_mm = 0.003;
 
 VisitColumns columns(const DiagnosisInput& in) {
   const auto& visits = in.visits.visits;
@@ -45,10 +48,11 @@ VisitColumns columns(const DiagnosisInput& in) {
   if (in.rigs.empty()) throw std::runtime_error("diagnosis: no rig profile");
   for (std::size_t k = 1; k < in.rigs.size(); ++k) {
     if (in.rigs[k].id != in.rigs[0].id) {
-      throw std::runtime_error(fmt::format("{}: recorded on rig '{}', but {} was recorded on '{}'; diagnose logs of one "
-                                           "rig together",
-                                           k < in.log_sources.size() ? in.log_sources[k] : "log", in.rigs[k].id,
-                                           in.log_sources.empty() ? "the first log" : in.log_sources[0], in.rigs[0].id));
+      throw std::runtime_error(
+          fmt::format("{}: recorded on rig '{}', but {} was recorded on '{}'; diagnose logs of one "
+                      "rig together",
+                      k < in.log_sources.size() ? in.log_sources[k] : "log", in.rigs[k].id,
+                      in.log_sources.empty() ? "the first log" : in.log_sources[0], in.rigs[0].id));
     }
   }
   VisitColumns c;
@@ -77,6 +81,7 @@ VisitColumns columns(const DiagnosisInput& in) {
     c.n_rpm.push_back(v.n_rpm.mean);
     c.setpoint_rpm.push_back(v.setpoint_rpm);
     c.delta_mm.push_back(v.delta_mm.mean);
+    c.delta_se_mm.push_back(v.delta_mm.se);
     c.Ft_N.push_back(v.Ft_N.mean);
     c.Fn_N.push_back(v.Fn_N.mean);
     c.moisture_pct.push_back(v.moisture_pct.value_or(std::numeric_limits<double>::quiet_NaN()));
@@ -95,6 +100,10 @@ VisitColumns columns(const DiagnosisInput& in) {
     for (const auto& name : channel_names) c.channels[name].push_back(v.extra.at(name).mean);
   }
   c.fills = fill_id.size();
+  c.curves_give_solid_fraction = !in.curves.empty();
+  for (const auto& curve : in.curves)
+    for (const auto& p : curve.points)
+      if (!(p.solid_fraction > 0)) c.curves_give_solid_fraction = false;
   c.logs = logs;
   while (c.log_sources.size() < logs) c.log_sources.push_back(fmt::format("log {}", c.log_sources.size() + 1));
   c.moisture_after_pct.resize(logs);
@@ -166,10 +175,11 @@ std::vector<char> screen_outliers(const VisitColumns& v, std::vector<std::string
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (std::abs(dev[i]) > outlier_robust_sd * scale) {
       use[i] = 0;
-      notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
-                                  "robust SDs from its repetitions)",
-                                  v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
-                                  v.ratio[i], std::abs(dev[i]) / scale));
+      notes.push_back(
+          fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                      "robust SDs from its repetitions)",
+                      v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i], v.ratio[i],
+                      std::abs(dev[i]) / scale));
     }
   }
   return use;
@@ -201,10 +211,11 @@ void screen_isolated_outliers(const VisitColumns& v, const GlsFit& base, std::ve
     }
     if (!siblings || sibling_agrees) continue;
     use[i] = 0;
-    notes.push_back(fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
-                                "robust SDs from the calibrated simulation, its repetitions are not)",
-                                v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i],
-                                v.ratio[i], std::abs(r[i]) / scale));
+    notes.push_back(
+        fmt::format("{}: the visit at {:g} rpm, repetition {}, left out as an outlier (τ/σ {:.3f}, {:.1f} "
+                    "robust SDs from the calibrated simulation, its repetitions are not)",
+                    v.log_sources[static_cast<std::size_t>(v.log[i])], v.setpoint_rpm[i], v.rep[i], v.ratio[i],
+                    std::abs(r[i]) / scale));
   }
 }
 
@@ -218,15 +229,17 @@ FitSummary summary(const VisitColumns& v, const ModelFit& f, const std::vector<c
       ++n;
     }
   mean /= static_cast<double>(n);
-  double tot = 0;
+  double tot = 0, ss_marginal = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!use[i]) continue;
-    // Without the fills' own offsets: a mismatch that a fill offset absorbed is still a mismatch.
-    const double r = v.ratio[i] - f.gls.fitted[i];
+    const double r_marginal = v.ratio[i] - f.gls.fitted[i];
+    const double r = r_marginal - f.gls.fill_offset[static_cast<std::size_t>(v.fill[i])];
     ss += r * r;
+    ss_marginal += r_marginal * r_marginal;
     tot += (v.ratio[i] - mean) * (v.ratio[i] - mean);
   }
   s.rmse = std::sqrt(ss / static_cast<double>(n));
+  s.rmse_marginal = std::sqrt(ss_marginal / static_cast<double>(n));
   s.r_squared = tot > 0 ? 1 - ss / tot : 0;
   s.chi2_red = f.gls.chi2 / std::max(1.0, static_cast<double>(n) - f.parameters);
   s.bic = f.bic;
@@ -240,8 +253,11 @@ struct Tried {
   bool constrained = true;
   std::string why_not;
   double delta_bic = 0;
-  double footprint = 0;  // RMS change of the calibrated prediction, τ/σ
+  double footprint = 0;            // RMS change of the calibrated prediction, τ/σ
+  double height_footprint_mm = 0;  // RMS change of the predicted bed height
+  double height_heldout_mm = 0;
   bool supported = false;
+  bool material() const { return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm; }
 };
 
 std::string join(const std::vector<std::string>& v, const std::string& sep) {
@@ -278,6 +294,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   ModelFit base = fit_model(model, {}, use, options);
   base.heldout_rmse = heldout_rmse(model, base, folds, use, options);
   const double base_visit_heldout = heldout_rmse(model, base, visit_folds, use, options);
+  // The bed height is predicted from the other visits of the same fill (its level is the fill's own).
+  const double base_height_heldout = height_heldout_rmse(model, base, visit_folds, use, options);
   d.fit_before = summary(v, base, use);
 
   const Location where = locate(v, base, use);
@@ -285,7 +303,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   std::vector<Tried> tried;
   for (const auto& c : candidates()) {
-    Tried t{c.get(), {}, true, "", 0, 0, false};
+    Tried t{c.get(), {}, true, "", 0, 0, 0, 0, false};
     if (auto why = c->cannot_constrain(v)) {
       t.constrained = false;
       t.why_not = *why;
@@ -310,8 +328,18 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       ++n_used;
     }
     t.footprint = std::sqrt(footprint / static_cast<double>(std::max<std::size_t>(n_used, 1)));
-    const bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
-                          visit_heldout < heldout_improvement * base_visit_heldout;
+    bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
+                    visit_heldout < heldout_improvement * base_visit_heldout;
+    if (model.fits_heights()) {
+      double moved = 0;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (use[i]) moved += std::pow(t.fit.gls.height_fitted[i] - base.gls.height_fitted[i], 2);
+      t.height_footprint_mm = std::sqrt(moved / static_cast<double>(std::max<std::size_t>(n_used, 1)));
+      if (t.height_footprint_mm > 1e-6) {
+        t.height_heldout_mm = height_heldout_rmse(model, t.fit, visit_folds, use, options);
+        predicts = predicts || t.height_heldout_mm < heldout_improvement * base_height_heldout;
+      }
+    }
     t.supported = t.delta_bic <= name_threshold_bic && predicts;
     tried.push_back(std::move(t));
   }
@@ -322,10 +350,11 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   // The best explanation sets the size of the mismatch: when it moves the prediction by less than
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
   // would only be fitting the noise harder).
-  if (!supported.empty() && supported.front()->footprint < minimum_footprint) {
-    notes.push_back(fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
-                                "below the {:.3f} that a fill-to-fill repeatability allows: not named",
-                                supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
+  if (!supported.empty() && !supported.front()->material()) {
+    notes.push_back(
+        fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
+                    "below the {:.3f} that a fill-to-fill repeatability allows: not named",
+                    supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
     for (auto* t : supported) t->supported = false;
     supported.clear();
   }
@@ -419,6 +448,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       r.delta_bic = t.delta_bic;
       r.heldout_rmse = t.fit.heldout_rmse;
       r.footprint = t.footprint;
+      r.height_footprint_mm = t.height_footprint_mm;
+      r.height_heldout_mm = t.height_heldout_mm;
       r.supported = t.supported;
       for (std::size_t j = 0; j < t.fit.theta.size(); ++j) r.parameters[t.fit.specs[j].name] = t.fit.theta[j];
     }
@@ -432,8 +463,9 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   d.baseline = baseline.describe();
   d.baseline["calibration"] = {
       {"form", "τ/σ = a + b (τ/σ)_sim, one level a per simulated curve and one scale b (prior N(1, 0.3²))"},
-      {"rationale", "a 2D strip calibrated by hand never meets the 3D bed's level exactly, and the paper's free "
-                    "parameters (μ, μ_rol, damping) move mostly the level; a calibration offset is not missing physics"},
+      {"rationale",
+       "a 2D strip calibrated by hand never meets the 3D bed's level exactly, and the paper's free "
+       "parameters (μ, μ_rol, damping) move mostly the level; a calibration offset is not missing physics"},
       {"levels", base.gls.level},
       {"scale", base.gls.slope},
       {"visit_scatter_sd", base.noise.sigma_r},
@@ -453,14 +485,21 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       d.axis_label = a.unit.empty() ? a.label : a.label + " (" + a.unit + ")";
     }
     const auto& ax = d.mismatch->axis;
-    const std::map<std::string, const std::vector<double>*> columns_by_name = {
-        {"gamma_dot_per_s", &v.gamma_dot_per_s}, {"n_rpm", &v.n_rpm}, {"sigma_Pa", &v.sigma_Pa},
-        {"delta_mm", &v.delta_mm}, {"moisture_pct", &v.moisture_pct}, {"elapsed_s", &v.elapsed_s},
-        {"strain", &v.strain}};
-    if (const auto it = columns_by_name.find(ax); it != columns_by_name.end()) d.visit_axis = *it->second;
-    else if (v.channels.contains(ax)) d.visit_axis = v.channels.at(ax);
-    else if (ax == "leg") d.visit_axis.assign(v.leg.begin(), v.leg.end());
-    else if (ax == "rep") d.visit_axis.assign(v.rep.begin(), v.rep.end());
+    const std::map<std::string, const std::vector<double>*> columns_by_name = {{"gamma_dot_per_s", &v.gamma_dot_per_s},
+                                                                               {"n_rpm", &v.n_rpm},
+                                                                               {"sigma_Pa", &v.sigma_Pa},
+                                                                               {"delta_mm", &v.delta_mm},
+                                                                               {"moisture_pct", &v.moisture_pct},
+                                                                               {"elapsed_s", &v.elapsed_s},
+                                                                               {"strain", &v.strain}};
+    if (const auto it = columns_by_name.find(ax); it != columns_by_name.end())
+      d.visit_axis = *it->second;
+    else if (v.channels.contains(ax))
+      d.visit_axis = v.channels.at(ax);
+    else if (ax == "leg")
+      d.visit_axis.assign(v.leg.begin(), v.leg.end());
+    else if (ax == "rep")
+      d.visit_axis.assign(v.rep.begin(), v.rep.end());
   }
   d.predicted_before.resize(v.size());
   d.predicted_after.resize(v.size());
@@ -475,10 +514,13 @@ Diagnosis diagnose(const DiagnosisInput& input) {
                                  baseline.curves(), baseline.curves() == 1 ? "" : "s");
   text += fmt::format("Calibrated, the simulation gives RMSE {:.4f} in τ/σ (R² {:.3f}). ", d.fit_before.rmse,
                       d.fit_before.r_squared);
-  text += d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
+  text +=
+      d.mismatch ? d.mismatch->text + ". " : "The residuals show no structure along any axis beyond their scatter. ";
   if (d.verdict == "none") {
-    text += "No candidate effect earns its parameters (ΔBIC ≤ −14, a better held-out error and a footprint above the rig's repeatability): the calibrated "
-            "simulation explains these recordings.";
+    text +=
+        "No candidate effect earns its parameters (ΔBIC ≤ −14, a better held-out error and a footprint above the rig's "
+        "repeatability): the calibrated "
+        "simulation explains these recordings.";
   } else {
     std::vector<std::string> described;
     std::size_t offset = 0;
@@ -486,22 +528,24 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       const std::size_t k = term.candidate->variants(v).at(term.variant).parameters.size();
       const auto theta = std::span<const double>(after.theta).subspan(offset, k);
       const auto hw = half_widths(after);
-      described.push_back(term.candidate->id() + " (" +
-                          term.candidate->describe(term.variant, theta, std::span<const double>(hw).subspan(offset, k)) +
-                          ")");
+      described.push_back(
+          term.candidate->id() + " (" +
+          term.candidate->describe(term.variant, theta, std::span<const double>(hw).subspan(offset, k)) + ")");
       offset += k;
     }
     if (d.verdict == "effect") {
       text += fmt::format("Named: {}. ", join(described, " and "));
     } else {
-      text += fmt::format("The best candidates fit about equally well and these data cannot tell them apart: {}. To "
-                          "separate them: {}. ",
-                          join(d.effects, ", "), d.separating_measurement);
+      text += fmt::format(
+          "The best candidates fit about equally well and these data cannot tell them apart: {}. To "
+          "separate them: {}. ",
+          join(d.effects, ", "), d.separating_measurement);
     }
-    text += fmt::format("With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
-                        "against {:.4f}.",
-                        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic,
-                        d.fit_after.heldout_rmse, d.fit_before.heldout_rmse);
+    text += fmt::format(
+        "With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
+        "against {:.4f}.",
+        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic, d.fit_after.heldout_rmse,
+        d.fit_before.heldout_rmse);
   }
   std::vector<std::string> unconstrained;
   for (const auto& t : tried)

@@ -8,10 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "forcelog/force_log.hpp"
 #include "profile/rig_profile.hpp"
@@ -19,7 +18,7 @@
 
 namespace rheo::prove {
 
-// What to make: the hidden effect (an id of ../shared/reference/physics-catalogue.md, or "none"),
+// What to make: the hidden effect (an id of docs/reference/physics-catalogue.md, or "none"),
 // its size in the units of that effect's size parameter (effect_info(id)), the design by name
 // (design_names()), and the seed every other random choice of the case follows from.
 struct CaseSpec {
@@ -27,6 +26,12 @@ struct CaseSpec {
   double size = 0;
   std::string design = "standard";
   std::uint64_t seed = 1;
+  // When set, `size` is only a quantile carrier: make_case finds the effect's detection limit on
+  // this case's design and curve (the smallest size whose footprint exceeds what noise and
+  // calibration hide) and draws the size log-uniformly from there to the range's top, by the
+  // quantile `size` has in [size_min, size_max]. An effect invisible even at the top keeps the
+  // drawn size (its right answer is then `none`).
+  bool above_detection_limit = false;
 };
 
 // One acceptable answer of a diagnosis: verdict "none" | "effect" | "unidentifiable", naming
@@ -39,19 +44,22 @@ struct ExpectedVerdict {
 struct Truth {
   std::string effect = "none";
   double size = 0;
-  std::string size_parameter;  // the physical main parameter, e.g. "cohesion_Pa"
-  std::string size_unit;       // e.g. "Pa"
-  bool identifiable = true;    // design_separates && detectable
+  std::string size_parameter;    // the physical main parameter, e.g. "cohesion_Pa"
+  std::string size_unit;         // e.g. "Pa"
+  bool identifiable = true;      // design_separates && detectable
   bool design_separates = true;  // the design is the one that tells the effect from its look-alikes
-  bool detectable = true;      // the effect's signal (below) is above what noise and calibration hide
+  bool detectable = true;        // the effect's signal (below) is above what noise and calibration hide
+  double detection_limit = 0;    // the smallest detectable size on this design (0: not searched; size_max: none)
   // Largest change the effect makes to a visit's reduced τ/σ (one work segment with its tare),
   // noise-free, after the best calibration ratio·b + a (b in 0.8-1.3) over all the case's
   // visits; and to a visit's bed height.
   double signal_ratio = 0;
-  double signal_ratio_raw = 0;  // the same before calibration
+  double signal_noncentrality = 0;  // λ = Σ(r/σ_visit)² of the footprint beyond calibration and fill levels
+  double visit_noise_ratio = 0, visit_noise_delta_mm = 0;  // the design's visit noise σ_visit
+  double signal_ratio_raw = 0;                             // the same before calibration
   double signal_delta_mm = 0;
-  std::string design;          // design name
-  std::string design_text;     // what was run, in a lab's words, and why it does or does not separate
+  std::string design;       // design name
+  std::string design_text;  // what was run, in a lab's words, and why it does or does not separate
   std::vector<ExpectedVerdict> expected;
   std::vector<std::string> confusable_with;  // the look-alikes under this design (incl. the effect)
   std::map<std::string, double> parameters;  // every physical parameter of the hidden effect
@@ -73,9 +81,9 @@ struct EffectInfo {
   std::string id;
   std::string size_parameter;
   std::string unit;
-  double size_min = 0, size_max = 0;  // drawn log-uniformly between these
-  std::string identifying_design;     // the design that separates it from its look-alikes
-  std::string blind_design;           // a design that does not ("" when every design does)
+  double size_min = 0, size_max = 0;     // drawn log-uniformly between these
+  std::string identifying_design;        // the design that separates it from its look-alikes
+  std::string blind_design;              // a design that does not ("" when every design does)
   std::vector<std::string> look_alikes;  // what it is confused with under the blind design
   std::string mechanism;
 };

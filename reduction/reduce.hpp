@@ -2,6 +2,7 @@
 // The reduction of recorded force logs: segments -> steady windows -> per-segment means ->
 // tare matching -> Eqs. 1-4 per repetition -> statistics per setpoint -> ANOVA across logs.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -55,9 +56,9 @@ struct SetpointPoint {
   Summary gamma_dot_per_s, tau_Pa, sigma_Pa, ratio, bed_height_mm;
   double steady_s = 0;  // mean length of the steady windows used
   double steady_min_s = 0;
-  TareMatch tare;       // mean tare at this setpoint (each repetition uses its own where it has one)
-  std::string equation;  // "Eq. 1", "Eq. 2", or "Eq. 1/Eq. 2" when repetitions differ
-  std::optional<double> anova_p_tau;    // across logs at this setpoint
+  TareMatch tare;                     // mean tare at this setpoint (each repetition uses its own where it has one)
+  std::string equation;               // "Eq. 1", "Eq. 2", or "Eq. 1/Eq. 2" when repetitions differ
+  std::optional<double> anova_p_tau;  // across logs at this setpoint
   std::optional<double> anova_p_ratio;
 };
 
@@ -85,7 +86,8 @@ struct Reduction {
 // Throws std::runtime_error naming the log and the segment(s) when the log cannot be reduced
 // (a work segment that never settles without skip_unsteady, a tare that cannot be bracketed,
 // no work segments at all).
-LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile& rig, const ReduceOptions& options = {});
+LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile& rig,
+                        const ReduceOptions& options = {});
 
 // Reduces each log and, across logs (moisture levels), runs a one-way ANOVA of τ and τ/σ_n at
 // every setpoint that two or more logs share.
@@ -93,5 +95,17 @@ Reduction reduce_logs(const std::vector<forcelog::ForceLog>& logs, const std::ve
                       const ReduceOptions& options = {});
 
 const char* to_string(forcelog::Phase phase);
+
+// reduce_log's two halves, for a reduction that sees the rows once, a block at a time
+// (reduction/stream.hpp). The rows of one segment: index 0 is the segment's first row.
+struct SegmentRows {
+  std::span<const double> t_s, Fn_N, Ft_N, delta_mm, n_rpm;
+};
+// The steady window and channel means of one work or tare segment.
+SegmentResult analyse_segment(const SegmentRows& rows, const Segment& segment, const profile::SteadyState& criteria);
+// Everything after the segments: `out` has source, rig, material, moisture and every work and tare
+// segment's analysis in file order; adds the tares, Eqs. 1-4, the statistics and the warnings.
+// Throws as reduce_log does.
+void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const ReduceOptions& options);
 
 }  // namespace rheo::reduction

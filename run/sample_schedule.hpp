@@ -19,8 +19,10 @@ class SampleSchedule {
   void set(std::uint64_t from, const State& state) {
     if (from <= entries_.back().from) {
       const std::uint64_t at = entries_.back().from;
-      if (entries_.size() > 1) entries_.pop_back();  // the first entry stays, so that every row has one
-      else entries_.clear();
+      if (entries_.size() > 1)
+        entries_.pop_back();  // the first entry stays, so that every row has one
+      else
+        entries_.clear();
       from = at;
     }
     entries_.push_back({from, state});

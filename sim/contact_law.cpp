@@ -22,8 +22,8 @@ void ContactLaw::add(ContactPartPtr part) {
     material_parts_.push_back(std::move(part));
     return;
   }
-  const auto after = std::find_if(parts_.begin(), parts_.end(),
-                                  [stage](const ContactPartPtr& p) { return p->stage() > stage; });
+  const auto after =
+      std::find_if(parts_.begin(), parts_.end(), [stage](const ContactPartPtr& p) { return p->stage() > stage; });
   parts_.insert(after, std::move(part));
   find_direct_parts();
 }
@@ -36,6 +36,13 @@ void ContactLaw::find_direct_parts() {
   mindlin_ = dynamic_cast<const MindlinTangential*>(parts_[2].get());
   coulomb_ = dynamic_cast<const CoulombFriction*>(parts_[3].get());
   direct_ = hertz_ != nullptr && tsuji_ != nullptr && mindlin_ != nullptr && coulomb_ != nullptr;
+}
+
+ContactLaw::PaperLawConstants ContactLaw::paper_law_constants() const {
+  if (!direct_) throw std::logic_error("contact law: not the paper's four parts");
+  // The same products as HertzNormal, TsujiDamping and MindlinTangential form in apply().
+  return {4.0 / 3.0 * hertz_->elastic().youngs_eff_Pa, tsuji_->alpha() * tsuji_->stiffness_sqrt(),
+          8.0 * mindlin_->elastic().shear_eff_Pa, coulomb_->friction()};
 }
 
 double ContactLaw::critical_time_step_s(const ContactScale& scale, std::string* limiting_part) const {

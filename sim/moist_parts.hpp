@@ -1,5 +1,5 @@
 #pragma once
-// Contact parts of moist grains (reference/physics-catalogue.md A1, A2, A3, A5): the pendular
+// Contact parts of moist grains (docs/reference/physics-catalogue.md A1, A2, A3, A5): the pendular
 // capillary bridge (Willett et al. 2000, rupture after Lian et al. 1993), squeeze and shear
 // lubrication of the bridge liquid (Pitois et al. 2000; Goldman, Cox & Brenner 1967), a slip-rate
 // dependent friction coefficient, and the softening of wet grains (Gordon-Taylor Tg(X), a Fermi
@@ -61,8 +61,8 @@ class CapillaryWillett final : public ContactPart {
 
  private:
   BridgeLiquid liquid_;
-  double force_per_radius_;      // 2 pi Gamma cos(theta), times R_h gives F0
-  double inverse_sqrt_fraction_; // 1 / sqrt(f_V 4/3 pi): sqrt(R_h / V) = that / R_h
+  double force_per_radius_;       // 2 pi Gamma cos(theta), times R_h gives F0
+  double inverse_sqrt_fraction_;  // 1 / sqrt(f_V 4/3 pi): sqrt(R_h / V) = that / R_h
   double rupture_per_radius_;
   double formation_time_s_;
   std::size_t slot_ = 0;

@@ -2,7 +2,7 @@
 // The 8200 vector's LECOM code table as data: which code number a quantity lives at, its value
 // format, the bit maps of the control and status words, the fault numbers, and the few host-side
 // assumptions the speed estimate needs. Most entries are [unverified] in
-// shared/reference/lecom-protocol.md §3-4; all of them are here and nowhere else, and a rig
+// docs/reference/lecom-protocol.md §3-4; all of them are here and nowhere else, and a rig
 // profile's [drive.codes] map (name = integer) overrides any of them without a rebuild.
 #include <cstdint>
 #include <map>
@@ -28,9 +28,9 @@ enum class EntryKind {
 enum class Access { read_only, read_write };
 
 struct TableEntry {
-  std::string key;      // the name a profile overrides: "output_frequency", "status_bit_ready", "fault_OC1"
+  std::string key;  // the name a profile overrides: "output_frequency", "status_bit_ready", "fault_OC1"
   EntryKind kind = EntryKind::code;
-  int value = 0;        // code number, bit position, fault number, ...; -1 = not known on this drive
+  int value = 0;  // code number, bit position, fault number, ...; -1 = not known on this drive
   Value::Format format = Value::Format::decimal;  // codes only: how the drive sends the value
   Access access = Access::read_write;             // codes only
   std::string unit;

@@ -5,7 +5,6 @@
 // speed's force), its phase events sit on the first row of their phase, and every sample up to the
 // end of the plan is stored, once, in order.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -55,7 +54,9 @@ class InstantDrive final : public daq::Drive {
 class LateAmplifier final : public daq::Amplifier {
  public:
   LateAmplifier(const profile::RigProfile& rig, const InstantDrive& drive, std::size_t lag_rows)
-      : rate_hz_(rig.amplifier.sample_rate_hz), drive_(drive), lag_rows_(lag_rows),
+      : rate_hz_(rig.amplifier.sample_rate_hz),
+        drive_(drive),
+        lag_rows_(lag_rows),
         channels_{rig.normal_force.amplifier_channel, rig.tangential_force.amplifier_channel,
                   rig.bed_height.amplifier_channel} {}
   std::string start_session() override { return "late amplifier"; }
@@ -71,7 +72,8 @@ class LateAmplifier final : public daq::Amplifier {
     for (std::size_t r = 0; r < rows_per_read; ++r) {
       const double rpm = rpm_at[next_ + r];
       b.physical.insert(b.physical.end(), {Fn_at(rpm), Ft_at(rpm), 3.0});
-      b.raw.insert(b.raw.end(), {static_cast<std::int32_t>(10 * Fn_at(rpm)), static_cast<std::int32_t>(10 * Ft_at(rpm)), 30});
+      b.raw.insert(b.raw.end(),
+                   {static_cast<std::int32_t>(10 * Fn_at(rpm)), static_cast<std::int32_t>(10 * Ft_at(rpm)), 30});
     }
     next_ += rows_per_read;
     b.backlog_rows = rpm_at.size() - next_;
