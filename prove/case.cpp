@@ -323,12 +323,35 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, c
   }
   const auto rd = beyond_fills(pairs, ddelta, nullptr);
   for (double r : rd) s.delta_mm = std::max(s.delta_mm, std::abs(r));
-  const auto rr = beyond_fills(pairs, dratio, &without);
+  // τ/σ: the fills' offsets are not free but scatter by the generator's own fill SD (a bed is
+  // prepared anew each time, LogRecordingOptions::fill_scatter), so a difference between fills
+  // counts against that scatter: λ = rᵀΣ⁻¹r after generalised least squares on the calibration
+  // (a level, a scale), Σ = σ_visit² I + τ_fill² (same fill). The bed height's fill level is free.
   double lambda = 0;
-  for (std::size_t i = 0; i < rr.size(); ++i) {
-    if (noise.ratio > 0) lambda += (rr[i] / noise.ratio) * (rr[i] / noise.ratio);
-    if (noise.delta_mm > 0) lambda += (rd[i] / noise.delta_mm) * (rd[i] / noise.delta_mm);
+  if (noise.ratio > 0) {
+    const auto n = static_cast<Eigen::Index>(pairs.size());
+    double mean_ratio = 0;
+    for (double x : without) mean_ratio += x / static_cast<double>(without.size());
+    const double tau = LogRecordingOptions{}.fill_scatter * mean_ratio;
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(n, n) * (noise.ratio * noise.ratio);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (pairs[static_cast<std::size_t>(i)].fill == pairs[static_cast<std::size_t>(j)].fill) cov(i, j) += tau * tau;
+    Eigen::MatrixXd X(n, 2);
+    Eigen::VectorXd y(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      X(i, 0) = 1;
+      X(i, 1) = without[static_cast<std::size_t>(i)];
+      y(i) = dratio[static_cast<std::size_t>(i)];
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+    const Eigen::MatrixXd wx = llt.matrixL().solve(X);
+    const Eigen::VectorXd wy = llt.matrixL().solve(y);
+    const Eigen::VectorXd r = wy - wx * wx.colPivHouseholderQr().solve(wy);
+    lambda += r.squaredNorm();
   }
+  if (noise.delta_mm > 0)
+    for (double r : rd) lambda += (r / noise.delta_mm) * (r / noise.delta_mm);
   s.noncentrality = lambda;
   const double m = static_cast<double>(with.size());
   double mx = 0, my = 0;
@@ -627,6 +650,8 @@ Truth truth_from_json(const nlohmann::json& j) {
   t.signal_ratio = j.value("signal_ratio", 0.0);
   t.signal_noncentrality = j.value("signal_noncentrality", 0.0);
   t.detection_limit = j.value("detection_limit", 0.0);
+  t.visit_noise_ratio = j.value("visit_noise_ratio", 0.0);
+  t.visit_noise_delta_mm = j.value("visit_noise_delta_mm", 0.0);
   t.signal_ratio_raw = j.value("signal_ratio_raw", 0.0);
   t.signal_delta_mm = j.value("signal_delta_mm", 0.0);
   t.design = j.value("design", std::string{});
