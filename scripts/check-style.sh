@@ -52,13 +52,14 @@ EOF
   if command -v run-clang-tidy >/dev/null; then
     # run-clang-tidy selects files by regex: each path escaped and anchored, so it selects itself only.
     mapfile -t patterns < <(printf '%s\n' "${units[@]}" | sed 's/[][\.*^$+?(){}|]/\\&/g; s/^/^/; s/$/$/')
-    # The build's flags are GCC's: clang must not stop at a GCC-only one (-Wno-restrict).
+    # The build's flags are GCC's: clang must not stop at a GCC-only one (-Wno-restrict), nor at the
+    # OpenMP pragmas it reads without GCC's -fopenmp.
     run-clang-tidy -clang-tidy-binary "$(command -v "$clang_tidy")" -p "$build" -j "$jobs" -quiet \
-      -extra-arg=-Wno-unknown-warning-option \
+      -extra-arg=-Wno-unknown-warning-option -extra-arg=-Wno-unknown-pragmas \
       "${patterns[@]}" >"$log" 2>&1 || tidy_failed=1
   else
     printf '%s\n' "${units[@]}" |
-      xargs -P "$jobs" -n 1 "$clang_tidy" -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option >"$log" 2>&1 ||
+      xargs -P "$jobs" -n 1 "$clang_tidy" -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option --extra-arg=-Wno-unknown-pragmas >"$log" 2>&1 ||
       tidy_failed=1
   fi
   # Keep the findings and their context; drop the per-file banners and suppressed-warning counts.
