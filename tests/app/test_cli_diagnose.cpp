@@ -123,7 +123,7 @@ TEST_CASE("a 10-case blind proof: every null case none, at most one effect misna
           "[cli][prove][proof]") {
   // What the proof meets today (README, Blind test), not the issue's aim of 90 % right: nulls
   // answered none; of seed 1's eight effect cases, sizes drawn from each case's detection limit up,
-  // 4 are right and 1 is misnamed (cohesive_rheology at 38 Pa on a one-σ design, named
+  // 3 are right and 1 is misnamed (cohesive_rheology at 38 Pa on a one-σ design, named
   // load_cell_drift; 16 Dec 2026). A second misnamed case or fewer right answers fails.
   const auto r = run_command(rheo_binary() + " prove --cases 10 --seed 1 --json -");
   INFO(r.err);
