@@ -55,7 +55,7 @@ TEST_CASE("the plan of the effect cases, run without an effect, is diagnosed non
   CHECK(j["fit_before"]["rmse"].get<double>() < 0.01);
 }
 
-TEST_CASE("frictional heating concealed in an up-down sweep is named; the same sweep without it gives none",
+TEST_CASE("frictional heating concealed in an up-down sweep is named, and the same sweep without it gives none",
           "[cli][dryrun][effects]") {
   // The plant's thermal ODE warms the bed with the shear power and τ/σ falls with T; the down leg
   // meets a warmer bed than the up leg did at the same speed.

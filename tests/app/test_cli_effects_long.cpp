@@ -19,7 +19,7 @@ TEST_CASE("n² vibration concealed at one bed height is unidentifiable, naming c
   CHECK(j["effects"][0] == "centrifugal_vibration");
 }
 
-TEST_CASE("wall slip concealed under a rising curve is unidentifiable naming wall_slip; without it, none",
+TEST_CASE("wall slip concealed under a rising curve is unidentifiable naming wall_slip, and without it none",
           "[cli][dryrun][effects]") {
   const auto curve = rising_curve();
   const auto plan = plan_at(3);

@@ -9,7 +9,7 @@ using Catch::Matchers::Contains;
 using rheo::test::rheo_binary;
 using rheo::test::run_command;
 
-TEST_CASE("rheo serve lists both simulated devices; rheo sim names its new name") {
+TEST_CASE("rheo serve lists both simulated devices, and rheo sim names its new name") {
   const auto help = run_command(rheo_binary() + " serve --help");
   CHECK(help.exit_status == 0);
   CHECK_THAT(help.out, Contains("spider8") && Contains("lenze"));
