@@ -426,7 +426,7 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   for (const auto& c : with_part) out.curve_sources.push_back(c["cache"]["source"].get<std::string>());
   out.simulated_after = per_visit(with_part);
   out.after = fit_dem_to_visits(visits, out.simulated_after, d.visit_used, visit_scatter_sd);
-  out.curve_level_rmse_after = d.fit_after.rmse_marginal;  // like the confirmation's own fits, without fill offsets
+  out.curve_level_rmse_after = d.fit_after.rmse;  // like the confirmation's own fits, without fill offsets
   const double gap = out.before.rmse - out.curve_level_rmse_after;
   out.gap_closed = gap > 1e-9 ? (out.before.rmse - out.after.rmse) / gap : std::numeric_limits<double>::quiet_NaN();
   out.reproduces = std::isfinite(out.gap_closed) && out.gap_closed >= reproduces_fraction;

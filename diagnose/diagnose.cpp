@@ -229,17 +229,17 @@ FitSummary summary(const VisitColumns& v, const ModelFit& f, const std::vector<c
       ++n;
     }
   mean /= static_cast<double>(n);
-  double tot = 0, ss_marginal = 0;
+  double tot = 0, ss_conditional = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!use[i]) continue;
-    const double r_marginal = v.ratio[i] - f.gls.fitted[i];
-    const double r = r_marginal - f.gls.fill_offset[static_cast<std::size_t>(v.fill[i])];
+    const double r = v.ratio[i] - f.gls.fitted[i];
+    const double r_conditional = r - f.gls.fill_offset[static_cast<std::size_t>(v.fill[i])];
     ss += r * r;
-    ss_marginal += r_marginal * r_marginal;
+    ss_conditional += r_conditional * r_conditional;
     tot += (v.ratio[i] - mean) * (v.ratio[i] - mean);
   }
   s.rmse = std::sqrt(ss / static_cast<double>(n));
-  s.rmse_marginal = std::sqrt(ss_marginal / static_cast<double>(n));
+  s.rmse_with_fill_offsets = std::sqrt(ss_conditional / static_cast<double>(n));
   s.r_squared = tot > 0 ? 1 - ss / tot : 0;
   s.chi2_red = f.gls.chi2 / std::max(1.0, static_cast<double>(n) - f.parameters);
   s.bic = f.bic;

@@ -40,11 +40,10 @@ struct DiagnosisInput {
 };
 
 struct FitSummary {
-  // rmse and r_squared are of the whole model, each fill's own offset included (what the model
-  // claims for the visits it saw); rmse_marginal leaves the fill offsets out, so a mismatch they
-  // absorbed still counts. An effect that explains structure within fills lowers the first and
-  // may raise the second.
-  double rmse = 0, rmse_marginal = 0, r_squared = 0, chi2_red = 0, bic = 0, heldout_rmse = 0;
+  // rmse and r_squared leave each fill's own offset out, so a mismatch the offsets absorbed still
+  // counts; rmse_with_fill_offsets includes them (what the model claims for the visits it saw):
+  // an effect that explains structure within fills lowers it and may raise rmse.
+  double rmse = 0, rmse_with_fill_offsets = 0, r_squared = 0, chi2_red = 0, bic = 0, heldout_rmse = 0;
 };
 
 struct ParameterEstimate {

@@ -12,7 +12,7 @@ namespace {
 
 nlohmann::json fit_json(const FitSummary& f) {
   return {{"rmse", f.rmse},
-          {"rmse_marginal", f.rmse_marginal},
+          {"rmse_with_fill_offsets", f.rmse_with_fill_offsets},
           {"r_squared", f.r_squared},
           {"chi2_red", f.chi2_red},
           {"bic", f.bic},
