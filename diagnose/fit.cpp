@@ -232,9 +232,14 @@ std::vector<std::vector<std::size_t>> heldout_folds(const VisitColumns& v, const
   return folds;
 }
 
-double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
-                    const std::vector<char>& use, const FitOptions& options) {
-  const auto& v = model.visits();
+namespace {
+
+// Root-mean-square of `residual(f, i)` over the held-out visits, each fold refitted from `full`
+// (a residual of NaN is a visit that cannot be predicted). Held-out error that could not be
+// measured on at least half the visits is no evidence: infinity.
+template <class Residual>
+double heldout_error(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
+                     const std::vector<char>& use, const FitOptions& options, Residual residual) {
   double sum = 0;
   std::size_t count = 0;
   FitOptions local = options;
@@ -246,39 +251,35 @@ double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<
     if (count_used(train) < static_cast<std::size_t>(full.parameters) + 2) continue;
     const ModelFit f = fit_model(model, full.terms, train, local, &full);
     for (std::size_t i : fold) {
-      const double pred = f.gls.fitted[i] + f.gls.fill_offset[static_cast<std::size_t>(v.fill[i])];
-      sum += (v.ratio[i] - pred) * (v.ratio[i] - pred);
+      const double r = residual(f, i);
+      if (std::isnan(r)) continue;
+      sum += r * r;
       ++count;
     }
   }
-  // Held-out error that could not be measured on at least half the visits is no evidence.
   if (2 * count < count_used(use)) return std::numeric_limits<double>::infinity();
   return std::sqrt(sum / static_cast<double>(count));
+}
+
+}  // namespace
+
+double heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
+                    const std::vector<char>& use, const FitOptions& options) {
+  const auto& v = model.visits();
+  return heldout_error(model, full, folds, use, options, [&](const ModelFit& f, std::size_t i) {
+    return v.ratio[i] - (f.gls.fitted[i] + f.gls.fill_offset[static_cast<std::size_t>(v.fill[i])]);
+  });
 }
 
 double height_heldout_rmse(const Model& model, const ModelFit& full, const std::vector<std::vector<std::size_t>>& folds,
                            const std::vector<char>& use, const FitOptions& options) {
   if (!model.fits_heights()) return std::numeric_limits<double>::infinity();
   const auto& v = model.visits();
-  double sum = 0;
-  std::size_t count = 0;
-  FitOptions local = options;
-  local.extra_starts = 0;
-  local.max_evaluations = std::min(options.max_evaluations, 300);
-  for (const auto& fold : folds) {
-    std::vector<char> train = use;
-    for (std::size_t i : fold) train[i] = 0;
-    if (count_used(train) < static_cast<std::size_t>(full.parameters) + 2) continue;
-    const ModelFit f = fit_model(model, full.terms, train, local, &full);
-    for (std::size_t i : fold) {
-      const double pred = f.gls.height_fitted[i];
-      if (!(pred > 0)) continue;  // a fill with no visit left to set its level
-      sum += (v.delta_mm[i] - pred) * (v.delta_mm[i] - pred);
-      ++count;
-    }
-  }
-  if (2 * count < count_used(use)) return std::numeric_limits<double>::infinity();
-  return std::sqrt(sum / static_cast<double>(count));
+  return heldout_error(model, full, folds, use, options, [&](const ModelFit& f, std::size_t i) {
+    const double pred = f.gls.height_fitted[i];
+    // A fill with no visit left to set its level cannot be predicted.
+    return pred > 0 ? v.delta_mm[i] - pred : std::numeric_limits<double>::quiet_NaN();
+  });
 }
 
 }  // namespace rheo::diagnose
