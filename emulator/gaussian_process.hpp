@@ -79,7 +79,9 @@ class GaussianProcess {
   Eigen::VectorXd zvar_;  // standardised point variances
   Hyperparameters hyper_;
   std::vector<double> inverse_length_;
-  Eigen::LLT<Eigen::MatrixXd> cholesky_;
+  // Built from an empty matrix: Eigen's default LLT leaves its status unset, and moving a process
+  // that was never fitted would read it (UBSan: invalid ComputationInfo).
+  Eigen::LLT<Eigen::MatrixXd> cholesky_{Eigen::MatrixXd()};
   Eigen::VectorXd alpha_;              // K⁻¹ z
   mutable Eigen::MatrixXd k_inverse_;  // computed on the first leave-one-out
   std::vector<double> xrow_;           // inputs / length scales, row-major
