@@ -199,6 +199,11 @@ void dryrun_command(const RunArgs& a) {
     if (!in) throw std::runtime_error(a.simulated + ": cannot open the simulated curve");
     const auto curve = diagnose::simulated_curve_from_json(nlohmann::json::parse(in), a.simulated);
     for (const auto& p : curve.points) sim.powder.curve_rate_ratio.emplace_back(p.gamma_dot_per_s, p.ratio);
+    // Its packing too, when every point has one: the bed height recorded is then the one the
+    // simulation predicts (the diagnosis fits it), not the stated linear dilation.
+    if (std::all_of(curve.points.begin(), curve.points.end(), [](const auto& p) { return p.solid_fraction > 0; }))
+      for (const auto& p : curve.points)
+        sim.powder.curve_rate_solid_fraction.emplace_back(p.gamma_dot_per_s, p.solid_fraction);
     sim.powder.curve_sigma_Pa = curve.sigma_Pa;
     plant = "bed following the simulated curve " + a.simulated;
   }

@@ -30,6 +30,11 @@ struct PowderModel {
   // curve_scale (the fill's packing factor). So that a dry run with nothing added meets the
   // simulation within its noise.
   std::vector<std::pair<double, double>> curve_rate_ratio;
+  // When given with the curve, the bed's packing follows it too: points (γ̇ in 1/s, solid fraction φ)
+  // of the same simulation. The bed height is then δ_rest · φ(slowest point)/φ(γ̇) (the grains'
+  // volume is conserved) and dilation_mm_s is not used, so that the height the simulation predicts
+  // is the height recorded when nothing is added.
+  std::vector<std::pair<double, double>> curve_rate_solid_fraction;
   double curve_sigma_Pa = 0;
   double curve_scale = 1;
 };
