@@ -122,10 +122,14 @@ void print_summary(const diagnose::Diagnosis& d, std::ostream& out) {
   if (d.mismatch) out << "where: " << d.mismatch->text << "\n";
   for (const auto& [name, p] : d.parameters)
     out << fmt::format("  {:<24} {:.4g} [{:.4g}, {:.4g}] {}\n", name, p.value, p.ci95_low, p.ci95_high, p.unit);
-  out << fmt::format("{:<10} {:>8} {:>8} {:>9} {:>9} {:>12}\n", "fit", "RMSE", "R²", "χ²_red", "BIC", "held-out");
+  // Both RMSEs: without the fills' own offsets (what the curve alone explains) and with them (what
+  // the model claims within each fill); an effect that explains structure within fills, like
+  // heating over a fill's run, lowers the second and may raise the first.
+  out << fmt::format("{:<10} {:>8} {:>10} {:>8} {:>9} {:>9} {:>12}\n", "fit", "RMSE", "in fills", "R²", "χ²_red", "BIC",
+                     "held-out");
   for (const auto& [label, f] : {std::pair{"before", d.fit_before}, std::pair{"after", d.fit_after}})
-    out << fmt::format("{:<10} {:>8.4f} {:>8.3f} {:>9.2f} {:>9.1f} {:>12.4f}\n", label, f.rmse, f.r_squared, f.chi2_red,
-                       f.bic, f.heldout_rmse);
+    out << fmt::format("{:<10} {:>8.4f} {:>10.4f} {:>8.3f} {:>9.2f} {:>9.1f} {:>12.4f}\n", label, f.rmse,
+                       f.rmse_with_fill_offsets, f.r_squared, f.chi2_red, f.bic, f.heldout_rmse);
   out << "candidates (ΔBIC, held-out RMSE):\n";
   for (const auto& c : d.candidates) {
     if (c.constrained)

@@ -542,9 +542,10 @@ Diagnosis diagnose(const DiagnosisInput& input) {
           join(d.effects, ", "), d.separating_measurement);
     }
     text += fmt::format(
-        "With it the RMSE is {:.4f} (R² {:.3f}), the BIC lower by {:.1f}, the held-out RMSE {:.4f} "
-        "against {:.4f}.",
-        d.fit_after.rmse, d.fit_after.r_squared, d.fit_before.bic - d.fit_after.bic, d.fit_after.heldout_rmse,
+        "With it the RMSE is {:.4f} (R² {:.3f}; {:.4f} within fills against {:.4f}), the BIC lower by {:.1f}, "
+        "the held-out RMSE {:.4f} against {:.4f}.",
+        d.fit_after.rmse, d.fit_after.r_squared, d.fit_after.rmse_with_fill_offsets,
+        d.fit_before.rmse_with_fill_offsets, d.fit_before.bic - d.fit_after.bic, d.fit_after.heldout_rmse,
         d.fit_before.heldout_rmse);
   }
   std::vector<std::string> unconstrained;
