@@ -162,8 +162,9 @@ CandidatePtr rolling_resistance() {
       .variants = [](const VisitColumns&) { return std::vector<Variant>{}; },
       .cannot_constrain = [](const VisitColumns&) -> std::optional<std::string> {
         return "rolling resistance raises τ/σ at every rate alike, which the calibration of the simulation's free "
-               "parameters (μ_rol, or the level) absorbs by construction; it shows in the bed height against the "
-               "simulated solid fraction, which this diagnosis does not fit";
+               "parameters (μ_rol, or the level) absorbs by construction; the looser packing it gives is the same "
+               "at every rate too, and each fill's own bed-height level absorbs it: only an absolute packing "
+               "(the bed's mass and height) or the angle of repose would show it";
       },
       .look_alikes = {},
       .apply = [](const VisitColumns&, const Baseline&, std::size_t, std::span<const double>, Prediction&) {},
