@@ -33,6 +33,7 @@ struct RunStart {
   std::string started_at{};            // ISO 8601; filled by begin_run when empty
   std::optional<std::int64_t> seed{};  // of a simulated rig or a simulation, if any
   std::string metadata_json = "{}";    // anything else (for an imported log: its metadata block)
+  bool operator==(const RunStart&) const = default;
 };
 
 // How the samples of a stream are packed in a block's payload.
@@ -51,6 +52,7 @@ struct StreamDescriptor {
   SampleType type = SampleType::f64;
   double rate_hz = 0;                   // nominal sample rate; 0 = irregular
   std::string calibration_json = "{}";  // how raw values became physical ones
+  bool operator==(const StreamDescriptor&) const = default;
 };
 
 struct Stream {
@@ -59,6 +61,7 @@ struct Stream {
   int position = 0;  // order of add_stream within the run (0-based): the column order of a log
   StreamDescriptor descriptor;
   std::int64_t sample_count = 0;
+  bool operator==(const Stream&) const = default;
 };
 
 struct BlockInfo {
@@ -67,6 +70,7 @@ struct BlockInfo {
   std::int64_t row_count = 0;
   std::int64_t payload_bytes = 0;
   std::string written_at{};
+  bool operator==(const BlockInfo&) const = default;
 };
 
 // Something that happened at a sample index: "speed_set", "phase", "steady", "note", "fault".
@@ -76,6 +80,7 @@ struct RunEvent {
   std::string kind{};
   std::string payload_json = "{}";
   std::string recorded_at{};  // filled by add_event when empty
+  bool operator==(const RunEvent&) const = default;
 };
 
 enum class ExitStatus : std::uint8_t { success, failed, aborted };
@@ -87,6 +92,7 @@ struct RunStop {
   ExitStatus exit_status = ExitStatus::success;
   std::string reason{};
   std::string stopped_at{};  // filled by end_run when empty
+  bool operator==(const RunStop&) const = default;
 };
 
 struct RunSummary {
@@ -105,6 +111,7 @@ struct InputRef {
   std::optional<RunId> run{};
   std::string log_source{};  // path of a force-log file
   std::string log_sha256{};  // of its bytes, when known
+  bool operator==(const InputRef&) const = default;
 };
 
 // One visit of a reduction (reduction/visits.hpp): the axes as fields, the whole row as JSON
@@ -133,6 +140,7 @@ struct ReductionRecord {
   std::vector<VisitRecord> visits{};   // in the order given (log order, then time)
   std::string software_version{};      // filled when empty
   std::string created_at{};            // filled when empty
+  bool operator==(const ReductionRecord&) const = default;
 };
 
 // A simulation (sim/): kind ("dem", "bed_model", ...), its parameters, seed and result.
@@ -146,6 +154,7 @@ struct SimulationRecord {
   std::string profile_sha256{};    // rig profile used, if any
   std::string software_version{};  // filled when empty
   std::string created_at{};        // filled when empty
+  bool operator==(const SimulationRecord&) const = default;
 };
 
 // A model fitted to reduced points and/or simulations.
@@ -158,6 +167,7 @@ struct FitRecord {
   std::string result_json = "{}";      // fitted parameters, uncertainties, residuals
   std::string software_version{};
   std::string created_at{};
+  bool operator==(const FitRecord&) const = default;
 };
 
 // A diagnosis: where a recording and the simulation disagree and which physics explains it.
@@ -171,6 +181,7 @@ struct DiagnosisRecord {
   std::string report_json = "{}";
   std::string software_version{};
   std::string created_at{};
+  bool operator==(const DiagnosisRecord&) const = default;
 };
 
 }  // namespace rheo::store
