@@ -14,6 +14,7 @@
 
 #include "core/sha256.hpp"
 #include "core/version.hpp"
+#include "store/columns.hpp"
 #include "store/schema.hpp"
 
 namespace rheo::store {
@@ -139,6 +140,13 @@ T load_le(const unsigned char* bytes) {
 
 }  // namespace detail
 
+namespace {
+
+std::string or_now(const std::string& stamp) { return stamp.empty() ? utc_now_iso8601() : stamp; }
+std::string or_version(const std::string& version) { return version.empty() ? software_version() : version; }
+
+}  // namespace
+
 struct Store::Impl {
   std::filesystem::path path;
   std::string name;  // path as text, for messages
@@ -159,9 +167,54 @@ struct Store::Impl {
     throw StoreError(name, what + ": " + e.what());
   }
 
-  void require_json(const std::string& text, const char* field) const {
+  void require_json(const std::string& text, const std::string& field) const {
     if (!nlohmann::json::accept(text)) {
-      throw StoreError(name, std::string(field) + ": expected a JSON document, got '" + text + "'");
+      throw StoreError(name, field + ": expected a JSON document, got '" + text + "'");
+    }
+  }
+
+  // records.hpp: a member named *_json holds a JSON document. The message names table.column.
+  template <typename Record>
+  void require_json_members(const detail::Table<Record>& table, const Record& record) const {
+    for (const auto& column : table.columns) {
+      if (column.text && column.name.ends_with("_json")) {
+        require_json(*column.text(record), std::string(table.name) + "." + std::string(column.name));
+      }
+    }
+  }
+
+  // A derived record that is one row (simulation, fit, diagnosis): checked, given the software
+  // version and the time when those are empty, and inserted.
+  template <typename Record>
+  std::int64_t insert_record(const detail::Table<Record>& table, const Record& record, const std::string& what) {
+    require_json_members(table, record);
+    Record row = record;
+    row.software_version = or_version(record.software_version);
+    row.created_at = or_now(record.created_at);
+    try {
+      SQLite::Statement q(db, detail::insert_sql(table));
+      detail::bind_members(q, 1, table, row);
+      q.exec();
+      return db.getLastInsertRowid();
+    } catch (const SQLite::Exception& e) {
+      fail(what, e);
+    }
+  }
+
+  template <typename Record>
+  Record read_record(const detail::Table<Record>& table, std::int64_t id, const std::string& noun) {
+    try {
+      SQLite::Statement q(
+          db, "SELECT " + detail::read_columns(table) + " FROM " + std::string(table.name) + " WHERE id = ?");
+      q.bind(1, id);
+      if (!q.executeStep()) {
+        throw StoreError(name, "no " + noun + " " + std::to_string(id));
+      }
+      Record record;
+      detail::read_members(q, 0, table, record);
+      return record;
+    } catch (const SQLite::Exception& e) {
+      fail("cannot read " + noun + " " + std::to_string(id), e);
     }
   }
 
@@ -196,10 +249,9 @@ struct Store::Impl {
       auto& q = *insert_block;
       q.reset();
       q.bind(1, stream);
-      q.bind(2, first_sample);
-      q.bind(3, rows);
-      q.bindNoCopy(4, payload.data(), static_cast<int>(payload.size()));
-      q.bind(5, utc_now_iso8601());
+      q.bindNoCopy(2, payload.data(), static_cast<int>(payload.size()));
+      detail::bind_members(q, 3, detail::sample_blocks_table,
+                           BlockInfo{.first_sample = first_sample, .row_count = rows, .written_at = utc_now_iso8601()});
       q.exec();
       q.reset();
       q.clearBindings();
@@ -268,31 +320,10 @@ int open_flags(const std::filesystem::path& file, const OpenOptions& options) {
   return SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
 }
 
-void bind_optional(SQLite::Statement& q, int index, const std::optional<std::int64_t>& value) {
-  if (value) {
-    q.bind(index, *value);
-  } else {
-    q.bind(index);
-  }
+const std::string& insert_stop_sql() {
+  static const std::string sql = detail::insert_sql(detail::run_stops_table, {"run_id"});
+  return sql;
 }
-
-void bind_optional(SQLite::Statement& q, int index, const std::optional<double>& value) {
-  if (value) {
-    q.bind(index, *value);
-  } else {
-    q.bind(index);
-  }
-}
-
-std::optional<std::int64_t> optional_int(const SQLite::Column& c) {
-  if (c.isNull()) {
-    return std::nullopt;
-  }
-  return c.getInt64();
-}
-
-std::string or_now(const std::string& stamp) { return stamp.empty() ? utc_now_iso8601() : stamp; }
-std::string or_version(const std::string& version) { return version.empty() ? software_version() : version; }
 
 }  // namespace
 
@@ -321,9 +352,7 @@ Store Store::open(const std::filesystem::path& file, const OpenOptions& options)
   }
   impl->migrate();
   try {
-    impl->insert_block.emplace(impl->db,
-                               "INSERT INTO sample_blocks (stream_id, first_sample, row_count, payload, written_at) "
-                               "VALUES (?, ?, ?, ?, ?)");
+    impl->insert_block.emplace(impl->db, detail::insert_sql(detail::sample_blocks_table, {"stream_id", "payload"}));
   } catch (const SQLite::Exception& e) {
     impl->fail("cannot prepare statements", e);
   }
@@ -365,7 +394,7 @@ void Store::Transaction::commit() {
 
 RunId Store::begin_run(const RunStart& start) {
   auto& im = *impl_;
-  im.require_json(start.metadata_json, "metadata_json");
+  im.require_json_members(detail::runs_table, start);
   if (start.rig.empty()) {
     throw StoreError(im.name, "begin_run: the start record needs a rig id");
   }
@@ -373,22 +402,14 @@ RunId Store::begin_run(const RunStart& start) {
   if (sha != sha256_hex(start.profile_text)) {
     throw StoreError(im.name, "begin_run: profile_sha256 is not the SHA-256 of profile_text");
   }
+  RunStart row = start;
+  row.profile_sha256 = sha;
+  row.software_version = or_version(start.software_version);
+  row.started_at = or_now(start.started_at);
   try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO runs (rig, profile_text, profile_sha256, plan_text, material, moisture_pct, "
-                        "operator, software_version, started_at, seed, metadata_json) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    q.bind(1, start.rig);
-    q.bind(2, start.profile_text);
-    q.bind(3, sha);
-    q.bind(4, start.plan_text);
-    q.bind(5, start.material);
-    bind_optional(q, 6, start.moisture_pct);
-    q.bind(7, start.operator_name);
-    q.bind(8, or_version(start.software_version));
-    q.bind(9, or_now(start.started_at));
-    bind_optional(q, 10, start.seed);
-    q.bind(11, start.metadata_json);
+    static const std::string sql = detail::insert_sql(detail::runs_table);
+    SQLite::Statement q(im.db, sql);
+    detail::bind_members(q, 1, detail::runs_table, row);
     q.exec();
     return im.db.getLastInsertRowid();
   } catch (const SQLite::Exception& e) {
@@ -398,17 +419,16 @@ RunId Store::begin_run(const RunStart& start) {
 
 StreamId Store::add_stream(RunId run, const StreamDescriptor& stream) {
   auto& im = *impl_;
-  im.require_json(stream.calibration_json, "calibration_json");
+  im.require_json_members(detail::streams_table, stream);
   try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO streams (run_id, position, name, unit, sample_type, rate_hz, calibration_json) "
-                        "VALUES (?1, (SELECT count(*) FROM streams WHERE run_id = ?1), ?2, ?3, ?4, ?5, ?6)");
+    // The position is counted in the same statement, so that two writers cannot take the same.
+    static const std::string sql = "INSERT INTO streams (run_id, position, " +
+                                   detail::written_columns(detail::streams_table) +
+                                   ") VALUES (?1, (SELECT count(*) FROM streams WHERE run_id = ?1), " +
+                                   detail::parameters(2, detail::written_count(detail::streams_table)) + ")";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
-    q.bind(2, stream.name);
-    q.bind(3, stream.unit);
-    q.bind(4, std::string(to_string(stream.type)));
-    q.bind(5, stream.rate_hz);
-    q.bind(6, stream.calibration_json);
+    detail::bind_members(q, 2, detail::streams_table, stream);
     q.exec();
     const StreamId id = im.db.getLastInsertRowid();
     im.stream_types[id] = stream.type;
@@ -444,16 +464,14 @@ BlockId Store::append_block(StreamId stream, std::int64_t first_sample, std::spa
 
 EventId Store::add_event(RunId run, const RunEvent& event) {
   auto& im = *impl_;
-  im.require_json(event.payload_json, "payload_json");
+  im.require_json_members(detail::events_table, event);
+  RunEvent row = event;
+  row.recorded_at = or_now(event.recorded_at);
   try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO events (run_id, sample_index, kind, payload_json, recorded_at) "
-                        "VALUES (?, ?, ?, ?, ?)");
+    static const std::string sql = detail::insert_sql(detail::events_table, {"run_id"});
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
-    q.bind(2, event.sample_index);
-    q.bind(3, event.kind);
-    q.bind(4, event.payload_json);
-    q.bind(5, or_now(event.recorded_at));
+    detail::bind_members(q, 2, detail::events_table, row);
     q.exec();
     return im.db.getLastInsertRowid();
   } catch (const SQLite::Exception& e) {
@@ -463,12 +481,12 @@ EventId Store::add_event(RunId run, const RunEvent& event) {
 
 void Store::end_run(RunId run, const RunStop& stop) {
   auto& im = *impl_;
+  RunStop row = stop;
+  row.stopped_at = or_now(stop.stopped_at);
   try {
-    SQLite::Statement q(im.db, "INSERT INTO run_stops (run_id, exit_status, reason, stopped_at) VALUES (?, ?, ?, ?)");
+    SQLite::Statement q(im.db, insert_stop_sql());
     q.bind(1, run);
-    q.bind(2, std::string(to_string(stop.exit_status)));
-    q.bind(3, stop.reason);
-    q.bind(4, or_now(stop.stopped_at));
+    detail::bind_members(q, 2, detail::run_stops_table, row);
     q.exec();
   } catch (const SQLite::Exception& e) {
     im.fail("run " + std::to_string(run) + ": cannot record the stop", e);
@@ -484,13 +502,12 @@ std::vector<RunId> Store::mark_unfinished_runs_aborted(std::string_view reason) 
     while (q.executeStep()) {
       closed.push_back(q.getColumn(0).getInt64());
     }
-    SQLite::Statement ins(
-        im.db, "INSERT INTO run_stops (run_id, exit_status, reason, stopped_at) VALUES (?, 'aborted', ?, ?)");
+    SQLite::Statement ins(im.db, insert_stop_sql());
     for (RunId id : closed) {
       ins.reset();
       ins.bind(1, id);
-      ins.bind(2, std::string(reason));
-      ins.bind(3, utc_now_iso8601());
+      detail::bind_members(ins, 2, detail::run_stops_table,
+                           RunStop{ExitStatus::aborted, std::string(reason), utc_now_iso8601()});
       ins.exec();
     }
     sp.release();
@@ -503,28 +520,30 @@ std::vector<RunId> Store::mark_unfinished_runs_aborted(std::string_view reason) 
 std::vector<RunSummary> Store::list_runs() const {
   auto& im = *impl_;
   std::vector<RunSummary> runs;
+  // A summary names the few start columns it shows; the stop record is read whole, NULL when the
+  // run has none.
+  constexpr int stop_at = 5;
+  const int counts_at = stop_at + static_cast<int>(detail::members_read(detail::run_stops_table));
   try {
-    SQLite::Statement q(im.db,
-                        "SELECT r.id, r.rig, r.material, r.moisture_pct, r.started_at, s.exit_status, s.reason, "
-                        "s.stopped_at, (SELECT count(*) FROM streams WHERE run_id = r.id), "
-                        "(SELECT coalesce(max(b.first_sample + b.row_count), 0) FROM sample_blocks b "
-                        " JOIN streams st ON b.stream_id = st.id WHERE st.run_id = r.id) "
-                        "FROM runs r LEFT JOIN run_stops s ON s.run_id = r.id ORDER BY r.id");
+    static const std::string sql = "SELECT r.id, r.rig, r.material, r.moisture_pct, r.started_at, " +
+                                   detail::read_columns(detail::run_stops_table, "s.") +
+                                   ", (SELECT count(*) FROM streams WHERE run_id = r.id), "
+                                   "(SELECT coalesce(max(b.first_sample + b.row_count), 0) FROM sample_blocks b "
+                                   " JOIN streams st ON b.stream_id = st.id WHERE st.run_id = r.id) "
+                                   "FROM runs r LEFT JOIN run_stops s ON s.run_id = r.id ORDER BY r.id";
+    SQLite::Statement q(im.db, sql);
     while (q.executeStep()) {
       RunSummary r;
       r.id = q.getColumn(0).getInt64();
       r.rig = q.getColumn(1).getString();
       r.material = q.getColumn(2).getString();
-      if (!q.getColumn(3).isNull()) {
-        r.moisture_pct = q.getColumn(3).getDouble();
-      }
+      detail::read_value(q.getColumn(3), r.moisture_pct);
       r.started_at = q.getColumn(4).getString();
-      if (!q.getColumn(5).isNull()) {
-        r.stop = RunStop{exit_status_from_string(q.getColumn(5).getString()).value_or(ExitStatus::failed),
-                         q.getColumn(6).getString(), q.getColumn(7).getString()};
+      if (!q.getColumn(stop_at).isNull()) {
+        detail::read_members(q, stop_at, detail::run_stops_table, r.stop.emplace());
       }
-      r.stream_count = q.getColumn(8).getInt();
-      r.sample_count = q.getColumn(9).getInt64();
+      r.stream_count = q.getColumn(counts_at).getInt();
+      r.sample_count = q.getColumn(counts_at + 1).getInt64();
       runs.push_back(std::move(r));
     }
   } catch (const SQLite::Exception& e) {
@@ -536,27 +555,14 @@ std::vector<RunSummary> Store::list_runs() const {
 RunStart Store::run_start(RunId run) const {
   auto& im = *impl_;
   try {
-    SQLite::Statement q(im.db,
-                        "SELECT rig, profile_text, profile_sha256, plan_text, material, moisture_pct, operator, "
-                        "software_version, started_at, seed, metadata_json FROM runs WHERE id = ?");
+    static const std::string sql = "SELECT " + detail::read_columns(detail::runs_table) + " FROM runs WHERE id = ?";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
     if (!q.executeStep()) {
       throw StoreError(im.name, "no run " + std::to_string(run));
     }
     RunStart s;
-    s.rig = q.getColumn(0).getString();
-    s.profile_text = q.getColumn(1).getString();
-    s.profile_sha256 = q.getColumn(2).getString();
-    s.plan_text = q.getColumn(3).getString();
-    s.material = q.getColumn(4).getString();
-    if (!q.getColumn(5).isNull()) {
-      s.moisture_pct = q.getColumn(5).getDouble();
-    }
-    s.operator_name = q.getColumn(6).getString();
-    s.software_version = q.getColumn(7).getString();
-    s.started_at = q.getColumn(8).getString();
-    s.seed = optional_int(q.getColumn(9));
-    s.metadata_json = q.getColumn(10).getString();
+    detail::read_members(q, 0, detail::runs_table, s);
     return s;
   } catch (const SQLite::Exception& e) {
     im.fail("cannot read run " + std::to_string(run), e);
@@ -566,13 +572,16 @@ RunStart Store::run_start(RunId run) const {
 std::optional<RunStop> Store::run_stop(RunId run) const {
   auto& im = *impl_;
   try {
-    SQLite::Statement q(im.db, "SELECT exit_status, reason, stopped_at FROM run_stops WHERE run_id = ?");
+    static const std::string sql =
+        "SELECT " + detail::read_columns(detail::run_stops_table) + " FROM run_stops WHERE run_id = ?";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
     if (!q.executeStep()) {
       return std::nullopt;
     }
-    return RunStop{exit_status_from_string(q.getColumn(0).getString()).value_or(ExitStatus::failed),
-                   q.getColumn(1).getString(), q.getColumn(2).getString()};
+    RunStop stop;
+    detail::read_members(q, 0, detail::run_stops_table, stop);
+    return stop;
   } catch (const SQLite::Exception& e) {
     im.fail("cannot read the stop of run " + std::to_string(run), e);
   }
@@ -582,22 +591,19 @@ std::vector<Stream> Store::streams(RunId run) const {
   auto& im = *impl_;
   std::vector<Stream> out;
   try {
-    SQLite::Statement q(im.db,
-                        "SELECT s.id, s.position, s.name, s.unit, s.sample_type, s.rate_hz, s.calibration_json, "
-                        "(SELECT coalesce(max(first_sample + row_count), 0) FROM sample_blocks WHERE stream_id = s.id) "
-                        "FROM streams s WHERE s.run_id = ? ORDER BY s.position");
+    static const std::string sql =
+        "SELECT s.id, s.position, " + detail::read_columns(detail::streams_table, "s.") +
+        ", (SELECT coalesce(max(first_sample + row_count), 0) FROM sample_blocks WHERE stream_id = s.id) "
+        "FROM streams s WHERE s.run_id = ? ORDER BY s.position";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
     while (q.executeStep()) {
       Stream s;
       s.id = q.getColumn(0).getInt64();
       s.run = run;
       s.position = q.getColumn(1).getInt();
-      s.descriptor.name = q.getColumn(2).getString();
-      s.descriptor.unit = q.getColumn(3).getString();
-      s.descriptor.type = sample_type_from_string(q.getColumn(4).getString()).value_or(SampleType::text);
-      s.descriptor.rate_hz = q.getColumn(5).getDouble();
-      s.descriptor.calibration_json = q.getColumn(6).getString();
-      s.sample_count = q.getColumn(7).getInt64();
+      const int next = detail::read_members(q, 2, detail::streams_table, s.descriptor);
+      s.sample_count = q.getColumn(next).getInt64();
       out.push_back(std::move(s));
     }
   } catch (const SQLite::Exception& e) {
@@ -610,13 +616,12 @@ std::vector<RunEvent> Store::events(RunId run) const {
   auto& im = *impl_;
   std::vector<RunEvent> out;
   try {
-    SQLite::Statement q(im.db,
-                        "SELECT id, sample_index, kind, payload_json, recorded_at FROM events WHERE run_id = ? "
-                        "ORDER BY sample_index, id");
+    static const std::string sql = "SELECT " + detail::read_columns(detail::events_table) +
+                                   " FROM events WHERE run_id = ? ORDER BY sample_index, id";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, run);
     while (q.executeStep()) {
-      out.push_back(RunEvent{q.getColumn(0).getInt64(), q.getColumn(1).getInt64(), q.getColumn(2).getString(),
-                             q.getColumn(3).getString(), q.getColumn(4).getString()});
+      detail::read_members(q, 0, detail::events_table, out.emplace_back());
     }
   } catch (const SQLite::Exception& e) {
     im.fail("cannot read the events of run " + std::to_string(run), e);
@@ -628,13 +633,12 @@ std::vector<BlockInfo> Store::blocks(StreamId stream) const {
   auto& im = *impl_;
   std::vector<BlockInfo> out;
   try {
-    SQLite::Statement q(im.db,
-                        "SELECT id, first_sample, row_count, length(payload), written_at FROM sample_blocks "
-                        "WHERE stream_id = ? ORDER BY first_sample");
+    static const std::string sql = "SELECT " + detail::read_columns(detail::sample_blocks_table) +
+                                   " FROM sample_blocks WHERE stream_id = ? ORDER BY first_sample";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, stream);
     while (q.executeStep()) {
-      out.push_back(BlockInfo{q.getColumn(0).getInt64(), q.getColumn(1).getInt64(), q.getColumn(2).getInt64(),
-                              q.getColumn(3).getInt64(), q.getColumn(4).getString()});
+      detail::read_members(q, 0, detail::sample_blocks_table, out.emplace_back());
     }
   } catch (const SQLite::Exception& e) {
     im.fail("cannot read the blocks of stream " + std::to_string(stream), e);
@@ -733,63 +737,40 @@ std::vector<std::string> Store::read_text(StreamId stream) const {
 
 ReductionId Store::add_reduction(const ReductionRecord& reduction) {
   auto& im = *impl_;
-  im.require_json(reduction.parameters_json, "parameters_json");
-  im.require_json(reduction.points_json, "points_json");
+  im.require_json_members(detail::reductions_table, reduction);
   if (reduction.inputs.empty()) {
     throw StoreError(im.name, "add_reduction: a reduction needs at least one input");
   }
+  ReductionRecord row = reduction;  // the copy of the visits is small beside their INSERTs
+  row.software_version = or_version(reduction.software_version);
+  row.created_at = or_now(reduction.created_at);
   try {
     SQLite::Savepoint sp(im.db, "add_reduction");
-    SQLite::Statement q(im.db,
-                        "INSERT INTO reductions (parameters_json, points_json, software_version, created_at) "
-                        "VALUES (?, ?, ?, ?)");
-    q.bind(1, reduction.parameters_json);
-    q.bind(2, reduction.points_json);
-    q.bind(3, or_version(reduction.software_version));
-    q.bind(4, or_now(reduction.created_at));
+    static const std::string sql = detail::insert_sql(detail::reductions_table);
+    SQLite::Statement q(im.db, sql);
+    detail::bind_members(q, 1, detail::reductions_table, row);
     q.exec();
     const ReductionId id = im.db.getLastInsertRowid();
-    SQLite::Statement in(im.db,
-                         "INSERT INTO reduction_inputs (reduction_id, position, run_id, log_source, log_sha256) "
-                         "VALUES (?, ?, ?, ?, ?)");
+    static const std::string input_sql =
+        detail::insert_sql(detail::reduction_inputs_table, {"reduction_id", "position"});
+    SQLite::Statement in(im.db, input_sql);
     int position = 0;
     for (const auto& input : reduction.inputs) {
       in.reset();
       in.bind(1, id);
       in.bind(2, position++);
-      bind_optional(in, 3, input.run);
-      in.bind(4, input.log_source);
-      in.bind(5, input.log_sha256);
+      detail::bind_members(in, 3, detail::reduction_inputs_table, input);
       in.exec();
     }
-    SQLite::Statement visit(
-        im.db,
-        "INSERT INTO visits (reduction_id, position, log_index, log_source, setpoint_rpm, rep, leg, "
-        "visit_in_leg, t_begin_s, t_end_s, t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, "
-        "tau_Pa, ratio, ratio_se, row_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    static const std::string visit_sql = detail::insert_sql(detail::visits_table, {"reduction_id", "position"});
+    SQLite::Statement visit(im.db, visit_sql);
     position = 0;
     for (const auto& v : reduction.visits) {
-      im.require_json(v.row_json, "visits.row_json");
+      im.require_json_members(detail::visits_table, v);
       visit.reset();
       visit.bind(1, id);
       visit.bind(2, position++);
-      visit.bind(3, v.log_index);
-      visit.bind(4, v.log_source);
-      visit.bind(5, v.setpoint_rpm);
-      visit.bind(6, v.rep);
-      visit.bind(7, v.leg);
-      visit.bind(8, v.visit_in_leg);
-      visit.bind(9, v.t_begin_s);
-      visit.bind(10, v.t_end_s);
-      visit.bind(11, v.t_mid_s);
-      visit.bind(12, v.elapsed_s);
-      visit.bind(13, v.strain);
-      visit.bind(14, v.gamma_dot_per_s);
-      visit.bind(15, v.sigma_Pa);
-      visit.bind(16, v.tau_Pa);
-      bind_optional(visit, 17, v.ratio);
-      bind_optional(visit, 18, v.ratio_se);
-      visit.bind(19, v.row_json);
+      detail::bind_members(visit, 3, detail::visits_table, v);
       visit.exec();
     }
     sp.release();
@@ -802,51 +783,28 @@ ReductionId Store::add_reduction(const ReductionRecord& reduction) {
 ReductionRecord Store::reduction(ReductionId id) const {
   auto& im = *impl_;
   try {
-    SQLite::Statement q(
-        im.db, "SELECT parameters_json, points_json, software_version, created_at FROM reductions WHERE id = ?");
+    static const std::string sql =
+        "SELECT " + detail::read_columns(detail::reductions_table) + " FROM reductions WHERE id = ?";
+    SQLite::Statement q(im.db, sql);
     q.bind(1, id);
     if (!q.executeStep()) {
       throw StoreError(im.name, "no reduction " + std::to_string(id));
     }
     ReductionRecord r;
-    r.id = id;
-    r.parameters_json = q.getColumn(0).getString();
-    r.points_json = q.getColumn(1).getString();
-    r.software_version = q.getColumn(2).getString();
-    r.created_at = q.getColumn(3).getString();
-    SQLite::Statement in(im.db,
-                         "SELECT run_id, log_source, log_sha256 FROM reduction_inputs WHERE reduction_id = ? "
-                         "ORDER BY position");
+    detail::read_members(q, 0, detail::reductions_table, r);
+    static const std::string input_sql = "SELECT " + detail::read_columns(detail::reduction_inputs_table) +
+                                         " FROM reduction_inputs WHERE reduction_id = ? ORDER BY position";
+    SQLite::Statement in(im.db, input_sql);
     in.bind(1, id);
     while (in.executeStep()) {
-      r.inputs.push_back(
-          InputRef{optional_int(in.getColumn(0)), in.getColumn(1).getString(), in.getColumn(2).getString()});
+      detail::read_members(in, 0, detail::reduction_inputs_table, r.inputs.emplace_back());
     }
-    SQLite::Statement visit(im.db,
-                            "SELECT log_index, log_source, setpoint_rpm, rep, leg, visit_in_leg, t_begin_s, t_end_s, "
-                            "t_mid_s, elapsed_s, strain, gamma_dot_per_s, sigma_Pa, tau_Pa, ratio, ratio_se, row_json "
-                            "FROM visits WHERE reduction_id = ? ORDER BY position");
+    static const std::string visit_sql = "SELECT " + detail::read_columns(detail::visits_table) +
+                                         " FROM visits WHERE reduction_id = ? ORDER BY position";
+    SQLite::Statement visit(im.db, visit_sql);
     visit.bind(1, id);
     while (visit.executeStep()) {
-      VisitRecord v;
-      v.log_index = visit.getColumn(0).getInt64();
-      v.log_source = visit.getColumn(1).getString();
-      v.setpoint_rpm = visit.getColumn(2).getDouble();
-      v.rep = visit.getColumn(3).getInt64();
-      v.leg = visit.getColumn(4).getString();
-      v.visit_in_leg = visit.getColumn(5).getInt64();
-      v.t_begin_s = visit.getColumn(6).getDouble();
-      v.t_end_s = visit.getColumn(7).getDouble();
-      v.t_mid_s = visit.getColumn(8).getDouble();
-      v.elapsed_s = visit.getColumn(9).getDouble();
-      v.strain = visit.getColumn(10).getDouble();
-      v.gamma_dot_per_s = visit.getColumn(11).getDouble();
-      v.sigma_Pa = visit.getColumn(12).getDouble();
-      v.tau_Pa = visit.getColumn(13).getDouble();
-      if (!visit.getColumn(14).isNull()) v.ratio = visit.getColumn(14).getDouble();
-      if (!visit.getColumn(15).isNull()) v.ratio_se = visit.getColumn(15).getDouble();
-      v.row_json = visit.getColumn(16).getString();
-      r.visits.push_back(std::move(v));
+      detail::read_members(visit, 0, detail::visits_table, r.visits.emplace_back());
     }
     return r;
   } catch (const SQLite::Exception& e) {
@@ -871,52 +829,12 @@ std::vector<ReductionId> Store::reductions_of_run(RunId run) const {
 }
 
 SimulationId Store::add_simulation(const SimulationRecord& simulation) {
-  auto& im = *impl_;
-  im.require_json(simulation.parameters_json, "parameters_json");
-  im.require_json(simulation.result_json, "result_json");
-  try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO simulations (kind, parameters_json, seed, result_json, run_id, profile_sha256, "
-                        "software_version, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    q.bind(1, simulation.kind);
-    q.bind(2, simulation.parameters_json);
-    bind_optional(q, 3, simulation.seed);
-    q.bind(4, simulation.result_json);
-    bind_optional(q, 5, simulation.run);
-    q.bind(6, simulation.profile_sha256);
-    q.bind(7, or_version(simulation.software_version));
-    q.bind(8, or_now(simulation.created_at));
-    q.exec();
-    return im.db.getLastInsertRowid();
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot record a simulation of kind '" + simulation.kind + "'", e);
-  }
+  return impl_->insert_record(detail::simulations_table, simulation,
+                              "cannot record a simulation of kind '" + simulation.kind + "'");
 }
 
 SimulationRecord Store::simulation(SimulationId id) const {
-  auto& im = *impl_;
-  try {
-    SQLite::Statement q(im.db,
-                        "SELECT kind, parameters_json, seed, result_json, run_id, profile_sha256, software_version, "
-                        "created_at FROM simulations WHERE id = ?");
-    q.bind(1, id);
-    if (!q.executeStep()) {
-      throw StoreError(im.name, "no simulation " + std::to_string(id));
-    }
-    SimulationRecord s;
-    s.id = id;
-    s.kind = q.getColumn(0).getString();
-    s.parameters_json = q.getColumn(1).getString();
-    s.seed = optional_int(q.getColumn(2));
-    s.result_json = q.getColumn(3).getString();
-    s.run = optional_int(q.getColumn(4));
-    s.profile_sha256 = q.getColumn(5).getString();
-    s.software_version = q.getColumn(6).getString();
-    s.created_at = q.getColumn(7).getString();
-    return s;
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot read simulation " + std::to_string(id), e);
-  }
+  return impl_->read_record(detail::simulations_table, id, "simulation");
 }
 
 Store::Counts Store::counts() const {
@@ -955,99 +873,17 @@ std::vector<SimulationId> Store::list_simulations() const {
 }
 
 FitId Store::add_fit(const FitRecord& fit) {
-  auto& im = *impl_;
-  im.require_json(fit.parameters_json, "parameters_json");
-  im.require_json(fit.result_json, "result_json");
-  try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO fits (model, reduction_id, simulation_id, parameters_json, result_json, "
-                        "software_version, created_at) VALUES (?, ?, ?, ?, ?, ?, ?)");
-    q.bind(1, fit.model);
-    bind_optional(q, 2, fit.reduction);
-    bind_optional(q, 3, fit.simulation);
-    q.bind(4, fit.parameters_json);
-    q.bind(5, fit.result_json);
-    q.bind(6, or_version(fit.software_version));
-    q.bind(7, or_now(fit.created_at));
-    q.exec();
-    return im.db.getLastInsertRowid();
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot record a fit of model '" + fit.model + "'", e);
-  }
+  return impl_->insert_record(detail::fits_table, fit, "cannot record a fit of model '" + fit.model + "'");
 }
 
-FitRecord Store::fit(FitId id) const {
-  auto& im = *impl_;
-  try {
-    SQLite::Statement q(im.db,
-                        "SELECT model, reduction_id, simulation_id, parameters_json, result_json, software_version, "
-                        "created_at FROM fits WHERE id = ?");
-    q.bind(1, id);
-    if (!q.executeStep()) {
-      throw StoreError(im.name, "no fit " + std::to_string(id));
-    }
-    FitRecord f;
-    f.id = id;
-    f.model = q.getColumn(0).getString();
-    f.reduction = optional_int(q.getColumn(1));
-    f.simulation = optional_int(q.getColumn(2));
-    f.parameters_json = q.getColumn(3).getString();
-    f.result_json = q.getColumn(4).getString();
-    f.software_version = q.getColumn(5).getString();
-    f.created_at = q.getColumn(6).getString();
-    return f;
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot read fit " + std::to_string(id), e);
-  }
-}
+FitRecord Store::fit(FitId id) const { return impl_->read_record(detail::fits_table, id, "fit"); }
 
 DiagnosisId Store::add_diagnosis(const DiagnosisRecord& diagnosis) {
-  auto& im = *impl_;
-  im.require_json(diagnosis.parameters_json, "parameters_json");
-  im.require_json(diagnosis.report_json, "report_json");
-  try {
-    SQLite::Statement q(im.db,
-                        "INSERT INTO diagnoses (run_id, reduction_id, simulation_id, baseline_fit_id, parameters_json, "
-                        "report_json, software_version, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    bind_optional(q, 1, diagnosis.run);
-    bind_optional(q, 2, diagnosis.reduction);
-    bind_optional(q, 3, diagnosis.simulation);
-    bind_optional(q, 4, diagnosis.baseline_fit);
-    q.bind(5, diagnosis.parameters_json);
-    q.bind(6, diagnosis.report_json);
-    q.bind(7, or_version(diagnosis.software_version));
-    q.bind(8, or_now(diagnosis.created_at));
-    q.exec();
-    return im.db.getLastInsertRowid();
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot record a diagnosis", e);
-  }
+  return impl_->insert_record(detail::diagnoses_table, diagnosis, "cannot record a diagnosis");
 }
 
 DiagnosisRecord Store::diagnosis(DiagnosisId id) const {
-  auto& im = *impl_;
-  try {
-    SQLite::Statement q(im.db,
-                        "SELECT run_id, reduction_id, simulation_id, baseline_fit_id, parameters_json, report_json, "
-                        "software_version, created_at FROM diagnoses WHERE id = ?");
-    q.bind(1, id);
-    if (!q.executeStep()) {
-      throw StoreError(im.name, "no diagnosis " + std::to_string(id));
-    }
-    DiagnosisRecord d;
-    d.id = id;
-    d.run = optional_int(q.getColumn(0));
-    d.reduction = optional_int(q.getColumn(1));
-    d.simulation = optional_int(q.getColumn(2));
-    d.baseline_fit = optional_int(q.getColumn(3));
-    d.parameters_json = q.getColumn(4).getString();
-    d.report_json = q.getColumn(5).getString();
-    d.software_version = q.getColumn(6).getString();
-    d.created_at = q.getColumn(7).getString();
-    return d;
-  } catch (const SQLite::Exception& e) {
-    im.fail("cannot read diagnosis " + std::to_string(id), e);
-  }
+  return impl_->read_record(detail::diagnoses_table, id, "diagnosis");
 }
 
 }  // namespace rheo::store
