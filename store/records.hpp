@@ -3,6 +3,7 @@
 // descriptor, sample blocks and events, stop; plus the derived records). Text fields named
 // *_json hold a JSON document; the store checks that they parse. Every member has an initializer
 // so that designated initializers (SimulationRecord{.kind = "dem", ...}) compile warning-free.
+// A member added here needs its column in store/columns.hpp (a static_assert there says so).
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -2,7 +2,8 @@
 // The run store: one SQLite file (WAL mode, foreign keys on) holding runs in the shape of
 // bluesky's event model — start record, stream descriptors, append-only raw sample blocks,
 // events, stop record — and everything derived from runs, each with its provenance.
-// The record shapes are in store/records.hpp; the tables follow from them (store/schema.cpp).
+// The record shapes are in store/records.hpp; each table's columns, defined once, in
+// store/columns.hpp (from which store/schema.cpp builds the tables).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
