@@ -119,7 +119,7 @@ struct Untyped {
   Role role;
   std::string_view name, declaration;
   template <typename Record>
-  constexpr operator Column<Record>() const {  // NOLINT(google-explicit-constructor): reads as a list
+  constexpr operator Column<Record>() const {  // implicit, so that a table's list reads as a list
     return Column<Record>{role, name, declaration};
   }
 };
