@@ -37,6 +37,21 @@ Phase recorded_phase(const std::string& step_phase) {
   return *phase;
 }
 
+// The live run calls a phase steady by the profile's criterion tightened by this share, so that the
+// reduction, judging the stored rows later by the profile's own criterion, agrees: a window the
+// live check passed at the limit (a slow tare transient drifting 0.049 N against 0.050 N) was
+// otherwise refused offline one sample short of a full window.
+constexpr double live_steady_margin = 0.8;
+
+profile::SteadyState live_steady_criterion(profile::SteadyState s) {
+  s.max_drift_N *= live_steady_margin;
+  s.max_drift_rel *= live_steady_margin;
+  s.drift_z *= live_steady_margin;
+  s.max_sd_N *= live_steady_margin;
+  s.max_sd_rel *= live_steady_margin;
+  return s;
+}
+
 // The readings of a dwell's working (or tare) phase: what the steady check looks at and what the
 // display's point is the mean of.
 struct SegmentReadings {
@@ -416,7 +431,7 @@ class Engine {
       const double elapsed = t - start;
       if (!steady_at && elapsed >= min_dwell &&
           !reduction::trailing_window_unsteady(segment_.t, {segment_.Fn, segment_.Ft}, {"Fn_N", "Ft_N"},
-                                               rig_.steady_state)) {
+                                               live_steady_)) {
         steady_at = t;
         hold_last_sample_ = segment_last_sample_ + samples_in(record, rate_hz_);
         event_at(segment_last_sample_, event::Steady{step.setpoint_rpm, elapsed});
@@ -458,6 +473,7 @@ class Engine {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   const Plan& plan_;
   const profile::RigProfile& rig_;
+  const profile::SteadyState live_steady_ = live_steady_criterion(rig_.steady_state);
   Operator& op_;
   RunObserver* observer_;
   const EngineOptions& options_;

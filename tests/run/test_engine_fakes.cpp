@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "profile/rig_profile.hpp"
+#include "reduction/steady_state.hpp"
 #include "run/engine.hpp"
 #include "short_plan.hpp"
 #include "store/forcelog_io.hpp"
@@ -20,14 +21,18 @@ namespace {
 
 constexpr std::size_t rows_per_block = 10;
 
-// Blocks of constant readings at the profile's rate; throws on read number `fail_at_read` (1-based).
+// Blocks of constant readings at the profile's rate (F_n at Fn_N, drifting by Fn_drift_N_per_s);
+// throws on read number `fail_at_read` (1-based).
 class FakeAmplifier final : public daq::Amplifier {
  public:
-  FakeAmplifier(const profile::RigProfile& rig, std::size_t fail_at_read)
+  FakeAmplifier(const profile::RigProfile& rig, std::size_t fail_at_read, double Fn_N = 100.0,
+                double Fn_drift_N_per_s = 0.0)
       : rate_hz_(rig.amplifier.sample_rate_hz),
         channels_{rig.normal_force.amplifier_channel, rig.tangential_force.amplifier_channel,
                   rig.bed_height.amplifier_channel},
-        fail_at_read_(fail_at_read) {}
+        fail_at_read_(fail_at_read),
+        Fn_N_(Fn_N),
+        Fn_drift_N_per_s_(Fn_drift_N_per_s) {}
   std::string start_session() override { return "fake amplifier"; }
   void configure() override {}
   void start() override { started = true; }
@@ -40,7 +45,8 @@ class FakeAmplifier final : public daq::Amplifier {
     b.rows = rows_per_block;
     for (std::size_t r = 0; r < rows_per_block; ++r) {
       // Fn, Ft, δ in channel order; raw digits alike, so that the raw streams can be checked too.
-      b.physical.insert(b.physical.end(), {100.0, 40.0, 3.0});
+      const double t_s = static_cast<double>(next_sample_ + r) / rate_hz_;
+      b.physical.insert(b.physical.end(), {Fn_N_ + Fn_drift_N_per_s_ * t_s, 40.0, 3.0});
       b.raw.insert(b.raw.end(), {1000, 400, 30});
     }
     if (reads == 1) b.incidents.push_back({daq::AmplifierIncident::Kind::warning, "filter moved", 0, 0});
@@ -57,6 +63,7 @@ class FakeAmplifier final : public daq::Amplifier {
   double rate_hz_;
   std::vector<int> channels_;
   std::size_t fail_at_read_;
+  double Fn_N_, Fn_drift_N_per_s_;
   std::uint64_t next_sample_ = 0;
   std::function<void()> hook_;
 };
@@ -189,4 +196,44 @@ TEST_CASE("engine on fakes: a plan that completes stops the drive normally, one 
   CHECK(nonzero == dwell_setpoints);
   CHECK(drive.setpoints.back() == 0);
   CHECK(outcome.rows == amp.reads * rows_per_block);
+}
+
+TEST_CASE("engine on fakes: a live run waits for a drift the reduction would pass only at its limit") {
+  // F_n of 1 N drifting by 90 % of the profile's max_drift_N (0.05 N) per window: the profile's own
+  // criterion (what the reduction applies to the stored rows) calls it steady, the live run's,
+  // tightened to 80 %, does not, so every dwell runs to max_dwell_s and says not steady. At 70 %
+  // both agree and every dwell is steady.
+  Bench bench("live-margin");
+  const auto& s = bench.rig.steady_state;
+  REQUIRE(s.max_drift_N == Approx(0.05));
+  const double window_s = s.window_s;
+  std::vector<double> t, fn, ft;
+  for (int k = 0; k < static_cast<int>(window_s * bench.rig.amplifier.sample_rate_hz); ++k) {
+    t.push_back(k / bench.rig.amplifier.sample_rate_hz);
+    fn.push_back(1.0 + 0.9 * s.max_drift_N / window_s * t.back());
+    ft.push_back(40.0);
+  }
+  const auto offline = reduction::trailing_window_unsteady(t, {fn, ft}, {"Fn_N", "Ft_N"}, s);
+  CHECK_FALSE(offline.has_value());
+  const auto count = [&](const std::vector<std::string>& kinds, const char* kind) {
+    return static_cast<std::size_t>(std::count(kinds.begin(), kinds.end(), kind));
+  };
+  std::size_t dwells = 0;
+  for (const auto& step : run::expand_plan(bench.plan)) dwells += step.kind == run::StepKind::dwell;
+  {
+    FakeAmplifier amp(bench.rig, 0, 1.0, 0.9 * s.max_drift_N / window_s);
+    FakeDrive drive;
+    const auto outcome = bench.run(amp, drive);
+    const auto kinds = bench.event_kinds(outcome.run);
+    CHECK(count(kinds, "steady") == 0);
+    CHECK(count(kinds, "not_steady") == dwells);
+  }
+  {
+    FakeAmplifier amp(bench.rig, 0, 1.0, 0.7 * s.max_drift_N / window_s);
+    FakeDrive drive;
+    const auto outcome = bench.run(amp, drive);
+    const auto kinds = bench.event_kinds(outcome.run);
+    CHECK(count(kinds, "steady") == dwells);
+    CHECK(count(kinds, "not_steady") == 0);
+  }
 }
