@@ -1,5 +1,7 @@
 #include "rig/simulated_rig.hpp"
 
+#include <algorithm>
+
 #include "daq/lenze/device_server.hpp"
 #include "daq/transport/device_endpoint.hpp"
 
@@ -45,6 +47,9 @@ struct SimulatedRig::Coupling final : daq::spider8::SignalSource, daq::lenze::Lo
   const daq::lenze::SimulatedDrive* drive = nullptr;
 };
 
+// The largest monitoring time the drive's code holds: a VD value of 4 decimals in 32 bits, in ms.
+constexpr double max_watchdog_ms = 214748.0;
+
 SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions options)
     : profile_(rig), options_(options), coupling_(std::make_shared<Coupling>(rig, options)) {
   daq::spider8::SimulatorOptions amp;
@@ -53,7 +58,11 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
   amplifier_ = std::make_unique<daq::spider8::DeviceServer>(amp, coupling_, /*pace_to_baud=*/false);
 
   auto drive_options = daq::lenze::SimulatorOptions::from_profile(rig.drive);
-  drive_options.watchdog_ms = rig.drive.watchdog_s * 1000.0 * options.time_scale;
+  // The watchdog time in simulated seconds (the same wall-clock silence trips it), held to what the
+  // monitoring-time code can carry (a VD value, at most 214748.3647 ms): at --speedup 300 a 1 s
+  // watchdog would be 300000 ms, and the drive would refuse it; capped, 0.72 s of wall-clock silence trips it.
+  const double watchdog_sim_s = std::min(rig.drive.watchdog_s * options.time_scale, max_watchdog_ms / 1000.0);
+  drive_options.watchdog_ms = watchdog_sim_s * 1000.0;
   // A concealed motor_slip: the rotor slips more than the nameplate the drive compensates by.
   drive_options.motor.slip_factor *= coupling_->plant.motor_slip_factor();
   drive_ = std::make_unique<daq::lenze::SimulatedDrive>(drive_options, daq::lenze::CodeTable{});
@@ -66,8 +75,8 @@ SimulatedRig::SimulatedRig(const profile::RigProfile& rig, SimulatedRigOptions o
   profile_.drive.link.port = drive_endpoint_->address();
   // The drive keeps the profile's 7E1: the serial transport accepts any format on a pty
   // (daq/transport/serial_transport.hpp).
-  // Watchdog time as the host sets it, in simulated seconds: the same wall-clock silence trips it.
-  profile_.drive.watchdog_s = rig.drive.watchdog_s * options.time_scale;
+  // Watchdog time as the host sets it, in simulated seconds, as the drive holds it (above).
+  profile_.drive.watchdog_s = watchdog_sim_s;
 
   amplifier_thread_ = std::thread([this] { amplifier_->run(*amplifier_endpoint_, stop_); });
   drive_thread_ = std::thread([this] {

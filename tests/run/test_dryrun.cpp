@@ -69,3 +69,27 @@ TEST_CASE("a dry run of a short plan completes and its reduction returns the pla
     CHECK(p.ratio.sd == Approx(std::abs(t1.ratio - t2.ratio) / std::sqrt(2.0)).epsilon(0.25).margin(0.0005));
   }
 }
+
+TEST_CASE("a dry run at 300 times real time completes, its drive watchdog held to what the drive's code holds") {
+  // The 1 s watchdog in simulated seconds would be 300 s = 300000 ms, beyond the monitoring-time
+  // code's VD range (±214748.3647): the drive refused it and the run failed before it started.
+  const auto profile =
+      profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles/opalinski-2016.toml");
+  REQUIRE(profile.drive.watchdog_s == Approx(1.0));
+  rig::SimulatedRigOptions options;
+  options.time_scale = 300;
+  rig::SimulatedRig rig(profile, options);
+  CHECK(rig.profile().drive.watchdog_s == Approx(214.748));
+  const auto db_path = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "dryrun" / "speedup-300.sqlite";
+  std::filesystem::create_directories(db_path.parent_path());
+  std::filesystem::remove(db_path);
+  auto db = store::Store::open(db_path);
+  auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
+  auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
+  AutoOperator op(rig, testing::test_prompt_s);
+  const auto plan = run::parse_plan(testing::short_plan_toml(1), "short.toml");
+  const auto outcome = run::execute_plan(plan, rig.profile(), *amp, *drive, db, op);
+  INFO(outcome.reason);
+  CHECK(outcome.status == store::ExitStatus::success);
+  CHECK_FALSE(rig.drive().state().controller_enable);
+}
