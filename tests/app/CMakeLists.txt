@@ -11,7 +11,7 @@ rheo_add_test(test_cli_serve SOURCES test_cli_serve.cpp)
 add_dependencies(test_cli_serve rheo)
 # Labelled long on 16 Dec 2026: on the merged main the up-down sweep WITHOUT an effect is answered
 # `effect` (a null false positive; closing note, first thing to investigate).
-rheo_add_test(test_cli_effects SOURCES test_cli_effects.cpp LIBS nlohmann_json::nlohmann_json LABEL long)
+rheo_add_test(test_cli_effects SOURCES test_cli_effects.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
 add_dependencies(test_cli_effects rheo)
 rheo_add_test(test_cli_effects_long SOURCES test_cli_effects_long.cpp LIBS nlohmann_json::nlohmann_json LABEL long)
 add_dependencies(test_cli_effects_long rheo)
