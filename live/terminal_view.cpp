@@ -22,7 +22,7 @@ const char* phase_colour(const std::string& phase) {
   if (phase == "tare") return "\x1b[33m";
   if (phase == "prompt") return "\x1b[1;36m";
   if (phase == "done") return "\x1b[1;32m";
-  if (phase == "aborted") return "\x1b[1;31m";
+  if (phase == "pause") return "\x1b[1;33m";
   return "\x1b[2m";
 }
 
