@@ -66,8 +66,8 @@ SteadyTruth steady_truth(const profile::RigProfile& rig, const PowderModel& powd
   s.bed_height_mm = powder.bed_height_mm;
   for (int pass = 0; pass < 5; ++pass) {
     s.gamma_dot_per_s = reduction::shear_rate_per_s(rig.geometry, speed_rpm, s.bed_height_mm);
-    s.Fn_N = powder.Fn_at_rest_N +
-             (powder.Fn_at_rest_N >= 0 ? 1 : -1) * powder.Fn_per_shear_rate_N_s * s.gamma_dot_per_s;
+    s.Fn_N =
+        powder.Fn_at_rest_N + (powder.Fn_at_rest_N >= 0 ? 1 : -1) * powder.Fn_per_shear_rate_N_s * s.gamma_dot_per_s;
     s.sigma_Pa = reduction::normal_stress_Pa(rig.geometry, s.Fn_N, s.tare_Fn_N);
     if (pass < 4) s.bed_height_mm = bed_height_at(powder, s.gamma_dot_per_s, s.sigma_Pa);
   }
