@@ -17,7 +17,8 @@ struct SampleFrame {
 };
 
 struct StatusFrame {
-  std::string phase;  // run::StatusPhase as text: "idle", "work", "tare", "prompt", "pause", "done"
+  std::string phase;  // run::StatusPhase as text: "idle", "work", "tare", "prompt", "pause", "done",
+                      // "stopped"
   double setpoint_rpm = 0;
   int rep = 0;  // 1-based repetition being run; 0 before the first
   int reps_total = 0;

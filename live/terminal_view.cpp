@@ -23,6 +23,7 @@ const char* phase_colour(const std::string& phase) {
   if (phase == "prompt") return "\x1b[1;36m";
   if (phase == "done") return "\x1b[1;32m";
   if (phase == "pause") return "\x1b[1;33m";
+  if (phase == "stopped") return "\x1b[1;31m";
   return "\x1b[2m";
 }
 

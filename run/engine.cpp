@@ -173,6 +173,11 @@ class Engine {
 
   // The exit path: inhibit first (safety before data), then say what happened.
   daq::DriveStopOutcome inhibit_now() noexcept { return drive_.inhibit_now(); }
+  // The last status of a run that ended early: the display shows it stopped, and why.
+  void publish_stopped(const std::string& reason) {
+    status_.phase = StatusPhase::stopped;
+    publish_status(reason);
+  }
   std::int64_t rows() const { return recorder_.rows(); }
   std::uint64_t gaps() const { return gaps_; }
   // An event now: at the device's sample index as far as the host can tell (sample_now()).
@@ -567,6 +572,11 @@ RunOutcome execute_plan(const Plan& plan, const profile::RigProfile& rig, daq::A
             event::DriveInhibited{inhibit.acknowledged, inhibit.broadcast_sent, inhibit.problem, outcome.reason});
       } catch (const std::exception&) {
         // The store itself may be what failed (a full disk): the stop record below says so if it can.
+      }
+      try {
+        engine->publish_stopped(outcome.reason);
+      } catch (const std::exception&) {
+        // A display that fails must not keep the stop record from being written.
       }
     }
     outcome.rows = static_cast<std::uint64_t>(engine->rows());

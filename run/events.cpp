@@ -35,13 +35,14 @@ constexpr std::array<std::pair<EventKind, std::string_view>, 23> event_kind_name
 static_assert(event_kind_names.size() == static_cast<std::size_t>(last_event_kind) + 1,
               "a kind without its stored text");
 
-constexpr std::array<std::pair<StatusPhase, std::string_view>, 6> status_phase_names{{
+constexpr std::array<std::pair<StatusPhase, std::string_view>, 7> status_phase_names{{
     {StatusPhase::idle, "idle"},
     {StatusPhase::work, "work"},
     {StatusPhase::tare, "tare"},
     {StatusPhase::prompt, "prompt"},
     {StatusPhase::pause, "pause"},
     {StatusPhase::done, "done"},
+    {StatusPhase::stopped, "stopped"},
 }};
 static_assert(status_phase_names.size() == static_cast<std::size_t>(last_status_phase) + 1, "a phase without its text");
 

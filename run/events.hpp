@@ -44,8 +44,10 @@ std::optional<EventKind> event_kind_from_string(std::string_view text);
 
 // What the displays show as the engine's phase. Not the recorded row phase (forcelog::Phase:
 // work, tare, idle): prompt and pause are idle rows, done comes after the last row.
-enum class StatusPhase { idle, work, tare, prompt, pause, done };
-inline constexpr StatusPhase last_status_phase = StatusPhase::done;
+// done: the plan completed; stopped: the run ended early (an error, the operator, a lost link),
+// with the drive inhibited and the reason as the status message.
+enum class StatusPhase { idle, work, tare, prompt, pause, done, stopped };
+inline constexpr StatusPhase last_status_phase = StatusPhase::stopped;
 std::string_view to_string(StatusPhase phase);
 std::optional<StatusPhase> status_phase_from_string(std::string_view text);
 

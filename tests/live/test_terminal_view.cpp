@@ -68,7 +68,7 @@ TEST_CASE("on a terminal the status line is redrawn in place and events print ab
   view.refresh();  // nothing new: nothing written
   feed.publish_event("fault", "amplifier link lost");
   view.refresh();
-  feed.publish_status({"aborted", 0, 2, 2, 2, 4, std::nullopt, "stopped"});
+  feed.publish_status({"stopped", 0, 2, 2, 2, 4, std::nullopt, "amplifier link lost"});
   view.stop();
   const std::string tare_line = "   60.0 rpm  rep 2/2 (0 left)  steady in 3 s  [##--] 2/4  50%";
   CHECK(out.str() ==
@@ -76,8 +76,8 @@ TEST_CASE("on a terminal the status line is redrawn in place and events print ab
             "\r\x1b[2K[fault] amplifier link lost\n"
             "\r\x1b[2K\x1b[33mtare   \x1b[0m" +
             tare_line +
-            "\r\x1b[2K\x1b[1;31maborted\x1b[0m    0.0 rpm  rep 2/2 (0 left)  steady in --  [##--] 2/4  50%  "
-            "stopped\n");
+            "\r\x1b[2K\x1b[1;31mstopped\x1b[0m    0.0 rpm  rep 2/2 (0 left)  steady in --  [##--] 2/4  50%  "
+            "amplifier link lost\n");
 }
 
 TEST_CASE("the terminal line keeps the newest sample for its δ and counts no drops for the rest") {

@@ -95,6 +95,13 @@ class FakeDrive final : public daq::Drive {
   std::size_t trip_at_poll_;
 };
 
+// The last status the engine published, as the live display would show it.
+class LastStatus final : public run::RunObserver {
+ public:
+  void on_status(const run::EngineStatus& s) override { last = s; }
+  run::EngineStatus last;
+};
+
 class QuickOperator final : public run::Operator {
  public:
   bool prompt_done(const run::Step&, double elapsed_s, double) override { return elapsed_s >= 1.0; }
@@ -109,9 +116,9 @@ struct Bench {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
     db.emplace(store::Store::open(path));
   }
-  run::RunOutcome run(daq::Amplifier& amp, daq::Drive& drive) {
+  run::RunOutcome run(daq::Amplifier& amp, daq::Drive& drive, run::RunObserver* observer = nullptr) {
     QuickOperator op;
-    return run::execute_plan(plan, rig, amp, drive, *db, op);
+    return run::execute_plan(plan, rig, amp, drive, *db, op, observer);
   }
   std::vector<std::string> event_kinds(store::RunId run) const {
     std::vector<std::string> kinds;
@@ -131,9 +138,13 @@ TEST_CASE(
   const std::size_t fail_at = 200;  // well into the first dwell (the prompts take a few blocks)
   FakeAmplifier amp(bench.rig, fail_at);
   FakeDrive drive;
-  const auto outcome = bench.run(amp, drive);
+  LastStatus display;
+  const auto outcome = bench.run(amp, drive, &display);
   CHECK(outcome.status == store::ExitStatus::failed);
   CHECK_THAT(outcome.reason, Contains("cable was cut"));
+  // The display's last word is the stop and its reason, not the dwell it was in.
+  CHECK(display.last.phase == run::StatusPhase::stopped);
+  CHECK_THAT(display.last.message, Contains("cable was cut"));
   CHECK(drive.enables == 1);
   CHECK(drive.inhibits == 1);
   CHECK(drive.stops == 0);

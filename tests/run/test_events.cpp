@@ -51,7 +51,7 @@ TEST_CASE("every event kind round-trips through its stored text, and the texts a
 }
 
 TEST_CASE("every status phase round-trips through its text") {
-  const std::vector<std::string> shown{"idle", "work", "tare", "prompt", "pause", "done"};
+  const std::vector<std::string> shown{"idle", "work", "tare", "prompt", "pause", "done", "stopped"};
   REQUIRE(shown.size() == static_cast<std::size_t>(run::last_status_phase) + 1);
   for (int i = 0; i <= static_cast<int>(run::last_status_phase); ++i) {
     const auto phase = static_cast<run::StatusPhase>(i);
@@ -60,7 +60,7 @@ TEST_CASE("every status phase round-trips through its text") {
     REQUIRE(back);
     CHECK(*back == phase);
   }
-  CHECK_FALSE(run::status_phase_from_string("aborted"));  // nothing publishes it
+  CHECK_FALSE(run::status_phase_from_string("aborted"));  // a stopped run says "stopped"
 }
 
 TEST_CASE("event payloads are the JSON objects the engine stores, and read back") {
