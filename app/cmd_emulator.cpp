@@ -16,6 +16,7 @@
 #include "app/emulator_file.hpp"
 #include "core/sha256.hpp"
 #include "core/version.hpp"
+#include "emulator/suggest.hpp"
 #include "emulator/training.hpp"
 
 namespace rheo::app {
@@ -202,104 +203,21 @@ void run_check(const std::string& path, const std::string& db, const std::string
 }
 
 struct SuggestArgs {
-  std::string emulator, out, name;
-  int runs = 8;
-  std::uint64_t seed = 1;
-  std::vector<std::uint64_t> dem_seeds;
+  std::string emulator, out;
+  emulator::SuggestOptions options;
 };
 
 void run_suggest(const SuggestArgs& a) {
   const auto e = read_emulator(a.emulator);
-  if (a.runs < 1) throw std::runtime_error("rheo emulator suggest: --runs: expected at least 1");
-  const auto li = *e.input_index(emulator::log_inertial_number);
-  const auto& irange = e.inputs()[li];
-  // Candidates: random points of the free box; each scored by its mean predictive SD of τ/σ over
-  // five values of log I across the training range. The least sure is taken, then the next least
-  // sure farther than 0.15 of the box from every one taken (so that K runs do not crowd one corner).
-  std::mt19937_64 rng(a.seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  struct Candidate {
-    std::vector<double> u, raw;
-    double score;
-  };
-  std::vector<Candidate> candidates;
-  const auto d = e.inputs().size();
-  for (int c = 0; c < 3000; ++c) {
-    Candidate cand;
-    cand.u.resize(d);
-    cand.raw.resize(d);
-    for (std::size_t k = 0; k < d; ++k) {
-      cand.u[k] = unit(rng);
-      cand.raw[k] = e.inputs()[k].low + cand.u[k] * (e.inputs()[k].high - e.inputs()[k].low);
-    }
-    double score = 0;
-    for (int j = 0; j < 5; ++j) {
-      auto x = cand.raw;
-      x[li] = irange.low + (irange.high - irange.low) * j / 4.0;
-      score += e.predict_ratio(x.data()).sd / 5;
-    }
-    cand.score = score;
-    candidates.push_back(cand);
-  }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
-  std::vector<const Candidate*> chosen;
-  for (const auto& c : candidates) {
-    if (static_cast<int>(chosen.size()) == a.runs) break;
-    bool far = true;
-    for (const auto* o : chosen) {
-      double d2 = 0;
-      for (std::size_t k = 0; k < d; ++k)
-        if (k != li) d2 += (c.u[k] - o->u[k]) * (c.u[k] - o->u[k]);
-      far = far && d2 > 0.15 * 0.15;
-    }
-    if (far) chosen.push_back(&c);
-  }
-  const auto& prov = e.provenance;
-  std::vector<double> rates = prov.value("rates_per_s", std::vector<double>{});
-  std::sort(rates.rbegin(), rates.rend());
-  std::vector<double> sigmas = prov.value("normal_stresses_Pa", std::vector<double>{});
-  if (sigmas.empty() && e.normal_stress_Pa > 0) sigmas.push_back(e.normal_stress_Pa);
-  std::vector<std::uint64_t> seeds = a.dem_seeds;
-  if (seeds.empty()) seeds.push_back(1000 + a.seed);
-  std::ostringstream toml;
-  toml << fmt::format("# Suggested by rheo emulator suggest ({}): the {} parameter sets where {} is least sure\n",
-                      software_version(), chosen.size(), a.emulator);
-  toml << fmt::format(
-      "# (mean predictive SD of tau/sigma over the training range of I). Run: rheo sweep --design "
-      "THIS --material M --db F, then rebuild the emulator.\n");
-  toml << "[sweep]\n";
-  toml << fmt::format("name = \"{}\"\n",
-                      a.name.empty() ? "refine " + prov.value("design", std::string("emulator")) : a.name);
-  toml << "design = \"points\"\n";
-  toml << fmt::format("dem_seeds = [{}]\n", fmt::join(seeds, ", "));
-  toml << fmt::format("rates_per_s = [{}]\n", fmt::join(rates, ", "));
-  toml << fmt::format("normal_stress_Pa = [{}]\n", fmt::join(sigmas, ", "));
-  const auto dem = prov.value("dem", nlohmann::json::object());
-  if (!dem.empty()) {
-    toml << "\n[numerics]  # as the training runs\n";
-    for (const auto& [k, v] : dem.items()) {
-      if (k == "force")
-        toml << fmt::format("{} = {}\n", k, v.get<bool>() ? "true" : "false");
-      else
-        toml << fmt::format("{} = {}\n", k, v.dump());
-    }
-  }
-  for (const auto* c : chosen) {
-    toml << "\n[[point]]\n";
-    for (std::size_t k = 0; k < d; ++k) {
-      const auto& name = e.inputs()[k].name;
-      if (k == li || name == "normal-stress-Pa") continue;
-      toml << fmt::format("{} = {:.4f}\n", name, c->raw[k]);
-    }
-    toml << fmt::format("# mean predictive SD of tau/sigma here: {:.4f}\n", c->score);
-  }
+  if (a.options.runs < 1) throw std::runtime_error("rheo emulator suggest: --runs: expected at least 1");
+  const auto chosen = emulator::suggest_points(e, a.options);
+  const auto toml = emulator::suggested_design_toml(e, a.emulator, a.options, chosen);
   std::ofstream out(a.out);
   if (!out) throw std::runtime_error("cannot write " + a.out);
-  out << toml.str();
+  out << toml;
   std::cerr << fmt::format("rheo emulator suggest: {} points in {} (predictive SD {:.4f} to {:.4f})\n", chosen.size(),
-                           a.out, chosen.empty() ? 0.0 : chosen.back()->score,
-                           chosen.empty() ? 0.0 : chosen.front()->score);
+                           a.out, chosen.empty() ? 0.0 : chosen.back().ratio_sd,
+                           chosen.empty() ? 0.0 : chosen.front().ratio_sd);
 }
 
 }  // namespace
@@ -332,11 +250,12 @@ void add_emulator_commands(CLI::App& rheo) {
   auto suggest = std::make_shared<SuggestArgs>();
   auto* s = cmd->add_subcommand("suggest", "the runs where the emulator is least sure, as a sweep design (points)");
   s->add_option("EMULATOR", suggest->emulator, "emulator file")->required();
-  s->add_option("--runs", suggest->runs, "how many parameter sets")->capture_default_str();
+  s->add_option("--runs", suggest->options.runs, "how many parameter sets")->capture_default_str();
   s->add_option("--out", suggest->out, "design file to write (TOML, design = \"points\")")->required();
-  s->add_option("--name", suggest->name, "the design's name");
-  s->add_option("--seed", suggest->seed, "seed of the candidates")->capture_default_str();
-  s->add_option("--dem-seeds", suggest->dem_seeds, "DEM seeds of the new runs (default: 1000 + seed)")->delimiter(',');
+  s->add_option("--name", suggest->options.name, "the design's name");
+  s->add_option("--seed", suggest->options.seed, "seed of the candidates")->capture_default_str();
+  s->add_option("--dem-seeds", suggest->options.dem_seeds, "DEM seeds of the new runs (default: 1000 + seed)")
+      ->delimiter(',');
   s->callback([suggest] { run_suggest(*suggest); });
 }
 
