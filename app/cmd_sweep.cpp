@@ -1,14 +1,19 @@
 // `rheo sweep`: DEM runs over a design of free parameters, stored one by one, resumable, spread
-// over MPI ranks when started by mpirun (docs/sweep.md); and `rheo store merge`: the shards of a
-// sweep run as separate jobs joined into one store.
+// over MPI ranks when started by mpirun (docs/sweep.md), the design read from a file (--design)
+// or suggested by an emulator where it is least sure (--refine); and `rheo store merge`: the
+// shards of a sweep run as separate jobs joined into one store.
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/emulator_file.hpp"
 #include "core/sha256.hpp"
+#include "emulator/suggest.hpp"
 #include "profile/rig_profile.hpp"
 #include "store/store.hpp"
 #include "sweep/design.hpp"
@@ -22,10 +27,50 @@ namespace {
 
 struct SweepArgs {
   std::string material_file, design_file, db_path;
+  std::string refine_file;  // an emulator: the design is its suggestion of `runs` parameter sets
+  int runs = 0;
+  std::uint64_t refine_seed = 1;
   std::string profile = "opalinski-2016";
   std::optional<int> threads;
   bool quiet = false, list = false;
 };
+
+// The design of `--refine E.json --runs K --refine-seed S`: what `rheo emulator suggest E.json
+// --runs K --seed S` would write, made in memory on every rank (it is deterministic), so that
+// every rank plans from the same text while rank 0 alone writes it beside the store.
+struct Refinement {
+  std::string path;  // <db without extension>-refine-<K>-<S>.toml
+  std::string text;
+  std::size_t points = 0;
+  double least_sd = 0, most_sd = 0;  // mean predictive SD of tau/sigma at the points
+};
+
+Refinement suggest_refinement(const SweepArgs& a) {
+  if (a.runs < 1) throw std::runtime_error(fmt::format("--runs: expected at least 1 run to add, got {}", a.runs));
+  const auto e = read_emulator(a.refine_file);
+  emulator::SuggestOptions options;
+  options.runs = a.runs;
+  options.seed = a.refine_seed;
+  const auto points = emulator::suggest_points(e, options);
+  Refinement r;
+  auto stem = std::filesystem::path(a.db_path.empty() ? a.refine_file : a.db_path);
+  stem.replace_extension();
+  r.path = fmt::format("{}-refine-{}-{}.toml", stem.string(), a.runs, a.refine_seed);
+  r.text = emulator::suggested_design_toml(e, a.refine_file, options, points);
+  r.points = points.size();
+  if (!points.empty()) {
+    r.least_sd = points.back().ratio_sd;
+    r.most_sd = points.front().ratio_sd;
+  }
+  return r;
+}
+
+void write_refinement(const Refinement& r) {
+  std::ofstream out(r.path, std::ios::binary);
+  out << r.text;
+  out.close();
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write the suggested design", r.path));
+}
 
 // Every rank plans the sweep itself from the same files; this fingerprint shows they agree.
 std::string plan_fingerprint(const sweep::Plan& plan) {
@@ -64,12 +109,27 @@ void run_sweep_command(const SweepArgs& a) {
   sweep::Provenance provenance;
   std::string error;
   try {
+    if (a.design_file.empty() && a.refine_file.empty())
+      throw std::runtime_error("expected --design D.toml or --refine E.json --runs K (which runs to do)");
     if (a.db_path.empty() && !a.list) throw std::runtime_error("--db is required (the store the runs go to)");
     const auto rig = profile::resolve_profile(a.profile);
     provenance = {rig.id, rig.sha256};
-    const auto design = sweep::read_design_file(a.design_file);
+    std::optional<Refinement> refinement;
+    if (!a.refine_file.empty()) refinement = suggest_refinement(a);
+    const auto design =
+        refinement ? sweep::parse_design(refinement->text, refinement->path) : sweep::read_design_file(a.design_file);
     // One tenth of the annulus unless the material or the design sets the strip (as `rheo simulate`).
     plan = sweep::plan_sweep(design, {a.material_file, M_PI * rig.geometry.mean_diameter_mm / 10, a.threads});
+    if (root && refinement) {
+      // --list is a look, not work: it writes nothing.
+      const bool write = !a.list && !a.db_path.empty();
+      if (write) write_refinement(*refinement);
+      std::cerr << fmt::format(
+          "rheo sweep: the {} parameter sets where {} is least sure (mean predictive SD of tau/sigma {:.4f} to "
+          "{:.4f}){}\n",
+          refinement->points, a.refine_file, refinement->least_sd, refinement->most_sd,
+          write ? ": design written to " + refinement->path : " (--list: " + refinement->path + " not written)");
+    }
     if (root && !a.db_path.empty())
       db.emplace(store::Store::open(a.db_path, {.sync_full = true, .must_exist = a.list}));
   } catch (const std::exception& e) {
@@ -145,7 +205,20 @@ void add_sweep_commands(CLI::App& rheo) {
       "DEM runs over a design of free parameters (Sobol, Latin hypercube or points), stored one by one; "
       "resumable; spread over the ranks of mpirun");
   sweep->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
-  sweep->add_option("--design", args->design_file, "TOML design file (docs/sweep.md)")->required();
+  auto* design = sweep->add_option("--design", args->design_file, "TOML design file (docs/sweep.md)");
+  auto* refine = sweep->add_option("--refine", args->refine_file,
+                                   "emulator file (rheo emulator build): run the --runs parameter sets where it is "
+                                   "least sure (its suggestion is written beside the store as "
+                                   "<db>-refine-<runs>-<seed>.toml)");
+  design->excludes(refine);
+  auto* runs = sweep->add_option("--runs", args->runs, "with --refine: how many parameter sets to add");
+  auto* refine_seed = sweep
+                          ->add_option("--refine-seed", args->refine_seed,
+                                       "with --refine: seed of the candidates (the runs' DEM seed is 1000 + it)")
+                          ->capture_default_str();
+  refine->needs(runs);
+  runs->needs(refine);
+  refine_seed->needs(refine);
   sweep->add_option("--db", args->db_path, "store the runs go to (SQLite; created if missing; only rank 0 writes)");
   sweep->add_option("--profile", args->profile, "rig profile (file or id) for the strip length")->capture_default_str();
   sweep->add_option("--threads", args->threads, "OpenMP threads per run (per rank); wins over the design's");

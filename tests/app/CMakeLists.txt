@@ -19,6 +19,8 @@ rheo_add_test(test_cli_calibrate SOURCES test_cli_calibrate.cpp LIBS nlohmann_js
 add_dependencies(test_cli_calibrate rheo)
 rheo_add_test(test_cli_sweep SOURCES test_cli_sweep.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_sweep rheo)
+rheo_add_test(test_cli_sweep_refine SOURCES test_cli_sweep_refine.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_sweep_refine rheo)
 # The MPI test needs rheo built with MPI and an mpirun (CI runs as root: --allow-run-as-root).
 if(RHEO_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   rheo_add_test(test_cli_sweep_mpi SOURCES test_cli_sweep_mpi.cpp LIBS nlohmann_json::nlohmann_json LABEL slow)
