@@ -1,8 +1,9 @@
 // `mpirun -np 2 rheo sweep` gives the same runs as one process, run by run: rank 0 stores what
-// both ranks ran. (The DEM is deterministic, so each run is bit-for-bit the same wherever it ran.)
+// both ranks ran; with --refine both ranks plan the same suggested design. (The DEM is deterministic, so each run is
+// bit-for-bit the same wherever it ran.)
 #include <catch2/catch.hpp>
 
-#include "sweep_fixture.hpp"
+#include "tiny_emulator.hpp"
 
 using namespace rheo::test;
 using Catch::Matchers::Contains;
@@ -33,4 +34,24 @@ TEST_CASE("mpirun -np 2 rheo sweep stores the same runs as a single process") {
     REQUIRE(b.count(key) == 1);
     CHECK(b.at(key) == run);  // parameters (sweep block included: same design file) and result
   }
+}
+
+TEST_CASE("mpirun -np 2 rheo sweep --refine plans one design on both ranks and one process resumes it") {
+  const auto dir = fresh_dir("cli-sweep-mpi-refine");
+  const auto emulator = tiny_emulator(dir).string();
+  const auto db = (dir / "m.sqlite").string();
+  const auto refine = " sweep --refine " + emulator + " --runs 3 --refine-seed 2 --db " + db;
+  const auto mpi =
+      run_command(std::string(RHEO_MPIEXEC) + " --allow-run-as-root --oversubscribe -np 2 " + rheo_binary() + refine);
+  INFO(mpi.err);
+  REQUIRE(mpi.exit_status == 0);
+  CHECK_THAT(mpi.out, Contains("3 runs: 0 stored before, 3 stored now, 0 failed") && Contains("on 2 rank(s)"));
+  // Rank 0 alone says where it wrote the design.
+  const auto said = mpi.err.find("design written to");
+  REQUIRE(said != std::string::npos);
+  CHECK(mpi.err.find("design written to", said + 1) == std::string::npos);
+  CHECK(std::filesystem::exists(dir / "m-refine-3-2.toml"));
+  const auto again = run_command(rheo_binary() + refine + " -q");
+  INFO(again.err);
+  CHECK_THAT(again.out, Contains("3 runs: 3 stored before, 0 stored now"));
 }

@@ -8,14 +8,12 @@
 #include <sstream>
 #include <vector>
 
-#include "sweep_fixture.hpp"
+#include "tiny_emulator.hpp"
 
 using namespace rheo::test;
 using Catch::Matchers::Contains;
 
 namespace {
-
-std::string bundled() { return source_path("examples/emulator/opalinski-2016.json"); }
 
 // The [[point]] rows of a suggested design, in order: name -> value.
 std::vector<std::map<std::string, double>> design_rows(const std::string& toml) {
@@ -35,18 +33,6 @@ std::vector<std::map<std::string, double>> design_rows(const std::string& toml) 
     }
   }
   return rows;
-}
-
-// The bundled emulator with the tiny strip of sweep_fixture.hpp as its training numerics, one rate
-// and one normal stress: its suggestions run in about a second each.
-std::filesystem::path tiny_emulator(const std::filesystem::path& dir) {
-  auto j = nlohmann::json::parse(slurp(bundled()));
-  j["provenance"]["dem"] = {{"particles", 160},      {"strip-length-mm", 2},   {"min-layer-diameters", 10},
-                            {"kappa", 2000},         {"max-strain", 0.3},      {"transient-strain", 0.05},
-                            {"sample-strain", 0.01}, {"settle-time-s", 0.001}, {"compaction-time-s", 0.001}};
-  j["provenance"]["rates_per_s"] = {200};
-  j["provenance"]["normal_stresses_Pa"] = {2000};
-  return write_file(dir / "tiny.json", j.dump());
 }
 
 }  // namespace
