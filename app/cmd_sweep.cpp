@@ -42,7 +42,8 @@ struct Refinement {
   std::string path;  // <db without extension>-refine-<K>-<S>.toml
   std::string text;
   std::size_t points = 0;
-  double least_sd = 0, most_sd = 0;  // mean predictive SD of tau/sigma at the points
+  double least_sd = 0, most_sd = 0;                      // mean predictive SD of tau/sigma at the points
+  double particle_d_mm = 0, particle_density_kg_m3 = 0;  // of the emulator's training grains
 };
 
 Refinement suggest_refinement(const SweepArgs& a) {
@@ -58,11 +59,29 @@ Refinement suggest_refinement(const SweepArgs& a) {
   r.path = fmt::format("{}-refine-{}-{}.toml", stem.string(), a.runs, a.refine_seed);
   r.text = emulator::suggested_design_toml(e, a.refine_file, options, points);
   r.points = points.size();
+  r.particle_d_mm = e.particle_d_mm;
+  r.particle_density_kg_m3 = e.particle_density_kg_m3;
   if (!points.empty()) {
     r.least_sd = points.back().ratio_sd;
     r.most_sd = points.front().ratio_sd;
   }
   return r;
+}
+
+// The suggestion holds the free parameters and the numerics, not the grains: those come from
+// --material. Runs of other grains would teach the emulator nothing, and `rheo emulator build`
+// refuses a store of two materials, so they are refused before any work.
+void check_same_grains(const Refinement& r, const sweep::Plan& plan, const SweepArgs& a) {
+  if (plan.runs.empty() || r.particle_d_mm <= 0 || r.particle_density_kg_m3 <= 0) return;
+  const auto& config = plan.runs.front().config;
+  const double d = config.cell.diameter_mean_mm, rho = config.material.density_kg_m3;
+  if (std::abs(d - r.particle_d_mm) > 1e-9 * r.particle_d_mm ||
+      std::abs(rho - r.particle_density_kg_m3) > 1e-9 * r.particle_density_kg_m3)
+    throw std::runtime_error(fmt::format(
+        "{} was trained on grains of d {} mm and rho {} kg/m3, but {} gives d {} mm and rho {} kg/m3: give "
+        "--material the material file of its training runs",
+        a.refine_file, r.particle_d_mm, r.particle_density_kg_m3,
+        a.material_file.empty() ? "the built-in material (no --material)" : "--material " + a.material_file, d, rho));
 }
 
 void write_refinement(const Refinement& r) {
@@ -120,6 +139,7 @@ void run_sweep_command(const SweepArgs& a) {
         refinement ? sweep::parse_design(refinement->text, refinement->path) : sweep::read_design_file(a.design_file);
     // One tenth of the annulus unless the material or the design sets the strip (as `rheo simulate`).
     plan = sweep::plan_sweep(design, {a.material_file, M_PI * rig.geometry.mean_diameter_mm / 10, a.threads});
+    if (refinement) check_same_grains(*refinement, *plan, a);
     if (root && refinement) {
       // --list is a look, not work: it writes nothing.
       const bool write = !a.list && !a.db_path.empty();

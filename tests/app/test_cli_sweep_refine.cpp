@@ -1,6 +1,7 @@
 // `rheo sweep --refine E.json --runs K` as a user runs it: it plans the very points `rheo emulator
 // suggest` writes, writes that design beside the store, stores the runs once (the same command
-// again stores none), and refuses a missing or doubled choice of design and --runs 0.
+// again stores none), and refuses a missing or doubled choice of design, --runs 0 and grains other
+// than the emulator's.
 #include <catch2/catch.hpp>
 #include <map>
 #include <regex>
@@ -118,7 +119,7 @@ TEST_CASE("rheo sweep --refine stores the suggested runs once and writes their d
   CHECK_THAT(listed.out, Contains("stored") && !Contains(" no\n"));
 }
 
-TEST_CASE("rheo sweep wants exactly one of --design and --refine, and --refine at least one run") {
+TEST_CASE("rheo sweep wants exactly one of --design and --refine, and --refine at least one run of its grains") {
   const auto dir = fresh_dir("cli-sweep-refine-bad");
   const auto db = (dir / "s.sqlite").string();
   const auto design =
@@ -133,6 +134,13 @@ TEST_CASE("rheo sweep wants exactly one of --design and --refine, and --refine a
   const auto zero = run_command(rheo_binary() + " sweep --refine " + bundled() + " --runs 0 --db " + db);
   CHECK(zero.exit_status != 0);
   CHECK_THAT(zero.err, Contains("--runs") && Contains("at least 1"));
+  // The suggestion does not carry the grains: other grains than the emulator's are refused.
+  const auto heavy = write_file(dir / "heavy.toml", "name = \"heavy\"\n[material]\ndensity = 2500.0\n");
+  const auto other = run_command(rheo_binary() + " sweep --refine " + bundled() + " --runs 2 --material " +
+                                 heavy.string() + " --db " + db);
+  CHECK(other.exit_status != 0);
+  CHECK_THAT(other.err,
+             Contains("rho 1550 kg/m3") && Contains("--material " + heavy.string()) && Contains("rho 2500 kg/m3"));
   const auto no_runs = run_command(rheo_binary() + " sweep --refine " + bundled() + " --db " + db);
   CHECK(no_runs.exit_status != 0);
   CHECK_THAT(no_runs.err, Contains("--runs"));
