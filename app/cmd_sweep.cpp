@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include "app/commands.hpp"
@@ -44,6 +45,7 @@ struct Refinement {
   std::size_t points = 0;
   double least_sd = 0, most_sd = 0;                      // mean predictive SD of tau/sigma at the points
   double particle_d_mm = 0, particle_density_kg_m3 = 0;  // of the emulator's training grains
+  std::map<std::string, double> fixed;                   // parameters its training runs did not vary
 };
 
 Refinement suggest_refinement(const SweepArgs& a) {
@@ -61,6 +63,8 @@ Refinement suggest_refinement(const SweepArgs& a) {
   r.points = points.size();
   r.particle_d_mm = e.particle_d_mm;
   r.particle_density_kg_m3 = e.particle_density_kg_m3;
+  for (const auto& [name, value] : e.fixed_parameters())
+    if (name != "normal-stress-Pa") r.fixed[name] = value;  // the design sets sigma_n
   if (!points.empty()) {
     r.least_sd = points.back().ratio_sd;
     r.most_sd = points.front().ratio_sd;
@@ -68,20 +72,37 @@ Refinement suggest_refinement(const SweepArgs& a) {
   return r;
 }
 
-// The suggestion holds the free parameters and the numerics, not the grains: those come from
-// --material. Runs of other grains would teach the emulator nothing, and `rheo emulator build`
-// refuses a store of two materials, so they are refused before any work.
-void check_same_grains(const Refinement& r, const sweep::Plan& plan, const SweepArgs& a) {
-  if (plan.runs.empty() || r.particle_d_mm <= 0 || r.particle_density_kg_m3 <= 0) return;
+// The suggestion holds the free parameters and the numerics, not the material: that comes from
+// --material. Runs of other grains, or of another value of a parameter the training runs held
+// fixed, would teach the emulator nothing (and `rheo emulator build` refuses a store of two
+// grains), so they are refused before any work.
+void check_training_material(const Refinement& r, const sweep::Plan& plan, const SweepArgs& a) {
+  if (plan.runs.empty()) return;
   const auto& config = plan.runs.front().config;
   const double d = config.cell.diameter_mean_mm, rho = config.material.density_kg_m3;
-  if (std::abs(d - r.particle_d_mm) > 1e-9 * r.particle_d_mm ||
-      std::abs(rho - r.particle_density_kg_m3) > 1e-9 * r.particle_density_kg_m3)
+  if (r.particle_d_mm > 0 && r.particle_density_kg_m3 > 0 &&
+      (std::abs(d - r.particle_d_mm) > 1e-9 * r.particle_d_mm ||
+       std::abs(rho - r.particle_density_kg_m3) > 1e-9 * r.particle_density_kg_m3))
     throw std::runtime_error(fmt::format(
         "{} was trained on grains of d {} mm and rho {} kg/m3, but {} gives d {} mm and rho {} kg/m3: give "
         "--material the material file of its training runs",
         a.refine_file, r.particle_d_mm, r.particle_density_kg_m3,
         a.material_file.empty() ? "the built-in material (no --material)" : "--material " + a.material_file, d, rho));
+  // A parameter the training runs held fixed (e.g. damping) is not in the suggestion.
+  const auto& parameters = plan.runs.front().parameters;
+  for (const auto& [name, value] : r.fixed) {
+    std::optional<double> run_value;
+    for (const char* section : {"material", "cell"})
+      if (parameters.contains(section) && parameters[section].contains(name) && parameters[section][name].is_number())
+        run_value = parameters[section][name].get<double>();
+    if (run_value && std::abs(*run_value - value) > 1e-9 * std::max(1.0, std::abs(value)))
+      throw std::runtime_error(fmt::format(
+          "{} was trained with {} = {} in every run, but {} gives {} = {}: give --material the "
+          "material file of its training runs",
+          a.refine_file, name, value,
+          a.material_file.empty() ? "the built-in material (no --material)" : "--material " + a.material_file, name,
+          *run_value));
+  }
 }
 
 void write_refinement(const Refinement& r) {
@@ -139,7 +160,7 @@ void run_sweep_command(const SweepArgs& a) {
         refinement ? sweep::parse_design(refinement->text, refinement->path) : sweep::read_design_file(a.design_file);
     // One tenth of the annulus unless the material or the design sets the strip (as `rheo simulate`).
     plan = sweep::plan_sweep(design, {a.material_file, M_PI * rig.geometry.mean_diameter_mm / 10, a.threads});
-    if (refinement) check_same_grains(*refinement, *plan, a);
+    if (refinement) check_training_material(*refinement, *plan, a);
     if (root && refinement) {
       // --list is a look, not work: it writes nothing.
       const bool write = !a.list && !a.db_path.empty();
