@@ -243,7 +243,8 @@ void add_sweep_commands(CLI::App& rheo) {
   auto args = std::make_shared<SweepArgs>();
   auto* sweep = rheo.add_subcommand(
       "sweep",
-      "DEM runs over a design of free parameters (Sobol, Latin hypercube or points), stored one by one; "
+      "DEM runs over a design of free parameters (Sobol, Latin hypercube or points) or where an emulator is least "
+      "sure (--refine), stored one by one; "
       "resumable; spread over the ranks of mpirun");
   sweep->add_option("--material", args->material_file, "TOML material file (sim/materials/)");
   auto* design = sweep->add_option("--design", args->design_file, "TOML design file (docs/sweep.md)");
