@@ -4,6 +4,7 @@
 // shards of a sweep run as separate jobs joined into one store.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
