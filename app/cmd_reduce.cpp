@@ -13,6 +13,7 @@
 #include "forcelog/read.hpp"
 #include "profile/rig_profile.hpp"
 #include "reduction/reduce.hpp"
+#include "reduction/stream.hpp"
 #include "reduction/visits.hpp"
 #include "report/gnuplot.hpp"
 #include "report/points.hpp"
@@ -68,25 +69,42 @@ void run_reduce(const ReduceArgs& args) {
   read_options.skip_bad_rows = args.skip_bad_rows;
   // With --profile the log's own `rig` need not name a profile on this machine.
   read_options.check_rig = args.profile.empty();
-  std::vector<forcelog::ForceLog> logs;
-  std::vector<profile::RigProfile> rigs;
-  for (const auto& path : args.logs) {
-    logs.push_back(forcelog::read_forcelog(path, read_options));
-    const auto& log = logs.back();
-    if (log.skipped_rows > 0) {
-      std::cerr << fmt::format("rheo: warning: {}: skipped {} bad row(s) on request:\n", path, log.skipped_rows);
-      for (const auto& why : log.skipped_reasons) std::cerr << "  " << why << "\n";
-    }
-    rigs.push_back(profile::resolve_profile(args.profile.empty() ? log.rig : args.profile));
-  }
   reduction::ReduceOptions options;
   options.skip_unsteady = args.skip_unsteady;
-  const reduction::Reduction result = reduction::reduce_logs(logs, rigs, options);
+  const auto warn_skipped = [](const std::string& path, const forcelog::ForceLog& log) {
+    if (log.skipped_rows == 0) return;
+    std::cerr << fmt::format("rheo: warning: {}: skipped {} bad row(s) on request:\n", path, log.skipped_rows);
+    for (const auto& why : log.skipped_reasons) std::cerr << "  " << why << "\n";
+  };
+  const auto rig_of = [&](const forcelog::ForceLog& header) {
+    return profile::resolve_profile(args.profile.empty() ? header.rig : args.profile);
+  };
+  // The visits need every row after the reduction (visits_of): the logs are read whole. Without
+  // them each log is reduced in one pass over its rows, never held in memory (the same numbers,
+  // bit for bit: reduction/stream.hpp).
+  const bool want_visits = !args.visits_path.empty() || !args.db_path.empty();
+  std::vector<forcelog::ForceLog> logs;
+  std::vector<profile::RigProfile> rigs;
+  std::vector<reduction::LogReduction> reduced;
+  for (const auto& path : args.logs) {
+    if (want_visits) {
+      logs.push_back(forcelog::read_forcelog(path, read_options));
+      warn_skipped(path, logs.back());
+      rigs.push_back(rig_of(logs.back()));
+      reduced.push_back(reduction::reduce_log(logs.back(), rigs.back(), options));
+    } else {
+      auto streamed = reduction::reduce_forcelog_file(
+          path, [&](const forcelog::ForceLog& header) { return rigs.emplace_back(rig_of(header)); }, options,
+          read_options);
+      warn_skipped(path, streamed.header);
+      reduced.push_back(std::move(streamed.reduction));
+    }
+  }
+  const reduction::Reduction result = reduction::compare_logs(std::move(reduced), rigs);
   for (const auto& lr : result.logs)
     for (const auto& w : lr.warnings) std::cerr << "rheo: warning: " << w << "\n";
   // The visits stand on the same reduction (segments, steady windows, tare matches) as the points.
   reduction::VisitTable visits;
-  const bool want_visits = !args.visits_path.empty() || !args.db_path.empty();
   if (want_visits) {
     for (std::size_t i = 0; i < logs.size(); ++i) {
       auto v = reduction::visits_of(logs[i], result.logs[i], rigs[i], i, &visits.warnings);

@@ -169,8 +169,15 @@ void reduce_segments(LogReduction& out, const profile::RigProfile& rig, const Re
 Reduction reduce_logs(const std::vector<forcelog::ForceLog>& logs, const std::vector<profile::RigProfile>& rigs,
                       const ReduceOptions& options) {
   if (logs.size() != rigs.size()) throw std::invalid_argument("reduce_logs: one rig profile per log");
+  std::vector<LogReduction> reduced;
+  for (std::size_t i = 0; i < logs.size(); ++i) reduced.push_back(reduce_log(logs[i], rigs[i], options));
+  return compare_logs(std::move(reduced), rigs);
+}
+
+Reduction compare_logs(std::vector<LogReduction> logs, const std::vector<profile::RigProfile>& rigs) {
+  if (logs.size() != rigs.size()) throw std::invalid_argument("compare_logs: one rig profile per log");
   Reduction out;
-  for (std::size_t i = 0; i < logs.size(); ++i) out.logs.push_back(reduce_log(logs[i], rigs[i], options));
+  out.logs = std::move(logs);
   if (out.logs.size() < 2) return out;
 
   // Setpoints are compared at the coarsest resolution of the rigs involved.

@@ -94,6 +94,10 @@ LogReduction reduce_log(const forcelog::ForceLog& log, const profile::RigProfile
 Reduction reduce_logs(const std::vector<forcelog::ForceLog>& logs, const std::vector<profile::RigProfile>& rigs,
                       const ReduceOptions& options = {});
 
+// The across-logs half of reduce_logs, for logs reduced one by one (e.g. in one pass each,
+// reduction/stream.hpp): the ANOVA rows, and each point's p-values. One rig per log.
+Reduction compare_logs(std::vector<LogReduction> logs, const std::vector<profile::RigProfile>& rigs);
+
 const char* to_string(forcelog::Phase phase);
 
 // reduce_log's two halves, for a reduction that sees the rows once, a block at a time

@@ -37,6 +37,27 @@ TEST_CASE("rheo reduce of several moisture levels writes CSV, a figure and an AN
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 25);
 }
 
+TEST_CASE("rheo reduce gives the same points in one pass over each log as with the logs read whole") {
+  // Without --visits or --db each log is reduced as its rows stream past (reduction/stream.hpp);
+  // with --visits the logs are read whole first. Two logs, so the ANOVA across them is compared too.
+  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-reduce";
+  std::filesystem::create_directories(dir);
+  const std::string logs =
+      " " + source_path("examples/semolina-10pct.csv") + " " + source_path("examples/semolina-18pct.csv");
+  const auto streamed = run_command(rheo_binary() + " reduce" + logs + " --json " + (dir / "streamed.json").string());
+  REQUIRE(streamed.exit_status == 0);
+  const auto whole = run_command(rheo_binary() + " reduce" + logs + " --json " + (dir / "whole.json").string() +
+                                 " --visits " + (dir / "whole-visits.csv").string());
+  REQUIRE(whole.exit_status == 0);
+  const auto a = nlohmann::json::parse(slurp(dir / "streamed.json"));
+  const auto b = nlohmann::json::parse(slurp(dir / "whole.json"));
+  REQUIRE(a.size() == 24);
+  CHECK(a == b);
+  std::size_t with_p = 0;
+  for (const auto& p : a) with_p += p.contains("anova_p_ratio") && p["anova_p_ratio"].is_number();
+  CHECK(with_p == 24);
+}
+
 TEST_CASE("rheo reduce --visits writes one row per steady window as JSON or CSV, and --db stores them") {
   const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "cli-reduce-visits";
   std::filesystem::remove_all(dir);
