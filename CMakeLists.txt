@@ -15,6 +15,9 @@ option(RHEO_WERROR "Treat compiler warnings as errors (scripts/test.sh, hence CI
 option(RHEO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RHEO_BUILD_TESTS "Build the test suite" ON)
 option(RHEO_BUILD_BENCH "Build the benchmarks" ON)
+# The sanitizer build of scripts/test.sh runs the fast tests only, so it builds only those: the
+# programs of slow and long tests stay targets (cmake --build . --target NAME) outside `all`.
+set(RHEO_TEST_LABELS "fast;slow;long" CACHE STRING "labels whose test programs `all` builds and ctest lists")
 option(RHEO_MPI "Spread `rheo sweep` over MPI ranks (OpenMPI: libopenmpi-dev); off when no MPI is found" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -14,7 +14,8 @@ cmake --build build -j "$jobs"
 scripts/check-style.sh build
 ctest --test-dir build -LE long --output-on-failure -j "$jobs" --timeout 600
 
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DRHEO_SANITIZE=ON -DRHEO_BUILD_BENCH=OFF -DRHEO_WERROR=ON
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DRHEO_SANITIZE=ON -DRHEO_BUILD_BENCH=OFF -DRHEO_WERROR=ON \
+  -DRHEO_TEST_LABELS=fast
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -L fast --output-on-failure -j "$jobs" --timeout 600

@@ -12,13 +12,20 @@ function(rheo_add_test name)
   if(NOT T_LABEL)
     set(T_LABEL fast)
   endif()
-  add_executable(${name} ${T_SOURCES})
+  if(NOT T_LABEL IN_LIST RHEO_TEST_LABELS)
+    add_executable(${name} EXCLUDE_FROM_ALL ${T_SOURCES})  # a target still, but not built nor listed
+  else()
+    add_executable(${name} ${T_SOURCES})
+  endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE rheo_catch_main rheo_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE RHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RHEO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # --warn NoTests: a test whose name no longer matches anything fails instead of passing empty.
   # (A ";" in a TEST_CASE name splits it into two CMake list items that match nothing.)
+  if(NOT T_LABEL IN_LIST RHEO_TEST_LABELS)
+    return()
+  endif()
   catch_discover_tests(${name} EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
