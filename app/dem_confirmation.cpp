@@ -38,6 +38,10 @@ constexpr double refine_beyond = 0.25;
 // The part reproduces the recording when it closes at least this much of the gap between the
 // plain DEM and the curve-level fit.
 constexpr double reproduces_fraction = 0.5;
+// ... and when the DEM's own RMSE against the recording at least halves (issue 10's criterion): a
+// curve-level law that itself fits badly leaves a small gap that a part can "close" while the DEM
+// still misses the recording (seen: 191 % of a gap of 0.004 closed, RMSE 0.064 -> 0.056).
+constexpr double reproduces_rmse_share = 0.5;
 
 double median(std::vector<double> x) {
   std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
@@ -429,7 +433,8 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   out.curve_level_rmse_after = d.fit_after.rmse;  // like the confirmation's own fits, without fill offsets
   const double gap = out.before.rmse - out.curve_level_rmse_after;
   out.gap_closed = gap > 1e-9 ? (out.before.rmse - out.after.rmse) / gap : std::numeric_limits<double>::quiet_NaN();
-  out.reproduces = std::isfinite(out.gap_closed) && out.gap_closed >= reproduces_fraction;
+  const bool rmse_halved = out.after.rmse <= reproduces_rmse_share * out.before.rmse;
+  out.reproduces = std::isfinite(out.gap_closed) && out.gap_closed >= reproduces_fraction && rmse_halved;
 
   std::string conditions;
   for (const auto& l : out.levels)
@@ -448,6 +453,12 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   else if (out.reproduces)
     out.text += fmt::format("the part closes {:.0f} % of the gap. The DEM with {} reproduces the recording.",
                             100 * out.gap_closed, out.part);
+  else if (out.gap_closed >= reproduces_fraction)
+    out.text += fmt::format(
+        "the part closes {:.0f} % of the gap, but the DEM's RMSE falls by only {:.0f} % (it must at least halve). "
+        "The DEM with {} at these parameters does NOT reproduce the recording: the curve-level law itself fits "
+        "poorly, so closing the gap to it confirms little.",
+        100 * out.gap_closed, 100 * (1 - out.after.rmse / out.before.rmse), out.part);
   else
     out.text += fmt::format(
         "the part closes only {:.0f} % of the gap. The DEM with {} at these parameters does NOT "
