@@ -17,6 +17,26 @@ using namespace rheo;
 namespace {
 using run::AutoOperator;
 
+// A fresh store under test-output/dryrun.
+store::Store fresh_store(const std::string& name) {
+  const auto db_path = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "dryrun" / (name + ".sqlite");
+  std::filesystem::create_directories(db_path.parent_path());
+  std::filesystem::remove(db_path);
+  return store::Store::open(db_path);
+}
+
+// The short plan with `repetitions` run on `rig` through the real drivers over its ptys, by the
+// simulated operator; `prompts` gets how many prompts it answered.
+run::RunOutcome run_short_plan(rig::SimulatedRig& rig, store::Store& db, int repetitions, int* prompts) {
+  auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
+  auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
+  AutoOperator op(rig, testing::test_prompt_s);
+  const auto plan = run::parse_plan(testing::short_plan_toml(repetitions), "short.toml");
+  const auto outcome = run::execute_plan(plan, rig.profile(), *amp, *drive, db, op);
+  if (prompts) *prompts = op.prompts_seen();
+  return outcome;
+}
+
 }  // namespace
 
 TEST_CASE("a dry run of a short plan completes and its reduction returns the plant's input") {
@@ -26,19 +46,13 @@ TEST_CASE("a dry run of a short plan completes and its reduction returns the pla
   options.time_scale = 50;
   options.seed = 7;
   rig::SimulatedRig rig(profile, options);
-  const auto db_path = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "dryrun" / "short.sqlite";
-  std::filesystem::create_directories(db_path.parent_path());
-  std::filesystem::remove(db_path);
-  auto db = store::Store::open(db_path);
-  auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
-  auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
-  AutoOperator op(rig, testing::test_prompt_s);
-  const auto plan = run::parse_plan(testing::short_plan_toml(2), "short.toml");
-  const auto outcome = run::execute_plan(plan, rig.profile(), *amp, *drive, db, op);
+  auto db = fresh_store("short");
+  int prompts = 0;
+  const auto outcome = run_short_plan(rig, db, 2, &prompts);
   INFO(outcome.reason);
   REQUIRE(outcome.status == store::ExitStatus::success);
   CHECK(outcome.gaps == 0);
-  CHECK(op.prompts_seen() > 0);
+  CHECK(prompts > 0);
   CHECK_FALSE(rig.drive().state().controller_enable);  // inhibited at the end
 
   // Every stream holds every row, and the rows are the amplifier's samples in order.
@@ -80,15 +94,8 @@ TEST_CASE("a dry run at 300 times real time completes, its drive watchdog held t
   options.time_scale = 300;
   rig::SimulatedRig rig(profile, options);
   CHECK(rig.profile().drive.watchdog_s == Approx(214.748));
-  const auto db_path = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / "dryrun" / "speedup-300.sqlite";
-  std::filesystem::create_directories(db_path.parent_path());
-  std::filesystem::remove(db_path);
-  auto db = store::Store::open(db_path);
-  auto amp = daq::open_transport(rig.profile().amplifier.link.port, daq::serial_settings(rig.profile().amplifier.link));
-  auto drive = daq::open_transport(rig.profile().drive.link.port, daq::serial_settings(rig.profile().drive.link));
-  AutoOperator op(rig, testing::test_prompt_s);
-  const auto plan = run::parse_plan(testing::short_plan_toml(1), "short.toml");
-  const auto outcome = run::execute_plan(plan, rig.profile(), *amp, *drive, db, op);
+  auto db = fresh_store("speedup-300");
+  const auto outcome = run_short_plan(rig, db, 1, nullptr);
   INFO(outcome.reason);
   CHECK(outcome.status == store::ExitStatus::success);
   CHECK_FALSE(rig.drive().state().controller_enable);
