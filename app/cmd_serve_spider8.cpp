@@ -25,7 +25,7 @@ std::atomic<bool> stop_requested{false};
 
 extern "C" void request_stop(int) { stop_requested = true; }
 
-struct SimOptions {
+struct ServeSpider8Options {
   std::string link = "pty";
   std::uint64_t seed = 1;
   double noise_digits = 2;
@@ -37,8 +37,8 @@ struct SimOptions {
   std::string parity = "even";
 };
 
-SimOptions& options() {
-  static SimOptions o;
+ServeSpider8Options& serve_options() {
+  static ServeSpider8Options o;
   return o;
 }
 
@@ -74,7 +74,7 @@ std::shared_ptr<s8::SignalSource> replay_source(const std::string& file, const s
 }
 
 void run() {
-  const auto& o = options();
+  const auto& o = serve_options();
   s8::SimulatorOptions sim;
   sim.seed = o.seed;
   sim.noise_digits = o.noise_digits;
@@ -98,7 +98,7 @@ void run() {
 
 void add_serve_spider8_command(CLI::App& serve) {
   auto* cmd = serve.add_subcommand("spider8", "serve a simulated SPIDER8; prints the device path or port first");
-  auto& o = options();
+  auto& o = serve_options();
   cmd->add_option("--link", o.link, "pty, tcp:PORT or tcp:HOST:PORT (PORT 0 = any free port)");
   cmd->add_option("--seed", o.seed, "seed of the noise");
   cmd->add_option("--noise", o.noise_digits, "standard deviation of the noise, in digits (0 = none)");

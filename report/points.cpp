@@ -4,12 +4,11 @@
 
 #include <cmath>
 
+#include "report/json_number.hpp"
+
 namespace rheo::report {
 namespace {
 
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
 nlohmann::ordered_json optional_or_null(const std::optional<double>& v) {
   return v ? number_or_null(*v) : nlohmann::ordered_json(nullptr);
 }

@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "report/json_number.hpp"
+
 namespace rheo::report {
 namespace {
-
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
 
 void put_channel(nlohmann::ordered_json& j, const std::string& name, const reduction::WindowChannel* c) {
   const auto value = [&](double v) { return c ? number_or_null(v) : nlohmann::ordered_json(nullptr); };

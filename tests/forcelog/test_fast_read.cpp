@@ -26,7 +26,7 @@ using namespace rheo::forcelog;
 
 namespace {
 
-const std::string head = "# format: rheo-forcelog/1\n# rig: opalinski-2016\n# sample_rate_hz: 50\n";
+const std::string log_head = "# format: rheo-forcelog/1\n# rig: opalinski-2016\n# sample_rate_hz: 50\n";
 
 // What one read gives: the log, or the error's message and location.
 struct Outcome {
@@ -214,7 +214,7 @@ TEST_CASE("a generated log reads exactly as the old reader read it, through a st
   check_against_reference(out.str());
   // ... and short decimals of every shape, as other programs write them.
   std::mt19937_64 random(5);
-  std::string text = head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,setpoint_rpm,rep,drive_freq_hz,comment\n";
+  std::string text = log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,setpoint_rpm,rep,drive_freq_hz,comment\n";
   for (int i = 0; i < 20000; ++i) {
     text += std::to_string(i) + "." + std::to_string(random() % 10) + "," + random_number(random) + "," +
             random_number(random) + "," + random_number(random) + "," + random_number(random) + "," +
@@ -262,27 +262,28 @@ TEST_CASE("the fast reader fails and skips exactly as the old one on mutated log
 
 TEST_CASE("line ends: CRLF, a last line without a newline, blank lines at the end and inside", "[forcelog]") {
   const std::string rows = "0,1.5,2,3,4,work\n0.02,1.25,2,3,4,tare\n0.04,-1e-3,2,3,4,idle";
-  for (const std::string& text : {head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows,
-                                  head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows + "\n\n\r\n",
-                                  head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows + "\r\n",
-                                  head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1.5,2,3,4,work\r\n0.02,1,2,3,4,tare"}) {
+  for (const std::string& text :
+       {log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows,
+        log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows + "\n\n\r\n",
+        log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n" + rows + "\r\n",
+        log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1.5,2,3,4,work\r\n0.02,1,2,3,4,tare"}) {
     check_against_reference(text);
     std::istringstream in(text);
     const auto log = read_forcelog(in, "t.csv");
     CHECK(log.t_s.back() == (log.rows() == 3 ? 0.04 : 0.02));
     CHECK(log.Fn_N.front() == 1.5);
   }
-  std::istringstream crlf(head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\r\n0,1.5,2,3,4,work\r\n0.02,1,2,3,4,tare");
+  std::istringstream crlf(log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\r\n0,1.5,2,3,4,work\r\n0.02,1,2,3,4,tare");
   const auto log = read_forcelog(crlf, "t.csv");
   CHECK(log.phase == std::vector<Phase>{Phase::work, Phase::tare});
   CHECK(log.columns.back() == "phase");
   // A lone '\r' inside a line is not a line end: the old error, at the same place.
-  check_against_reference(head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1,2,3,4,work\r\r\n");
-  check_against_reference(head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1,2,3,4,work\n\n0.1,1,2,3,4,work\n");
+  check_against_reference(log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1,2,3,4,work\r\r\n");
+  check_against_reference(log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase\n0,1,2,3,4,work\n\n0.1,1,2,3,4,work\n");
 }
 
 TEST_CASE("values split across the 256 KiB chunks of a stream, and lines longer than a chunk", "[forcelog]") {
-  std::string text = head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,comment\n";
+  std::string text = log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,comment\n";
   const std::string big(700000, 'x');  // one field longer than two chunks
   for (int i = 0; i < 30000; ++i) {
     text += std::to_string(i) + ".25,1.0625,-2.5e-3,3.125,400.5,work," + (i == 20000 ? big : "c" + std::to_string(i)) +
@@ -312,7 +313,7 @@ TEST_CASE("values split across the 256 KiB chunks of a stream, and lines longer 
 
 TEST_CASE("a log big enough for the reserved, prefaulted columns reads as the old reader read it", "[forcelog]") {
   // 250,000 rows: above the reader's threshold for faulting the columns in on a second thread.
-  std::string text = head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,setpoint_rpm,rep,drive_freq_hz,comment\n";
+  std::string text = log_head + "t_s,Fn_N,Ft_N,delta_mm,n_rpm,phase,setpoint_rpm,rep,drive_freq_hz,comment\n";
   std::mt19937_64 random(21);
   for (int i = 0; i < 250000; ++i) {
     text += std::to_string(i) + ".5," + random_number(random) + ",3.25,2.9973," + random_number(random) + "," +

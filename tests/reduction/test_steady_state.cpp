@@ -168,7 +168,7 @@ profile::SteadyState coloured_noise_criteria() {
 
 constexpr double level_N = 10.0;
 constexpr double noise_sd_N = 0.015 * level_N;  // 1.5 % of the signal
-constexpr double phi = 0.8;
+constexpr double noise_ar1 = 0.8;               // AR(1) coefficient of the noise, sample to sample
 constexpr double rate_hz = 10.0;
 constexpr int seeds = 400;
 }  // namespace
@@ -176,8 +176,9 @@ constexpr int seeds = 400;
 TEST_CASE("a stationary signal with AR(1) noise is found steady in at least 95 % of 60 s dwells") {
   int steady = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const auto Fn = ar1_signal(level_N, level_N, 0, phi, noise_sd_N, 60, rate_hz, 1000 + 2 * seed);
-    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 60, rate_hz, 1001 + 2 * seed);
+    const auto Fn = ar1_signal(level_N, level_N, 0, noise_ar1, noise_sd_N, 60, rate_hz, 1000 + 2 * seed);
+    const auto Ft =
+        ar1_signal(0.8 * level_N, 0.8 * level_N, 0, noise_ar1, 0.8 * noise_sd_N, 60, rate_hz, 1001 + 2 * seed);
     const auto v = reduction::find_steady_window(Fn.t, {Fn.y, Ft.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria());
     if (v.window) ++steady;
   }
@@ -195,8 +196,9 @@ TEST_CASE("a first-order transient (tau = 20 s) under AR(1) noise is refused unt
   int refused = 0;
   std::vector<double> starts;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, phi, noise_sd_N, 180, rate_hz, 5000 + 2 * seed);
-    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 180, rate_hz, 5001 + 2 * seed);
+    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, noise_ar1, noise_sd_N, 180, rate_hz, 5000 + 2 * seed);
+    const auto Ft =
+        ar1_signal(0.8 * level_N, 0.8 * level_N, 0, noise_ar1, 0.8 * noise_sd_N, 180, rate_hz, 5001 + 2 * seed);
     const auto v = reduction::find_steady_window(Fn.t, {Fn.y, Ft.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria());
     if (!v.window || Fn.t[v.window->first] >= 3 * tau_s) ++refused;
     if (v.window) starts.push_back(Fn.t[v.window->first]);
@@ -216,8 +218,9 @@ TEST_CASE(
   constexpr int live_seeds = 200;
   int refused = 0, steady_at_end = 0;
   for (int seed = 1; seed <= live_seeds; ++seed) {
-    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, phi, noise_sd_N, 180, rate_hz, 7000 + 2 * seed);
-    const auto Ft = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 180, rate_hz, 7001 + 2 * seed);
+    const auto Fn = ar1_signal(level_N, 0.7 * level_N, tau_s, noise_ar1, noise_sd_N, 180, rate_hz, 7000 + 2 * seed);
+    const auto Ft =
+        ar1_signal(0.8 * level_N, 0.8 * level_N, 0, noise_ar1, 0.8 * noise_sd_N, 180, rate_hz, 7001 + 2 * seed);
     double first_steady_s = std::numeric_limits<double>::infinity();
     for (std::size_t end = 2; end <= Fn.t.size(); end += 2) {
       const std::span<const double> t(Fn.t.data(), end), a(Fn.y.data(), end), b(Ft.y.data(), end);
@@ -227,8 +230,9 @@ TEST_CASE(
       }
     }
     if (first_steady_s >= 3 * tau_s) ++refused;
-    const auto S = ar1_signal(level_N, level_N, 0, phi, noise_sd_N, 60, rate_hz, 9000 + 2 * seed);
-    const auto T = ar1_signal(0.8 * level_N, 0.8 * level_N, 0, phi, 0.8 * noise_sd_N, 60, rate_hz, 9001 + 2 * seed);
+    const auto S = ar1_signal(level_N, level_N, 0, noise_ar1, noise_sd_N, 60, rate_hz, 9000 + 2 * seed);
+    const auto T =
+        ar1_signal(0.8 * level_N, 0.8 * level_N, 0, noise_ar1, 0.8 * noise_sd_N, 60, rate_hz, 9001 + 2 * seed);
     if (!reduction::trailing_window_unsteady(S.t, {S.y, T.y}, {"Fn_N", "Ft_N"}, coloured_noise_criteria()))
       ++steady_at_end;
   }
