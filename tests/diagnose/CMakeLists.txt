@@ -7,3 +7,8 @@ rheo_add_test(test_diagnose_statistics
   SOURCES test_diagnose_visits.cpp
   LIBS rheo::diagnose
   LABEL slow)
+# The diagnosis on logs made by the proof's generator (prove/), a code path of its own.
+rheo_add_test(test_diagnose_generated
+  SOURCES test_diagnose_generated.cpp
+  LIBS rheo::diagnose rheo::prove rheo::reduction rheo::profile
+  LABEL slow)

@@ -1,0 +1,118 @@
+// The diagnosis on force logs made by the proof's generator (prove/recording.cpp: its own torque
+// integral, noise, fills, tares and calibration offset), not by the candidates' forward models.
+// Catalogue C14: radial variation of the rate "blurs sharp features over ±7 %; otherwise
+// negligible". So it can be named only where the simulated curve has a sharp feature, and there it
+// must be: a curve whose τ/σ falls by 0.1 between 99 and 101 1/s (made for this test), visited
+// densely around the step at one bed height.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <string>
+
+#include "diagnose/diagnosis.hpp"
+#include "profile/rig_profile.hpp"
+#include "prove/recording.hpp"
+#include "reduction/visits.hpp"
+
+using namespace rheo;
+
+namespace {
+
+prove::BedCurve step_curve() {
+  prove::BedCurve c;
+  c.source = "step test curve";
+  c.sigma_Pa = 7578;  // the plate alone: the recorded σ, so no rate mapping
+  c.points = {{1, 0.52, 0.80},   {30, 0.51, 0.80},  {99, 0.50, 0.80},
+              {101, 0.40, 0.80}, {300, 0.39, 0.80}, {1000, 0.38, 0.80}};
+  return c;
+}
+
+diagnose::SimulatedCurve as_simulated(const prove::BedCurve& c) {
+  diagnose::SimulatedCurve s;
+  s.source = c.source;
+  s.sigma_Pa = c.sigma_Pa;
+  s.particle_d_mm = 0.30;
+  s.particle_density_kg_m3 = 1450;
+  for (const auto& p : c.points) s.points.push_back({p.gamma_dot_per_s, p.ratio, 0, p.solid_fraction});
+  return s;
+}
+
+// At δ = 3 mm, γ̇ = π D_m n / δ ≈ 1.66 n: the step sits at 60 rpm; ±7 % in rate is 56-64 rpm.
+prove::LogDesign around_the_step() {
+  prove::LogDesign d;
+  d.speeds_rpm = {10, 30, 48, 54, 57, 59, 61, 63, 66, 72, 120, 200};
+  d.tare_speeds_rpm = d.speeds_rpm;
+  d.repetitions = 2;
+  return d;
+}
+
+diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_t seed) {
+  const auto rig = profile::load_profile(std::string(RHEO_SOURCE_DIR) + "/hw-profiles/opalinski-2016.toml");
+  const auto curve = step_curve();
+  // A calibration the diagnosis must absorb (level and scale), not name.
+  const prove::Calibration calibration{0.03, 1.08};
+  std::vector<forcelog::ForceLog> logs;
+  for (int k = 0; k < 2; ++k) {
+    auto recorded = prove::record_log(around_the_step(), hidden, calibration, curve, rig, seed * 10 + k);
+    recorded.log.source = "generated-" + std::to_string(seed) + "-" + std::to_string(k) + ".csv";
+    logs.push_back(std::move(recorded.log));
+  }
+  diagnose::DiagnosisInput in;
+  in.rigs.assign(logs.size(), rig);
+  reduction::ReduceOptions options;
+  options.skip_unsteady = true;
+  in.visits = reduction::reduce_visits(logs, in.rigs, options);
+  in.curves = {as_simulated(curve)};
+  for (const auto& log : logs) in.log_sources.push_back(log.source);
+  in.seed = seed;
+  return diagnose::diagnose(in);
+}
+
+bool names_first(const diagnose::Diagnosis& d, const std::string& id) {
+  return (d.verdict == "effect" || d.verdict == "unidentifiable") && !d.effects.empty() && d.effects.front() == id;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "radial variation made by the proof's generator is named where the curve has a sharp step, and the same "
+    "logs without it give none",
+    "[diagnose][effects]") {
+  int named = 0, cases = 0;
+  for (double taper_mm : {0.0, 0.3}) {
+    for (std::uint64_t seed : {3u, 4u, 5u}) {
+      prove::Hidden with;
+      with.effect = "radial_rate_variation";
+      with.taper_mm = taper_mm;
+      const auto d = diagnose_generated(with, seed);
+      std::printf("radial taper %.1f mm seed %llu: %s [%s]\n", taper_mm, static_cast<unsigned long long>(seed),
+                  d.verdict.c_str(), d.effects.empty() ? "" : d.effects.front().c_str());
+      INFO("taper " << taper_mm << " mm, seed " << seed << ": " << d.text);
+      // Never another effect first: the smear is not a rate shift (shear band, slip) nor a new law.
+      CHECK((d.verdict == "none" || names_first(d, "radial_rate_variation")));
+      named += names_first(d, "radial_rate_variation");
+      ++cases;
+      const auto null = diagnose_generated(prove::Hidden{}, seed);
+      INFO("without it: " << null.text);
+      CHECK(null.verdict == "none");
+    }
+  }
+  std::printf("radial variation named in %d of %d\n", named, cases);
+  CHECK(named >= cases - 1);
+}
+
+TEST_CASE("a shear band on the same step moves the step instead of blurring it and is not called radial variation",
+          "[diagnose][effects]") {
+  // γ̇_true = γ̇ δ/w_b (catalogue B9): the step shifts to a lower nominal speed, sharp as it was.
+  for (std::uint64_t seed : {3u, 4u}) {
+    prove::Hidden band;
+    band.effect = "shear_localisation";
+    band.band_width_mm = 2.7;
+    const auto d = diagnose_generated(band, seed);
+    std::printf("band 2.7 mm seed %llu: %s [%s]\n", static_cast<unsigned long long>(seed), d.verdict.c_str(),
+                d.effects.empty() ? "" : d.effects.front().c_str());
+    INFO("seed " << seed << ": " << d.text);
+    CHECK(d.verdict != "none");
+    CHECK(std::find(d.effects.begin(), d.effects.end(), "radial_rate_variation") == d.effects.end());
+  }
+}
