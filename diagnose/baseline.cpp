@@ -69,6 +69,48 @@ double Baseline::solid_fraction_at(std::size_t visit, double gamma_dot_per_s) co
   return lo->solid_fraction + w * (hi->solid_fraction - lo->solid_fraction);
 }
 
+double Baseline::ratio_variance_at(std::size_t visit, double gamma_dot_per_s) const {
+  const auto& pts = curves_[curve_index(visit)].points;
+  for (const auto& p : pts)
+    if (!(p.ratio_se > 0)) return 0;
+  const double g = mapped_rate(visit, gamma_dot_per_s);
+  if (g <= pts.front().gamma_dot_per_s) return pts.front().ratio_se * pts.front().ratio_se;
+  if (g >= pts.back().gamma_dot_per_s) return pts.back().ratio_se * pts.back().ratio_se;
+  const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
+                                   [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
+  const auto lo = hi - 1;
+  const double w =
+      (std::log(g) - std::log(lo->gamma_dot_per_s)) / (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
+  // Var((1 − w) s_lo + w s_hi) for independent points.
+  return (1 - w) * (1 - w) * lo->ratio_se * lo->ratio_se + w * w * hi->ratio_se * hi->ratio_se;
+}
+
+std::vector<std::pair<std::size_t, double>> Baseline::points_read(std::size_t visit, double gamma_dot_per_s) const {
+  const std::size_t c = curve_index(visit);
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < c; ++k) first += curves_[k].points.size();
+  const auto& pts = curves_[c].points;
+  const double g = mapped_rate(visit, gamma_dot_per_s);
+  if (g <= pts.front().gamma_dot_per_s) return {{first, 1.0}};
+  if (g >= pts.back().gamma_dot_per_s) return {{first + pts.size() - 1, 1.0}};
+  const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
+                                   [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
+  const auto k = static_cast<std::size_t>(hi - pts.begin());
+  const double w = (std::log(g) - std::log(pts[k - 1].gamma_dot_per_s)) /
+                   (std::log(hi->gamma_dot_per_s) - std::log(pts[k - 1].gamma_dot_per_s));
+  return {{first + k - 1, 1 - w}, {first + k, w}};
+}
+
+std::vector<double> Baseline::point_se() const {
+  std::vector<double> se;
+  for (const auto& c : curves_) {
+    bool all = true;
+    for (const auto& p : c.points) all = all && p.ratio_se > 0;
+    for (const auto& p : c.points) se.push_back(all ? p.ratio_se : 0.0);
+  }
+  return se;
+}
+
 bool Baseline::has_solid_fraction() const {
   for (const auto& c : curves_)
     for (const auto& p : c.points)

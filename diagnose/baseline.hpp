@@ -6,6 +6,7 @@
 // and it is never extrapolated above its highest point.
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <utility>
 #include <vector>
 
 #include "diagnose/data.hpp"
@@ -28,6 +29,14 @@ class Baseline {
   // The curve's solid fraction φ for visit i sheared at `gamma_dot_per_s`, interpolated as τ/σ
   // is; NaN when the curve does not give φ at every point.
   double solid_fraction_at(std::size_t visit, double gamma_dot_per_s) const;
+  // The variance of the simulated τ/σ for visit i at `gamma_dot_per_s` from the curve's own
+  // standard errors (independent points, linear interpolation in log γ̇); 0 when the curve does
+  // not give an SE at every point.
+  double ratio_variance_at(std::size_t visit, double gamma_dot_per_s) const;
+  // The simulated points visit i reads at `gamma_dot_per_s`, as (point, weight) with the points
+  // numbered over all curves (curve 0's first, then curve 1's, ...), and each point's SE.
+  std::vector<std::pair<std::size_t, double>> points_read(std::size_t visit, double gamma_dot_per_s) const;
+  std::vector<double> point_se() const;
   bool has_solid_fraction() const;
   double inertial_number(std::size_t visit, double gamma_dot_per_s) const;
   std::size_t curve_index(std::size_t visit) const { return curve_of_log_[log_of_visit_[visit]]; }

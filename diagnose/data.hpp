@@ -15,6 +15,9 @@ struct VisitColumns {
   std::size_t size() const { return ratio.size(); }
 
   std::vector<double> ratio, ratio_se;  // measured τ/σ_n and its window standard error
+  // The simulation's own variance at each visit (its curve's SE interpolated); 0 when the curve
+  // has none. The locating step weighs by it; the fit treats it as shared (model.hpp).
+  std::vector<double> simulation_var;
   std::vector<double> gamma_dot_per_s, sigma_Pa, tau_Pa, n_rpm, delta_mm, Ft_N, Fn_N;
   std::vector<double> delta_se_mm;   // the bed height's window standard error
   std::vector<double> moisture_pct;  // the log's moisture (NaN when unknown)
@@ -35,6 +38,13 @@ struct VisitColumns {
   double inner_radius_mm = 40, outer_radius_mm = 55, mean_radius_mm = 47.5, area_m2 = 2.089e-3,
          torque_factor_Pa_per_N = 0;  // τ per N of F_t
 };
+
+// The variance of visit i's τ/σ about the calibrated simulation, apart from the fills' offsets:
+// its window SE, the simulation's own (as if independent per visit), and the scatter σ_r².
+inline double visit_variance(const VisitColumns& v, std::size_t i, double sigma_r2) {
+  const double sim = v.simulation_var.empty() ? 0.0 : v.simulation_var[i];
+  return v.ratio_se[i] * v.ratio_se[i] + sim + sigma_r2;
+}
 
 // Distinct values of a column (sorted), and how far apart the extremes are relative to the mean.
 std::vector<double> distinct(const std::vector<double>& v, double relative_tolerance = 0.02);

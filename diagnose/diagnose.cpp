@@ -26,6 +26,12 @@ namespace {
 constexpr double name_threshold_bic = -14;
 constexpr double tie_threshold_bic = 6;
 constexpr double heldout_improvement = 0.98;
+// BIC judges a law on the visits it was fitted to, the held-out errors on the visits it was not
+// shown. A supported candidate whose best held-out error (as a share of the baseline's) is this many
+// times another supported candidate's is not an explanation beside it, whatever its BIC: the fills'
+// own offsets can take up a law's level in-sample (cohesion's c/σ when each fill has its own σ) and
+// leave a rival to fit the scatter that remains, which it then cannot predict.
+constexpr double out_of_sample_dominance = 2;
 // A visit that disagrees with its repetitions by this many robust SDs is an outlier (reported).
 constexpr double outlier_robust_sd = 6;
 // ... and one the repetitions cannot vote on, this many robust SDs from the calibrated simulation
@@ -256,6 +262,10 @@ struct Tried {
   double footprint = 0;            // RMS change of the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // RMS change of the predicted bed height
   double height_heldout_mm = 0;
+  double visit_heldout = 0;  // RMSE with visits left out within their fills, τ/σ
+  // The best of its held-out errors (whole fills, visits within fills, bed heights) as a share of
+  // the baseline's same error: below 1, it predicts what it was not shown.
+  double heldout_share = 1;
   bool supported = false;
   bool material() const { return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm; }
 };
@@ -264,6 +274,14 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
   return s;
+}
+
+// The simulated curve's own variance at each visit, for the locating step's weights (the fit
+// itself treats each simulated point's error as one random effect, model.hpp).
+std::vector<double> simulation_variance(const VisitColumns& v, const Baseline& baseline) {
+  std::vector<double> var(v.size(), 0.0);
+  for (std::size_t i = 0; i < v.size(); ++i) var[i] = baseline.ratio_variance_at(i, v.gamma_dot_per_s[i]);
+  return var;
 }
 
 std::vector<double> half_widths(const ModelFit& f) {
@@ -275,9 +293,10 @@ std::vector<double> half_widths(const ModelFit& f) {
 }  // namespace
 
 Diagnosis diagnose(const DiagnosisInput& input) {
-  const VisitColumns v = columns(input);
+  VisitColumns v = columns(input);
   const Baseline baseline(input.curves, curve_of_log(input, v.logs), v);
   baseline.check_coverage(v);
+  v.simulation_var = simulation_variance(v, baseline);
   const Model model(v, baseline);
   std::vector<std::string> notes = input.visits.warnings;
   std::vector<char> use = screen_outliers(v, notes);
@@ -303,7 +322,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   std::vector<Tried> tried;
   for (const auto& c : candidates()) {
-    Tried t{c.get(), {}, true, "", 0, 0, 0, 0, false};
+    Tried t{c.get(), {}, true, "", 0, 0, 0, 0, 0, 1, false};
     if (auto why = c->cannot_constrain(v)) {
       t.constrained = false;
       t.why_not = *why;
@@ -319,6 +338,11 @@ Diagnosis diagnose(const DiagnosisInput& input) {
     // A trend in time is extrapolated when a whole fill is left out; visits left out within their
     // fills test the law's shape without that. Either must improve on the baseline.
     const double visit_heldout = heldout_rmse(model, t.fit, visit_folds, use, options);
+    t.visit_heldout = visit_heldout;
+    auto share = [](double candidate, double reference) {
+      return reference > 0 && std::isfinite(candidate) ? candidate / reference : 1.0;
+    };
+    t.heldout_share = std::min(share(t.fit.heldout_rmse, base.heldout_rmse), share(visit_heldout, base_visit_heldout));
     t.delta_bic = t.fit.bic - base.bic;
     double footprint = 0;
     std::size_t n_used = 0;
@@ -338,6 +362,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       if (t.height_footprint_mm > 1e-6) {
         t.height_heldout_mm = height_heldout_rmse(model, t.fit, visit_folds, use, options);
         predicts = predicts || t.height_heldout_mm < heldout_improvement * base_height_heldout;
+        t.heldout_share = std::min(t.heldout_share, share(t.height_heldout_mm, base_height_heldout));
       }
     }
     t.supported = t.delta_bic <= name_threshold_bic && predicts;
@@ -347,6 +372,25 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   for (auto& t : tried)
     if (t.supported) supported.push_back(&t);
   std::sort(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) { return a->fit.bic < b->fit.bic; });
+  if (!supported.empty()) {
+    const Tried* predictor = *std::min_element(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) {
+      return a->heldout_share < b->heldout_share;
+    });
+    std::vector<Tried*> kept;
+    for (auto* t : supported) {
+      if (t->heldout_share > out_of_sample_dominance * predictor->heldout_share) {
+        notes.push_back(fmt::format(
+            "{} fits the visits it was shown (ΔBIC {:.1f}) but predicts the left-out ones only to {:.0f} % of the "
+            "baseline's error, where {} reaches {:.0f} %: not named",
+            t->candidate->id(), t->delta_bic, 100 * t->heldout_share, predictor->candidate->id(),
+            100 * predictor->heldout_share));
+        t->supported = false;
+      } else {
+        kept.push_back(t);
+      }
+    }
+    supported = std::move(kept);
+  }
   // The best explanation sets the size of the mismatch: when it moves the prediction by less than
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
   // would only be fitting the noise harder).
@@ -450,6 +494,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       r.footprint = t.footprint;
       r.height_footprint_mm = t.height_footprint_mm;
       r.height_heldout_mm = t.height_heldout_mm;
+      r.visit_heldout_rmse = t.visit_heldout;
+      r.heldout_share = t.heldout_share;
       r.supported = t.supported;
       for (std::size_t j = 0; j < t.fit.theta.size(); ++j) r.parameters[t.fit.specs[j].name] = t.fit.theta[j];
     }

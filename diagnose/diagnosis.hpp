@@ -55,8 +55,10 @@ struct CandidateResult {
   std::string id;
   bool constrained = true;  // false: the data cannot constrain it (see `why_not`)
   std::string why_not;
-  double delta_bic = 0;  // candidate BIC - baseline BIC (negative: better)
-  double heldout_rmse = 0;
+  double delta_bic = 0;            // candidate BIC - baseline BIC (negative: better)
+  double heldout_rmse = 0;         // τ/σ with whole fills left out
+  double visit_heldout_rmse = 0;   // ... with visits left out within their fills
+  double heldout_share = 1;        // its best held-out error as a share of the baseline's (heights too)
   double footprint = 0;            // RMS change it makes to the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // ... and to the predicted bed height, mm (0 when heights are not fitted)
   double height_heldout_mm = 0;    // held-out RMSE of the bed height (visits left out within fills), mm

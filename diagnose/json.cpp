@@ -49,6 +49,9 @@ nlohmann::json to_json(const Diagnosis& d) {
     if (c.constrained) {
       cj["delta_bic"] = c.delta_bic;
       cj["heldout_rmse"] = std::isfinite(c.heldout_rmse) ? nlohmann::json(c.heldout_rmse) : nlohmann::json(nullptr);
+      cj["visit_heldout_rmse"] =
+          std::isfinite(c.visit_heldout_rmse) ? nlohmann::json(c.visit_heldout_rmse) : nlohmann::json(nullptr);
+      cj["heldout_share"] = c.heldout_share;
       cj["footprint"] = c.footprint;
       if (c.height_footprint_mm > 0) {
         cj["height_footprint_mm"] = c.height_footprint_mm;

@@ -91,7 +91,7 @@ Location locate(const VisitColumns& v, const ModelFit& baseline, const std::vect
   for (std::size_t i = 0; i < v.size(); ++i) {
     raw[i] = v.ratio[i] - baseline.gls.fitted[i];
     r[i] = raw[i] - baseline.gls.fill_offset[static_cast<std::size_t>(v.fill[i])];
-    w[i] = 1.0 / (v.ratio_se[i] * v.ratio_se[i] + sr2);
+    w[i] = 1.0 / visit_variance(v, i, sr2);
   }
   // Fill-level units: weighted mean raw residual, its variance τ_f² + 1/Σw, and the axis' mean.
   std::vector<double> fill_sw(v.fills, 0), fill_swr(v.fills, 0);

@@ -6,7 +6,9 @@
 // Δ_i the candidate's additive term, u_f ~ N(0, τ_f²) the offset of the cell's fill f (a bed is
 // prepared anew for each repetition and differs from fill to fill), e_i ~ N(0, se_i² + σ_r²) the
 // visit's own scatter. Generalised least squares profiles a_c and b out exactly; the fill blocks
-// are inverted by Sherman–Morrison, so a likelihood costs O(visits).
+// are inverted by Sherman–Morrison, so a likelihood costs O(visits). When the simulated curves
+// state their SEs, each simulated point's error is a further random effect shared by the visits
+// that read it (a DEM strip's sampling noise is one number per point, not per visit).
 //
 // The bed height is a second observable when the curve gives its solid fraction: a bed of fixed
 // mass has δ ∝ 1/φ (B10), so δ_i = L_f / (φ_sim,i − Δφ_i) + e_i, L_f one free level per fill
@@ -14,6 +16,7 @@
 // e_i ~ N(0, se_δ,i² + σ_δ²), σ_δ fixed by the baseline's own fit. A candidate that leaves the
 // packing alone has the baseline's height likelihood, so it changes no comparison of τ/σ terms.
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "diagnose/baseline.hpp"
@@ -83,8 +86,14 @@ class Model {
   bool heights_ = false;
   double height_scatter_mm_ = height_scatter_floor_mm;
 
+  // The simulated points' own errors, when the curves state SEs: their variances, and per visit
+  // the (effect, interpolation weight) pairs it reads.
+  std::vector<double> point_var_;
+  std::vector<std::vector<std::pair<int, double>>> reads_;
+
   double height_loglik(const Prediction& p, double scatter_mm, const std::vector<char>& use,
                        std::vector<double>* fitted) const;
+  GlsFit fit_with_point_errors(const Prediction& p, const Noise& noise, const std::vector<char>& use) const;
 };
 
 }  // namespace rheo::diagnose

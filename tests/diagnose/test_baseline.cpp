@@ -43,6 +43,22 @@ TEST_CASE("a curve is interpolated linearly in log rate at the same inertial num
   CHECK(b2.inertial_number(0, 100) == Approx(100 * 0.3e-3 * std::sqrt(1450 / 8000.0)).epsilon(1e-12));
 }
 
+TEST_CASE("the curve's standard errors give the simulation's variance at a visit, none without them",
+          "[diagnose][baseline]") {
+  auto c = two_point_curve();
+  c.points[0].ratio_se = 0.01;
+  c.points[1].ratio_se = 0.02;
+  // Halfway in log: Var(0.5 s_10 + 0.5 s_100) = 0.25 (1e-4 + 4e-4) = 1.25e-4.
+  const auto mid = one_visit(std::sqrt(1000.0), 8000);
+  CHECK(Baseline({c}, {0}, mid).ratio_variance_at(0, std::sqrt(1000.0)) == Approx(1.25e-4).epsilon(1e-12));
+  // At a point, that point's own variance; below the curve the first point's.
+  CHECK(Baseline({c}, {0}, mid).ratio_variance_at(0, 100) == Approx(4e-4).epsilon(1e-12));
+  CHECK(Baseline({c}, {0}, mid).ratio_variance_at(0, 5) == Approx(1e-4).epsilon(1e-12));
+  // One point without an SE: the curve gives none.
+  c.points[1].ratio_se = 0;
+  CHECK(Baseline({c}, {0}, mid).ratio_variance_at(0, std::sqrt(1000.0)) == 0.0);
+}
+
 TEST_CASE("a curve is never extrapolated above its highest rate", "[diagnose][baseline]") {
   const auto v = one_visit(150, 8000);
   const Baseline b({two_point_curve()}, {0}, v);

@@ -254,6 +254,65 @@ TEST_CASE("the fitted cohesion's interval covers the value put in", "[diagnose][
   CHECK(r.fit_after.bic < r.fit_before.bic - 10);
 }
 
+TEST_CASE("a simulated curve's own scatter is not read as physics when the curve states its SE", "[diagnose][null]") {
+  // The recording follows the smooth test curve; the baseline is that curve as a small DEM strip
+  // would give it: each point off by N(0, 0.012²), the SE it states. Two normal stresses, so every
+  // point's error is seen by a fill of its own as a shape along γ̇.
+  constexpr double strip_se = 0.012;
+  int with_se_none = 0, without_se_named = 0, cases = 0;
+  for (std::uint64_t seed = 400; seed < 406; ++seed) {
+    auto in = make_input(two_stresses(), {}, seed);
+    std::mt19937_64 rng(seed + 7);
+    std::normal_distribution<double> z(0, strip_se);
+    for (auto& p : in.curves.front().points) {
+      p.ratio += z(rng);
+      p.ratio_se = strip_se;
+    }
+    const auto stated = diagnose(in);
+    for (auto& p : in.curves.front().points) p.ratio_se = 0;
+    const auto unstated = diagnose(in);
+    std::printf("strip scatter seed %llu: with its SE %s, without %s [%s]\n", static_cast<unsigned long long>(seed),
+                stated.verdict.c_str(), unstated.verdict.c_str(),
+                unstated.effects.empty() ? "" : unstated.effects.front().c_str());
+    INFO("seed " << seed << ": " << stated.text);
+    with_se_none += stated.verdict == "none";
+    without_se_named += unstated.verdict != "none";
+    ++cases;
+  }
+  CHECK(with_se_none == cases);
+  // The same curves with their SEs dropped: the scatter is then named as some effect, which is
+  // what the SE prevents (this half fails if the curve's noise were too small to matter).
+  CHECK(without_se_named >= cases / 2);
+}
+
+TEST_CASE("cohesion is still named against a curve that states its SE", "[diagnose][effects]") {
+  // The power the SE costs: the same noisy baselines with 600 Pa of cohesion (c/σ = 0.15 and 0.05)
+  // are named in 6 of 6 (ΔBIC −19 to −28); with 300 Pa only 1 of 6, and 1 more `unidentifiable`
+  // (17 Dec 2026), where the points' errors could carry a part of the difference between the two
+  // stresses, which read the curve at different rates.
+  constexpr double strip_se = 0.012;
+  int named = 0, wrong = 0, cases = 0;
+  for (std::uint64_t seed = 400; seed < 406; ++seed) {
+    auto in = make_input(
+        two_stresses(), [](const VisitConditions& c, std::mt19937_64&) { return 600.0 / c.sigma_Pa; }, seed);
+    std::mt19937_64 rng(seed + 7);
+    std::normal_distribution<double> z(0, strip_se);
+    for (auto& p : in.curves.front().points) {
+      p.ratio += z(rng);
+      p.ratio_se = strip_se;
+    }
+    const auto d = diagnose(in);
+    std::printf("cohesion on a noisy curve, seed %llu: %s [%s]\n", static_cast<unsigned long long>(seed),
+                d.verdict.c_str(), d.effects.empty() ? "" : d.effects.front().c_str());
+
+    named += names(d, "capillary_cohesion");
+    wrong += !names(d, "capillary_cohesion") && d.verdict != "none";
+    ++cases;
+  }
+  CHECK(named >= cases - 1);
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("debug print", "[.debug]") {
   for (const auto& c : effect_cases()) {
     if (c.id != "moisture_loss" && c.id != "motor_slip") continue;

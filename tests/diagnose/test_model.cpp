@@ -6,8 +6,10 @@
 
 using namespace rheo::diagnose;
 
-TEST_CASE("the fill-blocked GLS likelihood equals the dense multivariate normal", "[diagnose][model]") {
-  // Six visits in two fills, hand-built covariance Σ = D + τ² Z Zᵀ, compared with a dense evaluation.
+namespace {
+
+// Six visits in two fills at 10, 30 and 100 1/s, on a two-point curve (0.30 at 10, 0.36 at 100).
+VisitColumns six_visits() {
   VisitColumns v;
   v.ratio = {0.31, 0.33, 0.36, 0.30, 0.34, 0.37};
   v.ratio_se = {0.002, 0.003, 0.002, 0.004, 0.002, 0.003};
@@ -19,44 +21,109 @@ TEST_CASE("the fill-blocked GLS likelihood equals the dense multivariate normal"
   v.logs = 1;
   v.setpoint_rpm = {10, 30, 100, 10, 30, 100};
   v.log_sources = {"a.csv"};
+  return v;
+}
+
+SimulatedCurve two_points(double se10, double se100) {
   SimulatedCurve c;
   c.source = "c";
   c.sigma_Pa = 8000;
-  c.points = {{10, 0.30, 0, 0}, {100, 0.36, 0, 0}};
-  const Baseline b({c}, {0}, v);
-  const Model m(v, b);
-  Prediction p;
-  p.reset(6);
-  const Noise noise{0.01, 0.02};
-  const auto fit = m.fit(p, noise, std::vector<char>(6, 1));
-  // Dense: residual with the fitted a, b; log N + the slope prior.
-  // The curve at 30 1/s, linear in log rate: 0.30 + 0.06 log(3)/log(10).
-  const double s30 = 0.30 + 0.06 * std::log(3.0) / std::log(10.0);
+  c.points = {{10, 0.30, se10, 0}, {100, 0.36, se100, 0}};
+  return c;
+}
+
+// The curve at 30 1/s, linear in log rate: 0.30 + 0.06 log(3)/log(10); its weight on the 100 point.
+const double w30 = std::log(3.0) / std::log(10.0);
+const double s30 = 0.30 + 0.06 * w30;
+
+struct Dense {
+  double loglik, chi2, level, slope;
+};
+
+// The GLS by brute force on a dense 6×6 covariance S: the level and slope solved from the normal
+// equations with the slope's prior, the Gaussian log-likelihood by a hand Cholesky.
+Dense dense_gls(const VisitColumns& v, const double (&S)[6][6]) {
   const double s[6] = {0.30, s30, 0.36, 0.30, s30, 0.36};
-  double S[6][6];
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      S[i][j] = (i == j ? v.ratio_se[i] * v.ratio_se[i] + 1e-4 : 0) + (v.fill[i] == v.fill[j] ? 4e-4 : 0);
-  // Cholesky by hand (6x6).
   double L[6][6] = {};
+  double logdet = 0;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j <= i; ++j) {
       double sum = S[i][j];
       for (int k = 0; k < j; ++k) sum -= L[i][k] * L[j][k];
       L[i][j] = i == j ? std::sqrt(sum) : sum / L[j][j];
     }
-  double r[6], y[6], logdet = 0;
-  for (int i = 0; i < 6; ++i) r[i] = v.ratio[i] - fit.level[0] - fit.slope * s[i];
+  for (int i = 0; i < 6; ++i) logdet += 2 * std::log(L[i][i]);
+  auto whiten = [&](const double* x, double* out) {  // L⁻¹ x
+    for (int i = 0; i < 6; ++i) {
+      double sum = x[i];
+      for (int k = 0; k < i; ++k) sum -= L[i][k] * out[k];
+      out[i] = sum / L[i][i];
+    }
+  };
+  const double ones[6] = {1, 1, 1, 1, 1, 1};
+  double y[6], a[6], b[6], wy[6];
+  for (int i = 0; i < 6; ++i) y[i] = v.ratio[i];
+  whiten(ones, a);
+  whiten(s, b);
+  whiten(y, wy);
+  const double prior_w = 1 / (calibration_slope_prior_sd * calibration_slope_prior_sd);
+  double aa = 0, ab = 0, bb = prior_w, ay = 0, by = prior_w;
   for (int i = 0; i < 6; ++i) {
-    double sum = r[i];
-    for (int k = 0; k < i; ++k) sum -= L[i][k] * y[k];
-    y[i] = sum / L[i][i];
-    logdet += 2 * std::log(L[i][i]);
+    aa += a[i] * a[i];
+    ab += a[i] * b[i];
+    bb += b[i] * b[i];
+    ay += a[i] * wy[i];
+    by += b[i] * wy[i];
   }
+  const double det = aa * bb - ab * ab;
+  const double level = (bb * ay - ab * by) / det, slope = (aa * by - ab * ay) / det;
   double quad = 0;
-  for (double e : y) quad += e * e;
-  const double prior = std::pow((fit.slope - 1) / calibration_slope_prior_sd, 2);
-  const double expected = -0.5 * (quad + logdet + 6 * std::log(2 * std::numbers::pi)) - 0.5 * prior;
-  CHECK(fit.loglik == Approx(expected).epsilon(1e-10));
-  CHECK(fit.chi2 == Approx(quad).epsilon(1e-9));
+  for (int i = 0; i < 6; ++i) quad += std::pow(wy[i] - level * a[i] - slope * b[i], 2);
+  const double prior = prior_w * (slope - 1) * (slope - 1);
+  return {-0.5 * (quad + logdet + 6 * std::log(2 * std::numbers::pi)) - 0.5 * prior, quad, level, slope};
+}
+
+}  // namespace
+
+TEST_CASE("the fill-blocked GLS likelihood equals the dense multivariate normal", "[diagnose][model]") {
+  // Σ = D + τ² Z Zᵀ with σ_r = 0.01 and τ_f = 0.02.
+  const auto v = six_visits();
+  const Baseline b({two_points(0, 0)}, {0}, v);
+  const Model m(v, b);
+  Prediction p;
+  p.reset(6);
+  const auto fit = m.fit(p, Noise{0.01, 0.02}, std::vector<char>(6, 1));
+  double S[6][6];
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      S[i][j] = (i == j ? v.ratio_se[i] * v.ratio_se[i] + 1e-4 : 0) + (v.fill[i] == v.fill[j] ? 4e-4 : 0);
+  const auto dense = dense_gls(v, S);
+  CHECK(fit.loglik == Approx(dense.loglik).epsilon(1e-10));
+  CHECK(fit.chi2 == Approx(dense.chi2).epsilon(1e-9));
+  CHECK(fit.level[0] == Approx(dense.level).epsilon(1e-9));
+  CHECK(fit.slope == Approx(dense.slope).epsilon(1e-9));
+}
+
+TEST_CASE("with the curve's SEs, each simulated point's error is shared by the visits that read it",
+          "[diagnose][model]") {
+  // Σ = D + τ² Z Zᵀ + Λ diag(se²) Λᵀ, Λ the interpolation weights: the visits at 10 1/s read the
+  // first point, those at 100 the second, those at 30 both, (1 − w) and w with w = log 3/log 10.
+  const auto v = six_visits();
+  const double se[2] = {0.010, 0.015};
+  const Baseline b({two_points(se[0], se[1])}, {0}, v);
+  const Model m(v, b);
+  Prediction p;
+  p.reset(6);
+  const auto fit = m.fit(p, Noise{0.01, 0.02}, std::vector<char>(6, 1));
+  const double load[6][2] = {{1, 0}, {1 - w30, w30}, {0, 1}, {1, 0}, {1 - w30, w30}, {0, 1}};
+  double S[6][6];
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      S[i][j] = (i == j ? v.ratio_se[i] * v.ratio_se[i] + 1e-4 : 0) + (v.fill[i] == v.fill[j] ? 4e-4 : 0) +
+                load[i][0] * load[j][0] * se[0] * se[0] + load[i][1] * load[j][1] * se[1] * se[1];
+  const auto dense = dense_gls(v, S);
+  CHECK(fit.loglik == Approx(dense.loglik).epsilon(1e-10));
+  CHECK(fit.chi2 == Approx(dense.chi2).epsilon(1e-9));
+  CHECK(fit.level[0] == Approx(dense.level).epsilon(1e-9));
+  CHECK(fit.slope == Approx(dense.slope).epsilon(1e-9));
 }
