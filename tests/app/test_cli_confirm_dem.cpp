@@ -6,7 +6,9 @@
 // bring the DEM's RMSE against the recording down by at least half. The speeds matter: at 45, 100
 // and 200 rpm (16 Dec 2026) the diagnosis named bridge_lubrication instead (capillary_cohesion's
 // ΔBIC −13.3 against the −14 to be named, though its held-out RMSE was the best), because the
-// small strip's own scatter (SE 0.015-0.02 per point) gives the recording a rate structure.
+// small strip's own scatter (SE 0.015-0.02 per point) gives the recording a rate structure. Since
+// the diagnosis takes the curves' SEs as one error per simulated point (17 Dec 2026), three fresh
+// runs named capillary_cohesion at ΔBIC −17.5 to −17.7, no rival reaching −14.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
