@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "diagnose/diagnosis.hpp"
 #include "profile/rig_profile.hpp"
@@ -46,14 +47,16 @@ prove::LogDesign around_the_step() {
   return d;
 }
 
-diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_t seed) {
+// Logs recorded by prove::record_log, one per design (each with its own seed), diagnosed blind
+// against `curve` as the simulation.
+diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_t seed, const prove::BedCurve& curve,
+                                       const std::vector<prove::LogDesign>& designs) {
   const auto rig = profile::load_profile(std::string(RHEO_SOURCE_DIR) + "/hw-profiles/opalinski-2016.toml");
-  const auto curve = step_curve();
   // A calibration the diagnosis must absorb (level and scale), not name.
   const prove::Calibration calibration{0.03, 1.08};
   std::vector<forcelog::ForceLog> logs;
-  for (int k = 0; k < 2; ++k) {
-    auto recorded = prove::record_log(around_the_step(), hidden, calibration, curve, rig, seed * 10 + k);
+  for (std::size_t k = 0; k < designs.size(); ++k) {
+    auto recorded = prove::record_log(designs[k], hidden, calibration, curve, rig, seed * 10 + k);
     recorded.log.source = "generated-" + std::to_string(seed) + "-" + std::to_string(k) + ".csv";
     logs.push_back(std::move(recorded.log));
   }
@@ -66,6 +69,10 @@ diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_
   for (const auto& log : logs) in.log_sources.push_back(log.source);
   in.seed = seed;
   return diagnose::diagnose(in);
+}
+
+diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_t seed) {
+  return diagnose_generated(hidden, seed, step_curve(), {around_the_step(), around_the_step()});
 }
 
 bool names_first(const diagnose::Diagnosis& d, const std::string& id) {
@@ -115,4 +122,45 @@ TEST_CASE("a shear band on the same step moves the step instead of blurring it a
     CHECK(d.verdict != "none");
     CHECK(std::find(d.effects.begin(), d.effects.end(), "radial_rate_variation") == d.effects.end());
   }
+}
+
+TEST_CASE(
+    "dilatancy made by the proof's generator is named from the bed height in a normal-stress series, and the "
+    "same logs without it give none",
+    "[diagnose][effects]") {
+  // A μ(I)-like curve whose φ falls a little with the rate (made for this test, at 8 kPa); the
+  // generator's bed loses a further Δφ = k I of packing (catalogue B10), δ ∝ 1/φ, with its LVDT
+  // transients; logs at 0, 10 and 30 N on the plate.
+  prove::BedCurve curve;
+  curve.source = "mu(I) test curve";
+  curve.sigma_Pa = 8000;
+  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0)) {
+    const double I = g * 0.30e-3 * std::sqrt(1450 / 8000.0);
+    curve.points.push_back({g, 0.30 + 0.2 * I / (I + 0.05), 0.80 - 0.05 * I});
+  }
+  std::vector<prove::LogDesign> series;
+  for (double load_N : {0.0, 10.0, 30.0}) {
+    prove::LogDesign d;
+    d.speeds_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
+    d.tare_speeds_rpm = d.speeds_rpm;
+    d.repetitions = 2;
+    d.added_load_N = load_N;
+    series.push_back(d);
+  }
+  int named = 0;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    prove::Hidden with;
+    with.effect = "dilatancy";
+    with.dphi_dI = 0.3;
+    const auto d = diagnose_generated(with, seed, curve, series);
+    std::printf("dilatancy 0.3 seed %llu: %s [%s]\n", static_cast<unsigned long long>(seed), d.verdict.c_str(),
+                d.effects.empty() ? "" : d.effects.front().c_str());
+    INFO("seed " << seed << ": " << d.text);
+    CHECK((d.verdict == "none" || names_first(d, "dilatancy")));
+    named += names_first(d, "dilatancy");
+    const auto null = diagnose_generated(prove::Hidden{}, seed, curve, series);
+    INFO("without it: " << null.text);
+    CHECK(null.verdict == "none");
+  }
+  CHECK(named >= 2);
 }
