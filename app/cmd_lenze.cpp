@@ -47,7 +47,7 @@ Connection connect(const LenzeArgs& a) {
   return c;
 }
 
-std::string show(const Value& v) { return encode_value(v); }
+std::string value_text(const Value& v) { return encode_value(v); }
 
 void run_status(const LenzeArgs& a) {
   Connection c = connect(a);
@@ -74,7 +74,7 @@ void run_read(const LenzeArgs& a) {
   Value v = c.driver->read(code);
   const TableEntry* e = code.subcode == 0 ? c.driver->table().find_code(code.code) : nullptr;
   std::string unit = e && !e->unit.empty() ? " " + e->unit : "";
-  std::printf("%s = %s%s\n", code_title(*c.driver, code).c_str(), show(v).c_str(), unit.c_str());
+  std::printf("%s = %s%s\n", code_title(*c.driver, code).c_str(), value_text(v).c_str(), unit.c_str());
 }
 
 void run_write(const LenzeArgs& a) {
@@ -87,7 +87,7 @@ void run_write(const LenzeArgs& a) {
     throw std::invalid_argument(fmt::format("--value: {}", e.what()));
   }
   c.driver->write(code, v);
-  std::printf("%s = %s: ACK\n", code_title(*c.driver, code).c_str(), show(v).c_str());
+  std::printf("%s = %s: ACK\n", code_title(*c.driver, code).c_str(), value_text(v).c_str());
 }
 
 void print_reading(double t_s, const SpeedReading& r) {

@@ -4,8 +4,9 @@
 #   (b) clang-tidy finds anything (.clang-tidy: WarningsAsErrors '*') in our sources, or in our
 #       headers through them (HeaderFilterRegex).
 # Usage: scripts/check-style.sh [BUILD_DIR]        BUILD_DIR (default build) must have been
-#        configured and built once: clang-tidy reads its compile_commands.json and the generated
-#        sources. CHECK_STYLE=format or CHECK_STYLE=tidy runs one half only.
+#        configured, and not as a unity build: clang-tidy reads its compile_commands.json, one entry
+#        per source (scripts/test.sh gives it a configure-only tree, build-tidy).
+#        CHECK_STYLE=format or CHECK_STYLE=tidy runs one half only.
 #        clang-tidy reads our libraries, app/, bench/, examples/ and fuzz/; TIDY_TESTS=1 adds the 67
 #        test programs (they double the pass; they are built with -Werror and run under ASan/UBSan).
 # To fix (a): scripts/format.sh. To see (b) for one file: clang-tidy -p build FILE.
@@ -29,7 +30,12 @@ fi
 
 if [ "$what" = all ] || [ "$what" = tidy ]; then
   db="$build/compile_commands.json"
-  [ -f "$db" ] || { echo "check-style: $db missing: configure and build $build first" >&2; exit 2; }
+  [ -f "$db" ] || { echo "check-style: $db missing: configure $build first" >&2; exit 2; }
+  if grep -q '/Unity/unity_' "$db"; then
+    echo "check-style: $build is a unity build, whose $db names no source file; configure a tree" \
+      "without -DCMAKE_UNITY_BUILD=ON for clang-tidy (scripts/test.sh uses build-tidy)" >&2
+    exit 2
+  fi
   # The translation units of the compilation database that are ours (not generated into the
   # build tree); each also checks the headers of ours it includes.
   mapfile -t units < <(python3 - "$db" "$root" "${TIDY_TESTS:-0}" <<'EOF'

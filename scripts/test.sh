@@ -3,9 +3,12 @@
 #  1. install the Debian packages, 2. release build (warnings are errors) + the style gate
 #  (scripts/check-style.sh: clang-format and clang-tidy) + every test not labelled `long`,
 #  3. an AddressSanitizer + UndefinedBehaviorSanitizer build (warnings are errors) running the
-#  `fast` tests. It is a unity build (CMAKE_UNITY_BUILD: each target's sources compiled a few to
-#  a unit): its compile jobs take 21 instead of 30 CPU-minutes cold (17 Dec 2026). Names in anonymous
-#  namespaces must therefore differ between the files of one target, or this build fails.
+#  `fast` tests.
+# Both builds are unity builds (CMAKE_UNITY_BUILD: each target's sources compiled a few to a unit):
+# the sanitizer build's compile jobs take 21 instead of 30 CPU-minutes cold (17 Dec 2026). Names in
+# anonymous namespaces must therefore differ between the files of one target, or CI fails. clang-tidy
+# needs one entry per source file, so it reads the compilation database of a second, configure-only
+# tree (build-tidy; the one generated header it needs, rheo_version.hpp, is written at configure time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Each step prints how long it took: CI's limit is 90 min and the suite's aim 40 (README).
@@ -20,9 +23,11 @@ step() {
 jobs=$(nproc)
 step "installing the packages" scripts/install-deps.sh
 
-step "configuring the release build" cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRHEO_WERROR=ON
+step "configuring the release build" cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRHEO_WERROR=ON \
+  -DCMAKE_UNITY_BUILD=ON
 step "the release build" cmake --build build -j "$jobs"
-step "the style gate" scripts/check-style.sh build
+step "configuring the style gate's tree" cmake -S . -B build-tidy -G Ninja -DCMAKE_BUILD_TYPE=Release -DRHEO_WERROR=ON
+step "the style gate" scripts/check-style.sh build-tidy
 step "the release tests" ctest --test-dir build -LE long --output-on-failure -j "$jobs" --timeout 600
 
 step "configuring the sanitizer build" cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DRHEO_SANITIZE=ON \

@@ -21,7 +21,7 @@ using namespace rheo;
 
 namespace {
 
-profile::RigProfile rig() {
+profile::RigProfile stream_rig() {
   return profile::load_profile(std::filesystem::path(RHEO_SOURCE_DIR) / "hw-profiles" / "opalinski-2016.toml");
 }
 
@@ -109,12 +109,12 @@ struct TempFile {
   std::filesystem::path path;
 };
 
-const reduction::RigOfLog from_header = [](const forcelog::ForceLog&) { return rig(); };
+const reduction::RigOfLog from_header = [](const forcelog::ForceLog&) { return stream_rig(); };
 
 }  // namespace
 
 TEST_CASE("the one-pass reduction of a file is reduce_log's on the whole log, bit for bit", "[reduction]") {
-  const auto r = rig();
+  const auto r = stream_rig();
   examples::TestPlan plan;
   plan.repetitions = 2;
   plan.speeds_rpm = {5, 20, 100, 300};
@@ -143,7 +143,7 @@ TEST_CASE("the one-pass reduction of a file is reduce_log's on the whole log, bi
 }
 
 TEST_CASE("the one-pass reduction fails and skips where the reader does", "[reduction]") {
-  const auto r = rig();
+  const auto r = stream_rig();
   examples::TestPlan plan;
   plan.repetitions = 1;
   plan.speeds_rpm = {20, 100};
