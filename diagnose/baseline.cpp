@@ -70,19 +70,12 @@ double Baseline::solid_fraction_at(std::size_t visit, double gamma_dot_per_s) co
 }
 
 double Baseline::ratio_variance_at(std::size_t visit, double gamma_dot_per_s) const {
-  const auto& pts = curves_[curve_index(visit)].points;
-  for (const auto& p : pts)
-    if (!(p.ratio_se > 0)) return 0;
-  const double g = mapped_rate(visit, gamma_dot_per_s);
-  if (g <= pts.front().gamma_dot_per_s) return pts.front().ratio_se * pts.front().ratio_se;
-  if (g >= pts.back().gamma_dot_per_s) return pts.back().ratio_se * pts.back().ratio_se;
-  const auto hi = std::upper_bound(pts.begin(), pts.end(), g,
-                                   [](double x, const SimulatedPoint& p) { return x < p.gamma_dot_per_s; });
-  const auto lo = hi - 1;
-  const double w =
-      (std::log(g) - std::log(lo->gamma_dot_per_s)) / (std::log(hi->gamma_dot_per_s) - std::log(lo->gamma_dot_per_s));
-  // Var((1 − w) s_lo + w s_hi) for independent points.
-  return (1 - w) * (1 - w) * lo->ratio_se * lo->ratio_se + w * w * hi->ratio_se * hi->ratio_se;
+  // Var(Σ w_k s_k) = Σ w_k² se_k² for independent points.
+  const auto se = point_se();
+  double var = 0;
+  for (const auto& [point, weight] : points_read(visit, gamma_dot_per_s))
+    var += weight * weight * se[point] * se[point];
+  return var;
 }
 
 std::vector<std::pair<std::size_t, double>> Baseline::points_read(std::size_t visit, double gamma_dot_per_s) const {

@@ -7,6 +7,34 @@
 
 namespace rheo::diagnose {
 
+namespace {
+
+// Given G = [X y]ᵀ V⁻¹ [X y] (levels, slope, then the data column) and log|V|: the levels a_c and
+// the slope b by GLS with the slope's prior, the log-likelihood, χ² and the fitted values.
+void profile_out_calibration(const Eigen::MatrixXd& G, double logdet, std::size_t used, std::size_t C,
+                             const std::vector<int>& curve, const Prediction& p, GlsFit& out) {
+  const auto Ki = static_cast<Eigen::Index>(C + 1);
+  Eigen::MatrixXd A = G.topLeftCorner(Ki, Ki);
+  Eigen::VectorXd rhs = G.col(Ki).head(Ki);
+  const double prior_w = 1.0 / (calibration_slope_prior_sd * calibration_slope_prior_sd);
+  A(Ki - 1, Ki - 1) += prior_w;
+  rhs(Ki - 1) += prior_w * 1.0;
+  for (Eigen::Index k = 0; k < Ki - 1; ++k) A(k, k) += 1e-12;  // a curve no used visit refers to
+  const Eigen::VectorXd beta = A.ldlt().solve(rhs);
+  const double quad = G(Ki, Ki) - 2 * beta.dot(G.col(Ki).head(Ki)) + beta.dot(G.topLeftCorner(Ki, Ki) * beta);
+  const double prior = prior_w * (beta(Ki - 1) - 1.0) * (beta(Ki - 1) - 1.0);
+  out.loglik = -0.5 * (quad + logdet + static_cast<double>(used) * std::log(2 * std::numbers::pi)) - 0.5 * prior;
+  out.chi2 = quad;
+  out.level.assign(C, 0.0);
+  for (std::size_t k = 0; k < C; ++k) out.level[k] = beta(static_cast<Eigen::Index>(k));
+  out.slope = beta(Ki - 1);
+  const std::size_t n = out.sim.size();
+  out.fitted.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.fitted[i] = out.level[curve[i]] + out.slope * out.sim[i] + p.delta[i];
+}
+
+}  // namespace
+
 void Prediction::reset(std::size_t n) {
   rate_factor.assign(n, 1.0);
   cap.assign(n, std::numeric_limits<double>::infinity());
@@ -149,23 +177,7 @@ GlsFit Model::fit(const Prediction& p, const Noise& noise, const std::vector<cha
     logdet += std::log1p(tau2 * S[f]);
     G.noalias() -= c[f] * wm[f] * wm[f].transpose();
   }
-  const auto Ki = static_cast<Eigen::Index>(K);
-  Eigen::MatrixXd A = G.topLeftCorner(Ki, Ki);
-  Eigen::VectorXd rhs = G.col(Ki).head(Ki);
-  const double prior_w = 1.0 / (calibration_slope_prior_sd * calibration_slope_prior_sd);
-  A(Ki - 1, Ki - 1) += prior_w;
-  rhs(Ki - 1) += prior_w * 1.0;
-  for (Eigen::Index k = 0; k < Ki - 1; ++k) A(k, k) += 1e-12;  // a curve no used visit refers to
-  const Eigen::VectorXd beta = A.ldlt().solve(rhs);
-  const double quad = G(Ki, Ki) - 2 * beta.dot(G.col(Ki).head(Ki)) + beta.dot(G.topLeftCorner(Ki, Ki) * beta);
-  const double prior = prior_w * (beta(Ki - 1) - 1.0) * (beta(Ki - 1) - 1.0);
-  out.loglik = -0.5 * (quad + logdet + static_cast<double>(used) * std::log(2 * std::numbers::pi)) - 0.5 * prior;
-  out.chi2 = quad;
-  out.level.assign(C, 0.0);
-  for (std::size_t k = 0; k < C; ++k) out.level[k] = beta(static_cast<Eigen::Index>(k));
-  out.slope = beta(Ki - 1);
-  out.fitted.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out.fitted[i] = out.level[curve_[i]] + out.slope * out.sim[i] + p.delta[i];
+  profile_out_calibration(G, logdet, used, C, curve_, p, out);
   // Fill offsets: u_f = τ² wᵀr / (1 + τ² S) over the used visits of the fill.
   out.fill_offset.assign(v_.fills, 0.0);
   std::vector<double> wr(v_.fills, 0.0);
@@ -246,23 +258,7 @@ GlsFit Model::fit_with_point_errors(const Prediction& p, const Noise& noise, con
   for (Eigen::Index j = 0; j < qi; ++j) logdet += 2 * std::log(L(j, j));
   G.noalias() -= UtDm.transpose() * llt.solve(UtDm);
 
-  const auto Ki = static_cast<Eigen::Index>(K);
-  Eigen::MatrixXd A = G.topLeftCorner(Ki, Ki);
-  Eigen::VectorXd rhs = G.col(Ki).head(Ki);
-  const double prior_w = 1.0 / (calibration_slope_prior_sd * calibration_slope_prior_sd);
-  A(Ki - 1, Ki - 1) += prior_w;
-  rhs(Ki - 1) += prior_w * 1.0;
-  for (Eigen::Index k = 0; k < Ki - 1; ++k) A(k, k) += 1e-12;  // a curve no used visit refers to
-  const Eigen::VectorXd beta = A.ldlt().solve(rhs);
-  const double quad = G(Ki, Ki) - 2 * beta.dot(G.col(Ki).head(Ki)) + beta.dot(G.topLeftCorner(Ki, Ki) * beta);
-  const double prior = prior_w * (beta(Ki - 1) - 1.0) * (beta(Ki - 1) - 1.0);
-  out.loglik = -0.5 * (quad + logdet + static_cast<double>(used) * std::log(2 * std::numbers::pi)) - 0.5 * prior;
-  out.chi2 = quad;
-  out.level.assign(C, 0.0);
-  for (std::size_t k = 0; k < C; ++k) out.level[k] = beta(static_cast<Eigen::Index>(k));
-  out.slope = beta(Ki - 1);
-  out.fitted.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out.fitted[i] = out.level[curve_[i]] + out.slope * out.sim[i] + p.delta[i];
+  profile_out_calibration(G, logdet, used, C, curve_, p, out);
   // The effects' best linear unbiased predictions, (Γ⁻¹ + UᵀD⁻¹U)⁻¹ UᵀD⁻¹ r; the fills' are kept.
   Eigen::VectorXd Utr = Eigen::VectorXd::Zero(qi);
   for (std::size_t i = 0; i < n; ++i) {

@@ -152,6 +152,18 @@ std::vector<Case> effect_cases() {
   return cases;
 }
 
+// The test curve as a small DEM strip would give it: each point off by N(0, 0.012²), the SE it
+// states.
+constexpr double strip_se = 0.012;
+void as_from_a_small_strip(SimulatedCurve& curve, std::uint64_t seed) {
+  std::mt19937_64 rng(seed + 7);
+  std::normal_distribution<double> z(0, strip_se);
+  for (auto& p : curve.points) {
+    p.ratio += z(rng);
+    p.ratio_se = strip_se;
+  }
+}
+
 }  // namespace
 
 TEST_CASE("on data with nothing added the diagnosis answers none in at least 95 % of cases", "[diagnose][null]") {
@@ -258,16 +270,10 @@ TEST_CASE("a simulated curve's own scatter is not read as physics when the curve
   // The recording follows the smooth test curve; the baseline is that curve as a small DEM strip
   // would give it: each point off by N(0, 0.012²), the SE it states. Two normal stresses, so every
   // point's error is seen by a fill of its own as a shape along γ̇.
-  constexpr double strip_se = 0.012;
   int with_se_none = 0, without_se_named = 0, cases = 0;
   for (std::uint64_t seed = 400; seed < 406; ++seed) {
     auto in = make_input(two_stresses(), {}, seed);
-    std::mt19937_64 rng(seed + 7);
-    std::normal_distribution<double> z(0, strip_se);
-    for (auto& p : in.curves.front().points) {
-      p.ratio += z(rng);
-      p.ratio_se = strip_se;
-    }
+    as_from_a_small_strip(in.curves.front(), seed);
     const auto stated = diagnose(in);
     for (auto& p : in.curves.front().points) p.ratio_se = 0;
     const auto unstated = diagnose(in);
@@ -290,17 +296,11 @@ TEST_CASE("cohesion is still named against a curve that states its SE", "[diagno
   // are named in 6 of 6 (ΔBIC −19 to −28); with 300 Pa only 1 of 6, and 1 more `unidentifiable`
   // (17 Dec 2026), where the points' errors could carry a part of the difference between the two
   // stresses, which read the curve at different rates.
-  constexpr double strip_se = 0.012;
   int named = 0, wrong = 0, cases = 0;
   for (std::uint64_t seed = 400; seed < 406; ++seed) {
     auto in = make_input(
         two_stresses(), [](const VisitConditions& c, std::mt19937_64&) { return 600.0 / c.sigma_Pa; }, seed);
-    std::mt19937_64 rng(seed + 7);
-    std::normal_distribution<double> z(0, strip_se);
-    for (auto& p : in.curves.front().points) {
-      p.ratio += z(rng);
-      p.ratio_se = strip_se;
-    }
+    as_from_a_small_strip(in.curves.front(), seed);
     const auto d = diagnose(in);
     std::printf("cohesion on a noisy curve, seed %llu: %s [%s]\n", static_cast<unsigned long long>(seed),
                 d.verdict.c_str(), d.effects.empty() ? "" : d.effects.front().c_str());
