@@ -27,7 +27,7 @@ struct SimulateArgs {
   std::string profile = "opalinski-2016";
   std::string material_file;
   std::vector<double> rates{6, 20, 50, 75, 100, 125, 150, 190, 225, 260, 300, 375};
-  std::string json_path, plot_path, db_path, lammps_dir;
+  std::string json_path, plot_path, db_path, lammps_dir, lammps_like;
   std::optional<std::uint64_t> steps;
   bool quiet = false;
   // Overrides of the file, by option name (sim/config_options.hpp, shared with `rheo sweep`).
@@ -66,6 +66,46 @@ void write_json(const std::string& path, const nlohmann::json& j) {
   if (!out) throw std::runtime_error("error writing " + path);
 }
 
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, ""}, "cannot open the file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError({path, 0, ""}, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// The steps each rate took in a run of ours (`rheo simulate --json`), for a LAMMPS input that
+// drops and records exactly the same strains; empty when no file is given.
+std::vector<sim::RateSteps> read_rate_steps(const std::string& path, const std::vector<double>& rates) {
+  if (path.empty()) return {};
+  const auto j = read_json_file(path);
+  if (!j.contains("points") || !j["points"].is_array())
+    throw InputError({path, 0, "points"}, "expected the \"points\" array of rheo simulate --json");
+  const auto& points = j["points"];
+  if (points.size() != rates.size())
+    throw InputError({path, 0, "points"},
+                     fmt::format("expected {} points (one per --rates value), got {}", rates.size(), points.size()));
+  std::vector<sim::RateSteps> steps;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    const std::string field = fmt::format("points[{}]", k);
+    if (!p.contains("gamma_dot_per_s") || !p["gamma_dot_per_s"].is_number() ||
+        std::abs(p["gamma_dot_per_s"].get<double>() - rates[k]) > 1e-9 * rates[k])
+      throw InputError({path, 0, field + ".gamma_dot_per_s"}, fmt::format("expected the rate {} 1/s", rates[k]));
+    if (!p.contains("transient_steps") || !p["transient_steps"].is_number_unsigned() || !p.contains("steps") ||
+        !p["steps"].is_number_unsigned())
+      throw InputError({path, 0, field},
+                       "expected transient_steps and steps (a curve written by this version of rheo simulate)");
+    sim::RateSteps r{p["transient_steps"].get<std::uint64_t>(), p["steps"].get<std::uint64_t>()};
+    if (r.total <= r.transient)
+      throw InputError({path, 0, field + ".steps"}, "expected more steps than transient_steps");
+    steps.push_back(r);
+  }
+  return steps;
+}
+
 void run_simulate(const SimulateArgs& args) {
   std::string source;
   profile::RigProfile rig;
@@ -85,7 +125,8 @@ void run_simulate(const SimulateArgs& args) {
     sim::ShearCell cell(config, source);
     cell.settle();
     cell.compact();
-    const auto files = sim::write_lammps_inputs(args.lammps_dir, cell, args.rates);
+    const auto files = sim::write_lammps_inputs(args.lammps_dir, cell, args.rates, 2000,
+                                                read_rate_steps(args.lammps_like, args.rates));
     for (const auto& f : files) std::cout << f << "\n";
     return;
   }
@@ -161,16 +202,6 @@ void run_simulate(const SimulateArgs& args) {
   }
 }
 
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, ""}, "cannot open the file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError({path, 0, ""}, std::string("not valid JSON: ") + e.what());
-  }
-}
-
 void run_compare(const std::string& measured_path, const std::string& simulated_path, const std::string& plot) {
   const auto measured = sim::measured_points(read_json_file(measured_path), measured_path);
   const auto simulated = sim::simulated_points(read_json_file(simulated_path), simulated_path);
@@ -205,6 +236,9 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--steps", args->steps, "benchmark: exactly N shear steps at the first rate after preparation");
   simulate->add_option("--lammps", args->lammps_dir,
                        "write LAMMPS inputs of the prepared strip into this folder and stop");
+  simulate->add_option("--lammps-like", args->lammps_like,
+                       "with --lammps: run each rate for exactly the steps of this run of ours (its --json), spin-up "
+                       "included");
   simulate->add_option("--kappa", args->overrides.kappa, "choose the stiffness scale that gives this kappa");
   simulate->add_option("--target-se", args->overrides.target_se,
                        "continue each rate (beyond the steady criterion) until the relative standard error of "
@@ -214,6 +248,8 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--threads", args->overrides.threads, "OpenMP threads");
   simulate->add_option("--steady-count", args->overrides.steady_count, "successive values that must agree (paper: 10)");
   simulate->add_option("--rolling-model", args->overrides.rolling_model, "eq16 | ai_a | ai_c | none");
+  simulate->add_option("--spin-up", args->overrides.spin_up,
+                       "entering a rate: rescale (grains' velocities scaled to the new wall speed) | none");
   simulate
       ->add_option_function<std::vector<std::string>>(
           "--extra-parts", [args](const std::vector<std::string>& names) { args->overrides.extra_parts = names; },

@@ -14,6 +14,7 @@ rheo_library(sim STATIC
   material_file.cpp
   config_options.cpp
   measurement.cpp
+  momentum_balance.cpp
   particles.cpp
   shear_cell.cpp
   shear_walls.cpp

@@ -37,6 +37,8 @@ const std::vector<NumberOption>& number_options() {
        [](C& c) { return &c.numerics.stiffness_scale; }},
       {"--kappa-min", "rigid limit of kappa", [](C& c) { return &c.numerics.kappa_min; }},
       {"--dt-fraction", "time step / critical time step", [](C& c) { return &c.numerics.time_step_fraction; }},
+      {"--max-overlap-fraction", "blow-up guard: an overlap beyond this fraction of the smaller radius stops the run",
+       [](C& c) { return &c.numerics.max_overlap_fraction; }},
       {"--transient-strain", "strain dropped after each rate change",
        [](C& c) { return &c.protocol.transient_strain; }},
       {"--sample-strain", "strain between values of the steady criterion",
@@ -44,6 +46,10 @@ const std::vector<NumberOption>& number_options() {
       {"--steady-tolerance", "steady when the last values agree within this fraction",
        [](C& c) { return &c.protocol.steady_tolerance; }},
       {"--max-strain", "give up on steadiness after this strain", [](C& c) { return &c.protocol.max_strain; }},
+      {"--balance-tolerance", "a record whose walls' shear stresses differ by more than this fraction is spin-up",
+       [](C& c) { return &c.protocol.balance_tolerance; }},
+      {"--max-spin-up-strain", "strain that may be dropped as spin-up at one rate beyond the transient (0 = none)",
+       [](C& c) { return &c.protocol.max_spin_up_strain; }},
       {"--settle-time-s", "gravity settling time", [](C& c) { return &c.protocol.settle_time_s; }},
       {"--compaction-time-s", "compaction time under the lid", [](C& c) { return &c.protocol.compaction_time_s; }},
       // Moist grains: read by the parts named in --extra-parts (docs/dem.md, sim/moist_parts.hpp).
@@ -100,6 +106,7 @@ void apply_overrides(const ConfigOverrides& o, SimulationConfig& config, const s
   if (o.seed) config.numerics.seed = *o.seed;
   if (o.steady_count) config.protocol.steady_count = *o.steady_count;
   if (o.rolling_model) config.material.rolling_model = *o.rolling_model;
+  if (o.spin_up) config.protocol.spin_up = *o.spin_up;
   if (o.extra_parts) config.material.extra_parts = *o.extra_parts;
   if (o.force) config.numerics.force = true;
   if (o.kappa) {

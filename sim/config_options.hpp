@@ -32,6 +32,7 @@ struct ConfigOverrides {
   std::optional<int> particles, threads, steady_count;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> rolling_model;
+  std::optional<std::string> spin_up;
   std::optional<std::vector<std::string>> extra_parts;
   bool force = false;
   std::optional<double> kappa;      // choose the stiffness scale that gives this kappa

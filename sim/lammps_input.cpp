@@ -1,5 +1,7 @@
 #include "sim/lammps_input.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -56,7 +58,11 @@ double lammps_tsuji_restitution(double restitution) {
 }
 
 std::vector<std::string> write_lammps_inputs(const std::string& folder, const ShearCell& cell,
-                                             const std::vector<double>& rates, std::uint64_t bench_steps) {
+                                             const std::vector<double>& rates, std::uint64_t bench_steps,
+                                             const std::vector<RateSteps>& like) {
+  if (!like.empty() && like.size() != rates.size())
+    throw InputError({"command line", 0, "--lammps-like"},
+                     fmt::format("expected the steps of {} rates, got {}", rates.size(), like.size()));
   const SimulationConfig& c = cell.config();
   if (c.material.rolling_friction > 0 && c.material.rolling_model != "none")
     throw InputError({"command line", 0, "--mu-rol"},
@@ -141,6 +147,20 @@ std::vector<std::string> write_lammps_inputs(const std::string& folder, const Sh
   if (c.material.restitution >= 1)
     throw InputError({"command line", 0, "--restitution"}, "the LAMMPS comparison needs --restitution below 1");
 
+  // The spin-up of ShearCell::start_flow_profile: at every rate after the first the flowing
+  // grains' velocities and spins are scaled by the ratio of the wall speeds.
+  const auto spin_up = [&](std::size_t k) -> std::string {
+    if (c.protocol.spin_up != "rescale" || k == 0) return "";
+    std::ostringstream o;
+    o << "variable spin_f equal ${wall_velocity_" << k << "}/${wall_velocity_" << k - 1 << "}\n"
+      << "variable spin_vx atom vx*v_spin_f\nvariable spin_vy atom vy*v_spin_f\n"
+      << "velocity flow set v_spin_vx v_spin_vy NULL units box\n"
+      // A per-atom compute is current between runs only if something used it on the last step.
+      << "compute spin_w" << k << " flow property/atom omegaz\n"
+      << "dump spin_dump flow custom 1 /dev/null c_spin_w" << k << "\nrun 0 post no\nundump spin_dump\n"
+      << "variable spin_wz atom c_spin_w" << k << "*v_spin_f\nset group flow omega 0.0 0.0 v_spin_wz\n";
+    return o.str();
+  };
   std::ostringstream shear;
   shear << common.str();
   const Protocol& pr = c.protocol;
@@ -149,15 +169,15 @@ std::vector<std::string> write_lammps_inputs(const std::string& folder, const Sh
     auto steps_for = [&](double strain) {
       return static_cast<std::uint64_t>(std::max(1.0, std::ceil(strain / (rate * dt))));
     };
-    const std::uint64_t transient = steps_for(pr.transient_strain);
-    const std::uint64_t total = steps_for(pr.max_strain);
+    const std::uint64_t transient = like.empty() ? steps_for(pr.transient_strain) : like[k].transient;
+    const std::uint64_t total = like.empty() ? steps_for(pr.max_strain) : like[k].total;
     const std::uint64_t record = total - transient;
     const std::uint64_t per_profile = steps_for(pr.profile_interval_strain);
     shear << "\n# rate " << rate << " 1/s: " << transient << " transient + " << record << " recorded steps\n"
           << "variable wall_velocity_" << k << " equal $(" << g17(rate) << "*v_gap)\n"
           << "print \"rheo wall velocity " << k << " ${wall_velocity_" << k << "}\"\n"
           << "fix drive bottom move linear ${wall_velocity_" << k << "} 0 0\n"
-          << "run " << transient
+          << spin_up(k) << "run " << transient
           << "\n"
           // Block averages over each profile interval (output on multiples of it), averaged by
           // the report: one row per block of the recorded run.

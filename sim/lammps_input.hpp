@@ -15,10 +15,18 @@ namespace rheo::sim {
 // (it lacks the sqrt(2) of sim/contact_parts.cpp): solves alpha(e_L) = sqrt(2) alpha(e).
 double lammps_tsuji_restitution(double restitution);
 
+// The steps one rate of our run took: dropped before its record (transient and spin-up), and in all.
+struct RateSteps {
+  std::uint64_t transient = 0, total = 0;
+};
+
 // Writes strip.data, in.shear (all rates, the comparison) and in.bench (exactly bench_steps at the
 // first rate, for throughput). Refuses parts LAMMPS 2021 cannot reproduce exactly (rolling
-// resistance, PFC local damping). Returns the files written.
+// resistance, PFC local damping). Each rate runs the protocol's transient and max-strain, or, when
+// `like` gives one entry per rate, exactly the steps our run took there (its spin-up included), so
+// that both engines drop and record the same strains. Returns the files written.
 std::vector<std::string> write_lammps_inputs(const std::string& folder, const ShearCell& cell,
-                                             const std::vector<double>& rates_per_s, std::uint64_t bench_steps = 2000);
+                                             const std::vector<double>& rates_per_s, std::uint64_t bench_steps = 2000,
+                                             const std::vector<RateSteps>& like = {});
 
 }  // namespace rheo::sim

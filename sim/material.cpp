@@ -148,7 +148,10 @@ void validate(const SimulationConfig& config, const std::string& source) {
           "expected a time-step fraction in (0, 1], got " + num(n.time_step_fraction));
   positive(n.force_scale, "force-scale");
   positive(n.skin_fraction, "skin-fraction");
-  positive(n.max_overlap_fraction, "max-overlap-fraction");
+  // Above half the radius two disks are more inside each other than not: no contact law holds there.
+  require(std::isfinite(n.max_overlap_fraction) && n.max_overlap_fraction > 0 && n.max_overlap_fraction <= 0.5, source,
+          "max-overlap-fraction",
+          "expected a fraction of the smaller radius in (0, 0.5], got " + num(n.max_overlap_fraction));
   require(n.threads >= 1 && n.threads <= 256, source, "threads",
           "expected 1..256 threads, got " + std::to_string(n.threads));
 
@@ -156,6 +159,12 @@ void validate(const SimulationConfig& config, const std::string& source) {
   positive(p.settle_gravity_factor, "settle-gravity-factor");
   non_negative(p.compaction_time_s, "compaction-time-s");
   non_negative(p.transient_strain, "transient-strain");
+  require(std::isfinite(p.balance_tolerance) && p.balance_tolerance > 0 && p.balance_tolerance < 1, source,
+          "balance-tolerance", "expected a fraction in (0, 1), got " + num(p.balance_tolerance));
+  require(std::isfinite(p.max_spin_up_strain) && p.max_spin_up_strain >= 0 && p.max_spin_up_strain <= 1000, source,
+          "max-spin-up-strain", "expected a strain in [0, 1000], got " + num(p.max_spin_up_strain));
+  require(p.spin_up == "rescale" || p.spin_up == "none", source, "spin-up",
+          "expected rescale or none, got '" + p.spin_up + "'");
   positive(p.sample_strain, "sample-strain");
   require(p.steady_count >= 2, source, "steady-count",
           "expected at least 2 successive values, got " + std::to_string(p.steady_count));

@@ -80,10 +80,20 @@ struct Numerics {
 
 // The shear test: preparation, then each rate until steady.
 struct Protocol {
-  double settle_time_s = 0.004;            // gravity settling, with settle_gravity_factor * g
-  double settle_gravity_factor = 50;       // faster settling; the real g is restored afterwards
-  double compaction_time_s = 0.003;        // lid servo on, no shear
-  double transient_strain = 0.2;           // shear strain dropped after each rate change
+  double settle_time_s = 0.004;       // gravity settling, with settle_gravity_factor * g
+  double settle_gravity_factor = 50;  // faster settling; the real g is restored afterwards
+  double compaction_time_s = 0.003;   // lid servo on, no shear
+  double transient_strain = 0.2;      // shear strain dropped after each rate change
+  // How the bed enters a new rate. "rescale": at every rate after the first the flowing grains'
+  // velocities and spins are multiplied by new / previous wall speed, so the bed starts near its
+  // new momentum; "none": the wall alone drives it, and the bed's momentum relaxes over a strain
+  // that grows as (h/d)^2 I (docs/dem.md, "Spin-up").
+  std::string spin_up = "rescale";
+  // A record whose walls' mean shear stresses differ by more than balance_tolerance of the lid's
+  // (and by more than 3 blocked SE) is the bed still spinning up: it is dropped as transient and
+  // recorded again, while the strain so dropped stays below max_spin_up_strain (0 = never).
+  double balance_tolerance = 0.02;
+  double max_spin_up_strain = 10;
   double sample_strain = 0.02;             // one value of the steady-state criterion per this strain
   int steady_count = 10;                   // the paper: ten successive values ...
   double steady_tolerance = 0.01;          // ... within 1 % (of the running mean of tau/sigma)

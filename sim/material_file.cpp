@@ -138,6 +138,9 @@ void apply_material_text(const std::string& toml_text, const std::string& source
   p["settle-gravity-factor"] = b.number(c.protocol.settle_gravity_factor);
   p["compaction-time-s"] = b.number(c.protocol.compaction_time_s);
   p["transient-strain"] = b.number(c.protocol.transient_strain);
+  p["spin-up"] = b.text(c.protocol.spin_up);
+  p["balance-tolerance"] = b.number(c.protocol.balance_tolerance);
+  p["max-spin-up-strain"] = b.number(c.protocol.max_spin_up_strain);
   p["sample-strain"] = b.number(c.protocol.sample_strain);
   p["steady-count"] = b.integer(c.protocol.steady_count);
   p["steady-tolerance"] = b.number(c.protocol.steady_tolerance);

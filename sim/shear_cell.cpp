@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "sim/block_average.hpp"
 #include "sim/contact_registry.hpp"
 #include "sim/measurement.hpp"
+#include "sim/momentum_balance.hpp"
 #include "sim/steady_state.hpp"
 
 namespace rheo::sim {
@@ -205,6 +207,59 @@ ShearCell::Timing ShearCell::run_steps(double gamma_dot_per_s, std::uint64_t ste
   return t;
 }
 
+namespace {
+// The sums of one record at one rate: what becomes a RatePoint if the record is kept.
+struct RateRecord {
+  RateRecord(double bottom_m, double d_mean_m, int layers, const Protocol& protocol, std::size_t bins_expected)
+      : profile(bottom_m, d_mean_m, layers), detector(protocol.steady_count, protocol.steady_tolerance) {
+    tau_bins.reserve(bins_expected);
+    sigma_bins.reserve(bins_expected);
+  }
+  VelocityProfile profile;
+  SteadyStateDetector detector;
+  double tau = 0, sigma = 0, tau_b = 0, sigma_b = 0, gap_sum = 0, samples = 0;
+  double phi = 0, coordination = 0, snapshots = 0;
+  double bin_tau = 0, bin_sigma = 0;
+  // The series for the standard errors: bin means of the lid's tau and sigma (one push per bin, not
+  // per step) and the solid-fraction snapshots (only complete bins enter); the bed's x-momentum at
+  // each snapshot, for the noise of its momentum balance.
+  std::vector<double> tau_bins, sigma_bins, phi_series, momentum_kg_m_s;
+  BlockAverage ratio_blocks;
+  bool target_met = false;
+};
+
+// The flowing grains' total x-momentum.
+double flow_momentum_x(const Particles& p) {
+  double sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.role[i] == Role::flow) sum += p.mass_kg[i] * p.vx_m_s[i];
+  return sum;
+}
+
+}  // namespace
+
+// The bed at a new rate must carry a new momentum, and only the walls can give it: left to them,
+// the momentum spreads across the layer over a strain that grows as (h/d)^2 I (measured on the
+// 4000-grain strip at 1200 1/s: lid and bottom shear stress still 55 % apart after 0.2 strain, 11 %
+// after 12, 3 % after 24; docs/dem.md, "Spin-up"). Scaling every flowing grain's velocity and spin
+// by the ratio of the wall speeds starts the bed at the new rate's momentum (the profile's shape
+// changes little with the rate); the transient then only has to settle the shape and the dilation.
+// Not before the first rate: a Couette profile imposed on the compacted bed at rest shears every
+// layer at once before it can dilate (on a 160-grain strip at kappa 1000 that tripped the 5 %
+// overlap bound), while the first rate's own spin-up from rest is short when it is the slowest.
+void ShearCell::start_flow_profile(double wall_velocity_m_s) {
+  const double previous = sheared_wall_velocity_m_s_;
+  if (!(previous > 0)) return;
+  Particles& p = dem_->particles();
+  const double factor = wall_velocity_m_s / previous;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.role[i] != Role::flow) continue;
+    p.vx_m_s[i] *= factor;
+    p.vy_m_s[i] *= factor;
+    p.spin_rad_s[i] *= factor;
+  }
+}
+
 RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress) {
   const Protocol& protocol = config_.protocol;
   const double dt = time_step_s();
@@ -212,6 +267,8 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   const double gap = gap_height_m();
   const double wall_velocity = gamma_dot_per_s * gap;
   bottom_wall_->set_velocity_x(wall_velocity);
+  if (protocol.spin_up == "rescale") start_flow_profile(wall_velocity);
+  sheared_wall_velocity_m_s_ = wall_velocity;
   auto steps_for = [&](double strain) {
     return static_cast<std::uint64_t>(std::max(1.0, std::ceil(strain / (gamma_dot_per_s * dt))));
   };
@@ -223,65 +280,85 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   for (std::uint64_t k = 0; k < transient; ++k) dem_->step();
 
   const double bottom = bottom_line_m();
-  const int layers = std::max(1, static_cast<int>(std::floor((lid_line_m() - bottom) / d_mean)));
-  VelocityProfile profile(bottom, d_mean, layers);
-  SteadyStateDetector detector(protocol.steady_count, protocol.steady_tolerance);
   const double area = stress_area_m2();
-  double tau = 0, sigma = 0, tau_b = 0, sigma_b = 0, gap_sum = 0, samples = 0;
-  double phi = 0, coordination = 0, snapshots = 0;
-  // The series for the standard errors: bin means of the lid's tau and sigma (one push per bin,
-  // not per step) and the solid-fraction snapshots. Only complete bins enter.
-  std::vector<double> tau_bins, sigma_bins, phi_series;
-  const std::size_t bins_expected = static_cast<std::size_t>((max_steps - transient) / per_bin) + 1;
-  tau_bins.reserve(bins_expected);
-  sigma_bins.reserve(bins_expected);
-  double bin_tau = 0, bin_sigma = 0;
-  std::uint64_t bin_left = per_bin;  // a countdown, not a division per step
-  BlockAverage ratio_blocks;
-  bool target_met = false;
+  const std::uint64_t record_budget = max_steps - transient;
+  const std::uint64_t spin_up_limit = protocol.max_spin_up_strain > 0 ? steps_for(protocol.max_spin_up_strain) : 0;
   std::uint64_t steps = transient;
-  while (steps < max_steps) {
-    dem_->step();
-    ++steps;
-    const Vec2 on_lid = lid_force_N(), on_bottom = bottom_force_N();
-    const double tau_now = on_lid.x / area, sigma_now = on_lid.y / area;
-    tau += tau_now;
-    sigma += sigma_now;
-    bin_tau += tau_now;
-    bin_sigma += sigma_now;
-    tau_b += -on_bottom.x / area;
-    sigma_b += -on_bottom.y / area;
-    samples += 1;
-    const std::uint64_t recorded = steps - transient;
-    if (--bin_left == 0) {
-      tau_bins.push_back(bin_tau / static_cast<double>(per_bin));
-      sigma_bins.push_back(bin_sigma / static_cast<double>(per_bin));
-      bin_tau = bin_sigma = 0;
-      bin_left = per_bin;
-    }
-    if (recorded % per_profile == 0) {
-      const double lid = lid_line_m();
-      profile.add_snapshot(dem_->particles());
-      const double phi_now = solid_fraction(dem_->particles(), length_m_, bottom + 3 * d_mean, lid - 3 * d_mean);
-      phi += phi_now;
-      phi_series.push_back(phi_now);
-      coordination += coordination_number(*dem_);
-      gap_sum += lid - bottom - wall_diameter_m_;
-      snapshots += 1;
-    }
-    if (recorded % per_sample == 0 && detector.add(tau / sigma)) {
-      if (protocol.target_se <= 0) break;
-      // With a target the paper's rule is necessary but not enough: go on until the blocked
-      // relative SE is below it, at a level where the blocking criterion holds (a shorter series
-      // gives a lower bound only, and stopping on it would stop on luck); guarded by the level
-      // below, so that one low fluctuation of the top level does not end the run.
-      ratio_blocks = block_average_ratio(tau_bins, sigma_bins);
-      if (ratio_blocks.plateau && ratio_blocks.se_guarded() < protocol.target_se * std::abs(ratio_blocks.mean)) {
-        target_met = true;
-        break;
+  std::uint64_t record_start = transient;
+  std::optional<RateRecord> kept;
+  MomentumBalance balance;
+  for (;;) {
+    RateRecord r(bottom, d_mean, std::max(1, static_cast<int>(std::floor((lid_line_m() - bottom) / d_mean))), protocol,
+                 record_budget / per_bin + 1);
+    std::uint64_t bin_left = per_bin;  // a countdown, not a division per step
+    const std::uint64_t record_end = record_start + record_budget;
+    while (steps < record_end) {
+      dem_->step();
+      ++steps;
+      const Vec2 on_lid = lid_force_N(), on_bottom = bottom_force_N();
+      const double tau_now = on_lid.x / area, sigma_now = on_lid.y / area;
+      const double tau_b_now = -on_bottom.x / area;
+      r.tau += tau_now;
+      r.sigma += sigma_now;
+      r.bin_tau += tau_now;
+      r.bin_sigma += sigma_now;
+      r.tau_b += tau_b_now;
+      r.sigma_b += -on_bottom.y / area;
+      r.samples += 1;
+      const std::uint64_t recorded = steps - record_start;
+      if (--bin_left == 0) {
+        const double n = static_cast<double>(per_bin);
+        r.tau_bins.push_back(r.bin_tau / n);
+        r.sigma_bins.push_back(r.bin_sigma / n);
+        r.bin_tau = r.bin_sigma = 0;
+        bin_left = per_bin;
+      }
+      if (recorded % per_profile == 0) {
+        const double lid = lid_line_m();
+        r.profile.add_snapshot(dem_->particles());
+        const double phi_now = solid_fraction(dem_->particles(), length_m_, bottom + 3 * d_mean, lid - 3 * d_mean);
+        r.phi += phi_now;
+        r.phi_series.push_back(phi_now);
+        r.momentum_kg_m_s.push_back(flow_momentum_x(dem_->particles()));
+        r.coordination += coordination_number(*dem_);
+        r.gap_sum += lid - bottom - wall_diameter_m_;
+        r.snapshots += 1;
+      }
+      if (recorded % per_sample == 0 && r.detector.add(r.tau / r.sigma)) {
+        if (protocol.target_se <= 0) break;
+        // With a target the paper's rule is necessary but not enough: go on until the blocked
+        // relative SE is below it, at a level where the blocking criterion holds (a shorter series
+        // gives a lower bound only, and stopping on it would stop on luck); guarded by the level
+        // below, so that one low fluctuation of the top level does not end the run.
+        r.ratio_blocks = block_average_ratio(r.tau_bins, r.sigma_bins);
+        if (r.ratio_blocks.plateau &&
+            r.ratio_blocks.se_guarded() < protocol.target_se * std::abs(r.ratio_blocks.mean)) {
+          r.target_met = true;
+          break;
+        }
       }
     }
+    if (r.samples > 0)
+      balance = check_momentum_balance((r.tau_b - r.tau) / r.samples, r.momentum_kg_m_s, area,
+                                       static_cast<double>(steps - record_start) * dt, r.tau / r.samples,
+                                       protocol.balance_tolerance);
+    kept.emplace(std::move(r));
+    // The record is kept when the bed's momentum balance holds over it, or when the strain spent on
+    // spinning up has reached its limit (the imbalance is then reported as it is).
+    if (balance.balanced || steps - transient >= spin_up_limit) break;
+    record_start = steps;
   }
+  RateRecord& rec = *kept;
+  const double tau = rec.tau, sigma = rec.sigma, samples = rec.samples, snapshots = rec.snapshots;
+  const double tau_b = rec.tau_b, sigma_b = rec.sigma_b;
+  const double phi = rec.phi, coordination = rec.coordination, gap_sum = rec.gap_sum;
+  auto& profile = rec.profile;
+  auto& detector = rec.detector;
+  auto& tau_bins = rec.tau_bins;
+  auto& sigma_bins = rec.sigma_bins;
+  auto& phi_series = rec.phi_series;
+  BlockAverage ratio_blocks = rec.ratio_blocks;
+  const bool target_met = rec.target_met;
   RatePoint point;
   point.gamma_dot_per_s = gamma_dot_per_s;
   point.tau_Pa = tau / samples;
@@ -289,6 +366,11 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   point.ratio = tau / sigma;
   point.bottom_tau_Pa = tau_b / samples;
   point.bottom_sigma_Pa = sigma_b / samples;
+  point.wall_shear_imbalance = (point.bottom_tau_Pa - point.tau_Pa) / point.tau_Pa;
+  point.wall_shear_imbalance_se = balance.se_Pa / std::abs(point.tau_Pa);
+  point.momentum_balanced = balance.balanced;
+  point.transient_steps = record_start;
+  point.transient_strain = static_cast<double>(record_start) * gamma_dot_per_s * dt;
   point.solid_fraction = snapshots > 0 ? phi / snapshots : 0;
   point.coordination = snapshots > 0 ? coordination / snapshots : 0;
   point.gap_height_mm = snapshots > 0 ? gap_sum / snapshots * 1e3 : gap * 1e3;
@@ -325,11 +407,13 @@ RatePoint ShearCell::shear(double gamma_dot_per_s, const ProgressSink& progress)
   if (progress) {
     char line[300];
     std::snprintf(line, sizeof line,
-                  "rate %g 1/s: tau/sigma = %.4f +- %.4f (SE, %zu blocks%s) after strain %.2f (%s%s, %llu steps)",
+                  "rate %g 1/s: tau/sigma = %.4f +- %.4f (SE, %zu blocks%s) after strain %.2f (%s%s, %llu steps; "
+                  "walls %+.1f %% apart%s, %.2f strain dropped)",
                   gamma_dot_per_s, point.ratio, point.ratio_se, point.independent_blocks,
                   point.se_plateau ? "" : ", no plateau", point.strain, point.steady ? "steady" : "NOT steady",
                   protocol.target_se > 0 ? (target_met ? ", SE target met" : ", SE target NOT met") : "",
-                  static_cast<unsigned long long>(steps));
+                  static_cast<unsigned long long>(steps), 100 * point.wall_shear_imbalance,
+                  point.momentum_balanced ? "" : ", NOT balanced", point.transient_strain);
     progress(line);
   }
   return point;

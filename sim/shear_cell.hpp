@@ -22,6 +22,17 @@ struct RatePoint {
   double ratio = 0;            // tau / sigma (means over the recording window)
   double bottom_tau_Pa = 0;    // the same on the bottom wall (includes the bed's weight in sigma)
   double bottom_sigma_Pa = 0;
+  // (tau_bottom - tau_lid) / tau_lid: the bed's momentum balance over the record. The lid is held in
+  // x, so in a steady state both walls carry the same mean shear force; a difference beyond the
+  // noise (a few % on a short record) is the bed still accelerating, whatever tau/sigma's running
+  // mean says. Reported, not used by the steady criterion.
+  double wall_shear_imbalance = 0;
+  double wall_shear_imbalance_se = 0;  // its blocked standard error (relative to tau_lid)
+  // False when the imbalance is beyond 3 SE and Protocol::balance_tolerance after the spin-up
+  // limit; each record that failed the check was dropped as transient.
+  bool momentum_balanced = true;
+  std::uint64_t transient_steps = 0;  // steps dropped before the record (base transient + spin-up)
+  double transient_strain = 0;
   double solid_fraction = 0;         // bulk, 3 mean diameters away from each wall
   double inertial_number = 0;        // I = gamma_dot_bulk d / sqrt(sigma / rho)
   double bulk_shear_rate_per_s = 0;  // from the velocity profile
@@ -83,6 +94,7 @@ class ShearCell {
   const DemSystem& dem() const { return *dem_; }
 
  private:
+  void start_flow_profile(double wall_velocity_m_s);
   void build();
   double stress_area_m2() const { return length_m_ * thickness_m_; }
   double bottom_line_m() const;
@@ -95,6 +107,7 @@ class ShearCell {
   LidServo* lid_ = nullptr;             // owned by dem_
   double length_m_ = 0, thickness_m_ = 0, wall_diameter_m_ = 0;
   double kappa_ = 0, critical_step_s_ = 0;
+  double sheared_wall_velocity_m_s_ = 0;  // the bottom wall's speed of the last shear() (0 before the first)
   std::string limiting_part_;
   std::size_t flow_count_ = 0;
 };

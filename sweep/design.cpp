@@ -85,6 +85,8 @@ void read_numerics(const Reader& r, const toml::table& table, sim::ConfigOverrid
       o.target_se = v;
     } else if (name == "rolling-model") {
       o.rolling_model = r.text(node, key);
+    } else if (name == "spin-up") {
+      o.spin_up = r.text(node, key);
     } else if (name == "extra-parts") {
       const auto* a = node.as_array();
       if (a == nullptr) r.fail(node, key, "expected an array of contact part names");
