@@ -6,5 +6,6 @@ rheo_add_test(sim_stiffness_scaling_test SOURCES stiffness_scaling_test.cpp LIBS
 rheo_add_test(sim_moist_parts_test SOURCES moist_parts_test.cpp LIBS rheo::sim)
 rheo_add_test(sim_block_average_test SOURCES block_average_test.cpp LIBS rheo::sim)
 rheo_add_test(sim_momentum_balance_test SOURCES momentum_balance_test.cpp LIBS rheo::sim)
+rheo_add_test(sim_spin_up_test SOURCES spin_up_test.cpp LIBS rheo::sim LABEL slow)
 rheo_add_test(sim_se_scatter_test SOURCES se_scatter_test.cpp LIBS rheo::sim LABEL slow)
 rheo_add_test(sim_inertial_mapping_test SOURCES inertial_mapping_test.cpp LIBS rheo::sim LABEL slow)
