@@ -51,7 +51,7 @@ RatePoint fast_point(const SimulationConfig& c) {
 
 }  // namespace
 
-TEST_CASE("a bed left to the wall at a rate jump is still spinning up, and says so; rescaled and re-recorded it is not",
+TEST_CASE("a bed left to the wall at a rate jump is still spinning up and says so, and rescaled it is not",
           "[sim][spin-up]") {
   for (const std::uint64_t seed : {1, 2}) {
     INFO("seed " << seed);
