@@ -8,7 +8,12 @@
 // ΔBIC −13.3 against the −14 to be named, though its held-out RMSE was the best), because the
 // small strip's own scatter (SE 0.015-0.02 per point) gives the recording a rate structure. Since
 // the diagnosis takes the curves' SEs as one error per simulated point (17 Dec 2026), three fresh
-// runs named capillary_cohesion at ΔBIC −17.5 to −17.7, no rival reaching −14.
+// runs named capillary_cohesion at ΔBIC −17.5 to −17.7, no rival reaching −14 — at 30, 90 and
+// 180 rpm. With the DEM's spin-up fix (17 Dec 2026: velocities rescaled at each rate change) the
+// same three speeds gave `unidentifiable` [bridge_lubrication −18.5, capillary_cohesion −18.0]:
+// three rates over one decade do not separate a rate-independent cohesion from a rate-proportional
+// lubrication on a strip this noisy. Five speeds, 15-240 rpm (the DEM at 20-480 1/s), do:
+// capillary_cohesion at −20.9, the next candidate at −2.9, and the DEM's RMSE 0.056 -> 0.017.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -77,7 +82,7 @@ TEST_CASE(
   write(wet, strip_toml("confirm-test-wet", "extra-parts = [\"capillary_willett\"]\nsurface-tension = 0.5\n"));
   write(plan,
         "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = 3.0\n"
-        "[speeds]\nrpm = [30, 90, 180]\nmin_dwell_s = 15\nrecord_s = 20\n"
+        "[speeds]\nrpm = [15, 30, 60, 120, 240]\nmin_dwell_s = 15\nrecord_s = 20\n"
         "[tare]\nmode = \"prompt\"\nrecord_s = 15\n[repetitions]\ncount = 2\n");
   const auto db = out_dir / "confirm.sqlite";
   // Dead weights of 0, 12 and 30 N: σ_n = (W + 1.5 N at rest + load − tare)/A ≈ 8.3, 14.0, 22.6 kPa.
@@ -85,7 +90,7 @@ TEST_CASE(
   int seed = 1;
   for (const auto& [load, sigma] : load_sigma) {
     const auto curve = out_dir / ("wet-" + std::to_string(static_cast<int>(sigma)) + ".json");
-    const auto sim = run_command(rheo_binary() + " simulate --material " + wet.string() + " --rates 43,122,345" +
+    const auto sim = run_command(rheo_binary() + " simulate --material " + wet.string() + " --rates 20,45,100,220,480" +
                                  " --normal-stress-Pa " + std::to_string(sigma) + " --quiet --json " + curve.string());
     INFO(sim.err);
     REQUIRE(sim.exit_status == 0);
@@ -98,7 +103,7 @@ TEST_CASE(
   }
   const auto report = out_dir / "report";
   const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
-                             plain.string() + " --dem-rates 3 --confirm-dem --json - -q --report " + report.string());
+                             plain.string() + " --dem-rates 5 --confirm-dem --json - -q --report " + report.string());
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -123,7 +128,7 @@ TEST_CASE(
   // A second confirmation runs no DEM: every curve is in the store.
   const auto again =
       run_command(rheo_binary() + " diagnose --db " + db.string() + " --run 1 --run 2 --run 3 --material " +
-                  plain.string() + " --dem-rates 3 --confirm-dem --json -");
+                  plain.string() + " --dem-rates 5 --confirm-dem --json -");
   REQUIRE(again.exit_status == 0);
   CHECK(again.err.find("running the DEM") == std::string::npos);
   CHECK(nlohmann::json::parse(again.out)["dem_confirmation"]["rmse_after"] == c["rmse_after"]);
