@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/line_fit.hpp"
+
 namespace rheo::reduction {
 namespace {
 
@@ -144,20 +146,8 @@ SpectralPeak dominant_frequency(std::span<const double> y, double sample_rate_hz
   // The least-squares line comes off first: a residual drift would otherwise be the largest
   // "peak", at the lowest frequency.
   const double nd = static_cast<double>(n);
-  double mx = 0.5 * (nd - 1), my = 0, sxy = 0, sxx = 0;
-  for (double v : y) my += v;
-  my /= nd;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = static_cast<double>(i) - mx;
-    sxy += dx * (y[i] - my);
-    sxx += dx * dx;
-  }
-  const double slope = sxy / sxx;
-  double residual_ss = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = y[i] - my - slope * (static_cast<double>(i) - mx);
-    residual_ss += e * e;
-  }
+  const LineFit line = fit_line_to_index(y);
+  const double mx = 0.5 * (nd - 1), my = line.mean, slope = line.slope, residual_ss = line.residual_ss;
   // A constant signal (rounding noise only) has no spectrum worth the name.
   if (std::sqrt(residual_ss / nd) <= 1e-12 * std::max(1.0, std::abs(my))) return peak;
   std::size_t size = 1;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "core/line_fit.hpp"
+
 namespace rheo::sim {
 
 MomentumBalance check_momentum_balance(double mean_difference_Pa, const std::vector<double>& momentum_kg_m_s,
@@ -11,22 +13,9 @@ MomentumBalance check_momentum_balance(double mean_difference_Pa, const std::vec
   b.mean_Pa = mean_difference_Pa;
   const std::size_t n = momentum_kg_m_s.size();
   if (n < 3 || !(area_m2 > 0) || !(record_s > 0)) return b;
-  // Least-squares line through (k, P_k), k = 0..n-1; the residuals' SD with n - 2 degrees of freedom.
-  const double nd = static_cast<double>(n), k_mean = (nd - 1) / 2;
-  double p_mean = 0;
-  for (const double p : momentum_kg_m_s) p_mean += p / nd;
-  double skp = 0, skk = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dk = static_cast<double>(k) - k_mean;
-    skp += dk * (momentum_kg_m_s[k] - p_mean);
-    skk += dk * dk;
-  }
-  const double slope = skp / skk;
-  double ss = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = momentum_kg_m_s[k] - p_mean - slope * (static_cast<double>(k) - k_mean);
-    ss += r * r;
-  }
+  // The residuals about the least-squares line through (k, P_k), with n - 2 degrees of freedom.
+  const LineFit line = fit_line_to_index(momentum_kg_m_s);
+  const double nd = static_cast<double>(n), ss = line.residual_ss;
   const double sd = std::sqrt(ss / (nd - 2));
   b.se_Pa = std::sqrt(2.0) * sd / (area_m2 * record_s);
   b.balanced =
