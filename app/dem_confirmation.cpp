@@ -327,9 +327,15 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
     out.text = "DEM confirmation: " + out.why_not + ".";
     return out;
   }
-  out.effect = d.effects.front();
-  if (out.effect != "capillary_cohesion" && out.effect != "bridge_lubrication" &&
-      out.effect != "rate_dependent_friction" && out.effect != "grain_softening") {
+  // With two named effects (a forward-selected second term), the first that the DEM has a part for
+  // is confirmed: dilatancy beside capillary cohesion is the bed's response, not a contact law.
+  auto has_part = [](const std::string& effect) {
+    return effect == "capillary_cohesion" || effect == "bridge_lubrication" || effect == "rate_dependent_friction" ||
+           effect == "grain_softening";
+  };
+  const auto first_with_part = std::find_if(d.effects.begin(), d.effects.end(), has_part);
+  out.effect = first_with_part != d.effects.end() ? *first_with_part : d.effects.front();
+  if (!has_part(out.effect)) {
     out.why_not = why_no_part(out.effect);
     out.text = "DEM confirmation: " + out.why_not + ".";
     return out;

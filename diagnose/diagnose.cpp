@@ -268,7 +268,19 @@ struct Tried {
   double heldout_share = 1;
   bool supported = false;
   bool material() const { return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm; }
+  // Whether its law touches τ/σ or the bed height at all (a law that does not leaves it unchanged
+  // to rounding; the thresholds are far below any noise).
+  bool moves_ratio() const { return footprint > 1e-6; }
+  bool moves_height() const { return height_footprint_mm > 1e-6; }
 };
+
+// Two laws are rival explanations only where both move the same measurement. One that moves only
+// τ/σ and one that moves only the bed height explain different residuals: both can be true at once
+// (capillary bridges raise τ/σ as 1/σ and loosen the packing as the rate rises, Rognon et al. 2008,
+// catalogue B8), so neither's fit or held-out error says anything against the other's.
+bool compete(const Tried& a, const Tried& b) {
+  return (a.moves_ratio() && b.moves_ratio()) || (a.moves_height() && b.moves_height());
+}
 
 std::string join(const std::vector<std::string>& v, const std::string& sep) {
   std::string s;
@@ -373,11 +385,12 @@ Diagnosis diagnose(const DiagnosisInput& input) {
     if (t.supported) supported.push_back(&t);
   std::sort(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) { return a->fit.bic < b->fit.bic; });
   if (!supported.empty()) {
-    const Tried* predictor = *std::min_element(supported.begin(), supported.end(), [](const Tried* a, const Tried* b) {
-      return a->heldout_share < b->heldout_share;
-    });
     std::vector<Tried*> kept;
     for (auto* t : supported) {
+      // The best predictor among the laws that explain what this one explains.
+      const Tried* predictor = t;
+      for (const Tried* u : supported)
+        if (compete(*t, *u) && u->heldout_share < predictor->heldout_share) predictor = u;
       if (t->heldout_share > out_of_sample_dominance * predictor->heldout_share) {
         notes.push_back(fmt::format(
             "{} fits the visits it was shown (ΔBIC {:.1f}) but predicts the left-out ones only to {:.0f} % of the "
@@ -423,6 +436,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
         ties.push_back(t);
         continue;
       }
+      if (!compete(*best, *t)) continue;  // a second effect (forward selection below), not a rival
       if (t->fit.bic - best->fit.bic >= tie_threshold_bic) continue;
       // A look-alike with more parameters that fits no better is the best one's law said at greater
       // length, not a rival explanation.
@@ -453,22 +467,39 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       d.verdict = "effect";
       d.effects.push_back(best->candidate->id());
       // Forward selection: a second term must earn its place against the first.
-      const Tried* second = nullptr;
-      ModelFit combined;
+      std::vector<std::pair<const Tried*, ModelFit>> earned;
       for (const Tried* t : supported) {
         if (t == best) continue;
         ModelFit f = fit_model(model, {best->fit.terms.front(), t->fit.terms.front()}, use, options);
         if (f.bic - best->fit.bic > name_threshold_bic) continue;
         f.heldout_rmse = heldout_rmse(model, f, folds, use, options);
-        if (f.heldout_rmse >= heldout_improvement * best->fit.heldout_rmse) continue;
-        if (!second || f.bic < combined.bic) {
-          second = t;
-          combined = std::move(f);
+        bool predicts_more = f.heldout_rmse < heldout_improvement * best->fit.heldout_rmse;
+        // A term that moves the bed height is judged on the heights it was not shown.
+        if (!predicts_more && model.fits_heights() && t->moves_height()) {
+          const double best_height = best->height_heldout_mm > 0 ? best->height_heldout_mm : base_height_heldout;
+          predicts_more = height_heldout_rmse(model, f, visit_folds, use, options) < heldout_improvement * best_height;
         }
+        if (!predicts_more) continue;
+        earned.emplace_back(t, std::move(f));
       }
-      if (second) {
-        d.effects.push_back(second->candidate->id());
-        after = std::move(combined);
+      const auto chosen = std::min_element(earned.begin(), earned.end(),
+                                           [](const auto& a, const auto& b) { return a.second.bic < b.second.bic; });
+      if (chosen != earned.end()) {
+        // The second effect, too, must stand clear of the laws that would explain the same residual
+        // beside the first; when one comes within the tie threshold, neither is named.
+        std::vector<std::string> rivals;
+        for (const auto& [t, f] : earned)
+          if (t != chosen->first && compete(*t, *chosen->first) && f.bic - chosen->second.bic < tie_threshold_bic)
+            rivals.push_back(t->candidate->id());
+        if (rivals.empty()) {
+          d.effects.push_back(chosen->first->candidate->id());
+          after = std::move(chosen->second);
+        } else {
+          notes.push_back(
+              fmt::format("beside {}, a second effect earns its place, but {} and {} explain it alike: "
+                          "neither is named",
+                          best->candidate->id(), chosen->first->candidate->id(), join(rivals, ", ")));
+        }
       }
     }
     laplace_intervals(model, after, use);

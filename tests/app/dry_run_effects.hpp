@@ -42,14 +42,31 @@ inline std::string rising_curve() {
   return path.string();
 }
 
+// The bundled DEM curve with its packing loosening as the rate rises, by Δφ = 0.03 γ̇/(γ̇ + 150)
+// beyond the DEM's (stated here, not the dilatancy candidate's linear law): the plant then raises the
+// bed by up to 3 % at the top speed (δ φ conserved), and τ/σ is untouched.
+inline std::string looser_curve() {
+  auto j = nlohmann::json::parse(std::ifstream(flat_curve));
+  for (auto& p : j["points"]) {
+    const double g = p["gamma_dot_per_s"].get<double>();
+    p["solid_fraction"] = p["solid_fraction"].get<double>() - 0.03 * g / (g + 150);
+  }
+  const auto path = out_dir / ("looser-curve-" + std::to_string(::getpid()) + ".json");
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(path) << j.dump();
+  return path.string();
+}
+
 struct Run {
   std::filesystem::path plan;
   std::string args;  // --effect ..., --added-load-N ...
 };
 
-// Dry runs of `runs` into a fresh store, then the diagnosis of all of them together.
+// Dry runs of `runs` into a fresh store, then the diagnosis of all of them together against
+// `diagnosis_curve` (by default the curve the bed followed).
 inline nlohmann::json dry_run_and_diagnose(const std::string& name, const std::string& curve,
-                                           const std::vector<Run>& runs) {
+                                           const std::vector<Run>& runs, std::string diagnosis_curve = "") {
+  if (diagnosis_curve.empty()) diagnosis_curve = curve;
   const auto db = out_dir / (name + "-" + std::to_string(::getpid()) + ".sqlite");
   std::filesystem::remove(db);
   std::string ids;
@@ -61,8 +78,8 @@ inline nlohmann::json dry_run_and_diagnose(const std::string& name, const std::s
     REQUIRE(dry.exit_status == 0);
     ids += " --run " + std::to_string(k + 1);
   }
-  const auto r =
-      run_command(rheo_binary() + " diagnose --db " + db.string() + ids + " --simulated " + curve + " --json - -q");
+  const auto r = run_command(rheo_binary() + " diagnose --db " + db.string() + ids + " --simulated " + diagnosis_curve +
+                             " --json - -q");
   INFO(name << " diagnosis: " << r.err);
   REQUIRE(r.exit_status == 0);
   return nlohmann::json::parse(r.out);

@@ -14,6 +14,11 @@
 // three rates over one decade do not separate a rate-independent cohesion from a rate-proportional
 // lubrication on a strip this noisy. Five speeds, 15-240 rpm (the DEM at 20-480 1/s), do:
 // capillary_cohesion at −20.9, the next candidate at −2.9, and the DEM's RMSE 0.056 -> 0.017.
+// In some runs the recording's bed heights also show the bridges' looser packing (the wet strip's
+// φ is 0.012-0.028 below the dry strip's, more so at the high rates: Rognon et al.'s cohesive
+// dilation), which `dilatancy` explains; since candidates that move different measurements are no
+// longer rivals (17 Dec 2026), both are then named and the DEM confirms the one it has a part for.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -110,7 +115,8 @@ TEST_CASE(
   INFO(j.dump(2));
   CHECK(j["verdict"] == "effect");
   REQUIRE(!j["effects"].empty());
-  CHECK(j["effects"][0] == "capillary_cohesion");
+  CHECK(std::find(j["effects"].begin(), j["effects"].end(), "capillary_cohesion") != j["effects"].end());
+  for (const auto& e : j["effects"]) CHECK((e == "capillary_cohesion" || e == "dilatancy"));
   REQUIRE(j.contains("dem_confirmation"));
   const auto& c = j["dem_confirmation"];
   REQUIRE(c["part"] == "capillary_willett");

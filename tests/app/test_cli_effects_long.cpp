@@ -48,6 +48,33 @@ TEST_CASE("capillary cohesion concealed in a σ series of dry runs is named, its
   REQUIRE(j["parameters"].contains("cohesion_Pa"));
   CHECK(j["parameters"]["cohesion_Pa"]["ci95_low"].get<double>() < 187);
   CHECK(j["parameters"]["cohesion_Pa"]["ci95_high"].get<double>() > 187);
+  CHECK(!names(j, "dilatancy"));  // the bed followed the DEM's own packing
+}
+
+TEST_CASE("cohesion in τ/σ and a packing looser than the DEM's in the bed height are named together",
+          "[cli][dryrun][effects]") {
+  // Two effects on two measurements: cohesion raises τ/σ as 1/σ, the looser packing lifts the bed.
+  // Neither law can explain the other's residual, so they are not rivals (a tie would make the
+  // verdict unidentifiable): the first is named and the second earns its place beside it. Capillary
+  // bridges do both in the DEM (test_cli_confirm_dem.cpp).
+  const auto plan = plan_at(3);
+  const std::string effect = "--effect capillary_cohesion:wet_contact_share=0.3";
+  const auto j = dry_run_and_diagnose(
+      "cohesion-looser", looser_curve(),
+      {{plan, effect}, {plan, effect + " --added-load-N 12"}, {plan, effect + " --added-load-N 30"}}, flat_curve);
+  INFO(j.dump(1).substr(0, 3000));
+  CHECK(j["verdict"] == "effect");
+  CHECK(j["effects"].size() == 2);
+  CHECK(names(j, "capillary_cohesion"));
+  CHECK(names(j, "dilatancy"));
+  REQUIRE(j["parameters"].contains("cohesion_Pa"));
+  CHECK(j["parameters"]["cohesion_Pa"]["ci95_low"].get<double>() < 187);
+  CHECK(j["parameters"]["cohesion_Pa"]["ci95_high"].get<double>() > 187);
+  // Δφ/ΔI: the stated loosening reaches 0.023 at the top rate (I ≈ 0.03 at 8 kPa with the curve's
+  // 0.18 mm grains), so a linear law through it has a slope near 0.5-1.
+  REQUIRE(j["parameters"].contains("dphi_dI"));
+  CHECK(j["parameters"]["dphi_dI"]["value"].get<double>() > 0.2);
+  CHECK(j["parameters"]["dphi_dI"]["value"].get<double>() < 2.0);
 }
 
 TEST_CASE("a loaded seal concealed in dry runs at two bed heights is named seal_friction", "[cli][dryrun][effects]") {

@@ -1,6 +1,7 @@
 // The diagnosis on visit tables from an independent generator (visit_level_generator.hpp): nulls
 // over many seeds, noise levels and calibration offsets, and each effect written in a form other
 // than its candidate's, in a design that can identify it — and the same design without it.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -310,6 +311,42 @@ TEST_CASE("cohesion is still named against a curve that states its SE", "[diagno
     ++cases;
   }
   CHECK(named >= cases - 1);
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("cohesion in τ/σ and a looser packing in the bed height are named together, each alone by itself",
+          "[diagnose][effects]") {
+  // Two effects on two measurements are not rivals: cohesion (τ = c + μσ, at two normal stresses)
+  // cannot explain a bed that rises with the rate, nor a packing law τ/σ. The packing here loosens
+  // as 1 − exp(−γ̇/150) (the dilatancy candidate is linear in I), lifting a 3 mm bed by up to 75 µm
+  // against an LVDT scatter of 4 µm per visit.
+  Design d = two_stresses();
+  d.height_fill_sd_mm = 0.05;
+  d.height_visit_sd_mm = 0.004;
+  const Effect cohesion = [](const VisitConditions& c, std::mt19937_64&) { return 400.0 / c.sigma_Pa; };
+  const PackingLoss looser = [](const VisitConditions& c) { return 0.02 * (1 - std::exp(-c.gamma_dot_per_s / 150)); };
+  auto has = [](const Diagnosis& r, const std::string& id) {
+    return std::find(r.effects.begin(), r.effects.end(), id) != r.effects.end();
+  };
+  int both = 0, cohesion_alone = 0, packing_alone = 0, wrong = 0;
+  const int seeds = 4;
+  for (std::uint64_t seed = 500; seed < 500 + seeds; ++seed) {
+    const auto r = diagnose(make_input(d, cohesion, seed, looser));
+    INFO("both, seed " << seed << ": " << r.text);
+    both += r.verdict == "effect" && r.effects.size() == 2 && has(r, "capillary_cohesion") && has(r, "dilatancy");
+    const auto c = diagnose(make_input(d, cohesion, seed));
+    cohesion_alone += names(c, "capillary_cohesion") && !has(c, "dilatancy");
+    const auto p = diagnose(make_input(d, {}, seed, looser));
+    packing_alone += names(p, "dilatancy") && !has(p, "capillary_cohesion");
+    const auto n = diagnose(make_input(d, {}, seed));
+    wrong += n.verdict != "none";
+    std::printf("two measurements, seed %llu: both %s [%zu], cohesion %s, packing %s, null %s\n",
+                static_cast<unsigned long long>(seed), r.verdict.c_str(), r.effects.size(), c.verdict.c_str(),
+                p.verdict.c_str(), n.verdict.c_str());
+  }
+  CHECK(both == seeds);
+  CHECK(cohesion_alone == seeds);
+  CHECK(packing_alone == seeds);
   CHECK(wrong == 0);
 }
 

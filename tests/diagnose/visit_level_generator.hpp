@@ -30,6 +30,9 @@ struct Design {
   bool tare_first_last = false;      // tares only at the lowest and highest speed, interpolated between
   bool temperature = false;          // a temp_c channel: the band warms with the shear power, with a lag
   double curve_I0 = 0.08;            // the test curve's μ(I) scale: smaller is steeper at low rates
+  // The bed height as the LVDT gives it: each fill's own level (a bed is weighed in, never to the
+  // µm) and a visit scatter; 0 keeps every visit at the nominal δ, without an SE.
+  double height_fill_sd_mm = 0, height_visit_sd_mm = 0;
 };
 
 // The simulated curve of the tests: a mild μ(I)-like rise, at σ 8 kPa.
@@ -70,6 +73,8 @@ struct VisitConditions {
   std::function<double(double)> sim_at_rate;  // the simulated τ/σ at a rate, at this visit's σ
 };
 using Effect = std::function<double(const VisitConditions&, std::mt19937_64&)>;
+// How much looser than the simulated packing the bed is at a visit (Δφ > 0 lifts the bed).
+using PackingLoss = std::function<double(const VisitConditions&)>;
 
 inline profile::RigProfile test_rig() {
   profile::RigProfile r;
@@ -82,7 +87,8 @@ inline profile::RigProfile test_rig() {
   return r;
 }
 
-inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uint64_t seed) {
+inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uint64_t seed,
+                                 const PackingLoss& packing_loss = {}) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> z(0, 1);
   DiagnosisInput in;
@@ -97,6 +103,8 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
     double t = 0, temp_c = 20;
     for (int rep = 1; rep <= d.repetitions; ++rep) {
       const double fill = d.fill_sd * z(rng);
+      const double fill_height_mm =
+          d.height_fill_sd_mm > 0 ? d.height_fill_sd_mm * z(rng) : 0.0;  // no draw: the other tests keep their streams
       std::vector<std::pair<double, reduction::Leg>> order;
       for (double n : d.speeds_rpm) order.push_back({n, d.up_down ? reduction::Leg::up : reduction::Leg::single});
       if (d.up_down)
@@ -148,6 +156,12 @@ inline DiagnosisInput make_input(const Design& d, const Effect& effect, std::uin
         v.ratio_se = d.window_se;
         v.n_rpm.mean = n;
         v.delta_mm.mean = delta;
+        if (d.height_visit_sd_mm > 0) {
+          // A bed of fixed mass stands at δ ∝ 1/φ (catalogue B10): the test curve's φ is 0.8.
+          const double loss = packing_loss ? packing_loss(c) : 0.0;
+          v.delta_mm.mean = (delta + fill_height_mm) * 0.8 / (0.8 - loss) + d.height_visit_sd_mm * z(rng);
+          v.delta_mm.se = 0.3 * d.height_visit_sd_mm;
+        }
         v.Ft_N.mean = ratio * sigma / 1800.0;
         v.tare.lower_rpm = v.tare.upper_rpm = n;
         if (d.tare_first_last && n != d.speeds_rpm.front() && n != d.speeds_rpm.back()) {
