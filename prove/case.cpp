@@ -79,6 +79,19 @@ Design design_of(const std::string& name) {
     d.text =
         "two logs with 0 and 30 N added (σ ≈ 7.6, 22 kPa), inverter current recorded, δ = 3 mm, 8 speeds up, "
         "2 fills each";
+  } else if (name == "sigma_series_two_heights") {
+    for (double height : {3.0, 5.0}) {
+      for (double load : {0.0, 30.0}) {
+        auto l = base_log();
+        l.bed_height_mm = height;
+        l.added_load_N = load;
+        l.repetitions = 2;
+        d.logs.push_back(l);
+      }
+    }
+    d.text =
+        "σ series at two bed heights: four logs, 0 and 30 N added (σ ≈ 7.6, 22 kPa) at δ = 3 and 5 mm, 14 % "
+        "moisture, 8 speeds up, 2 fills each, tare at every speed";
   } else if (name == "two_heights" || name == "two_heights_tare_first_last") {
     for (double height : {3.0, 5.0}) {
       auto l = base_log();
@@ -124,9 +137,17 @@ using Strings = std::vector<std::string>;
 }  // namespace
 
 const std::vector<std::string>& design_names() {
-  static const std::vector<std::string> names = {
-      "standard",    "standard_tare_first_last",    "single_rep_up",   "sigma_series", "sigma_series_current",
-      "two_heights", "two_heights_tare_first_last", "moisture_series", "drift_check",  "heating_check"};
+  static const std::vector<std::string> names = {"standard",
+                                                 "standard_tare_first_last",
+                                                 "single_rep_up",
+                                                 "sigma_series",
+                                                 "sigma_series_current",
+                                                 "sigma_series_two_heights",
+                                                 "two_heights",
+                                                 "two_heights_tare_first_last",
+                                                 "moisture_series",
+                                                 "drift_check",
+                                                 "heating_check"};
   return names;
 }
 
@@ -139,7 +160,11 @@ const std::vector<EffectInfo>& effect_catalogue() {
       {"bridge_lubrication", "eta_Pa_s", "Pa s", 3e-4, 3e-2, "sigma_series", "standard",
        Strings{"bridge_lubrication", "inertial_rheology", "rate_dependent_friction"},
        "viscous excess of Boyer's μ(J), J = η γ̇/σ"},
-      {"rate_dependent_friction", "friction_drop", "1", 0.01, 0.3, "sigma_series", "standard",
+      // A σ series alone does not separate it: with a tare at every speed the seal's load part,
+      // k σ (1 + 2 e^{−(n/n_S)²}), is a σ-free Stribeck step in n, and at one bed height n ∝ γ̇
+      // (catalogue C12: "no σ series can tell it from internal friction"); two heights part n
+      // from γ̇, the two loads part friction from cohesion.
+      {"rate_dependent_friction", "friction_drop", "1", 0.01, 0.3, "sigma_series_two_heights", "standard",
        Strings{"rate_dependent_friction", "capillary_cohesion", "wall_slip", "frictional_heating"},
        "contact friction μ∞ + (μ0−μ∞)/(1+(v/v_c)^m) in v = c_v γ̇ d, half of it in the bulk; stick-slip noise below "
        "v_c"},

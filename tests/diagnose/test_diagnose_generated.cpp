@@ -164,3 +164,51 @@ TEST_CASE(
   }
   CHECK(named >= 2);
 }
+
+TEST_CASE(
+    "rate-dependent friction made by the proof's generator is told from a loaded seal at two bed heights, not at "
+    "one",
+    "[diagnose][effects]") {
+  // The generator's contact friction falls with the slip speed v = c_v γ̇ d (catalogue A3); the
+  // diagnosis also knows a seal whose lifted-plate tare misses a load part k σ (1 + 2 e^{−(n/n_S)²})
+  // (C12). In τ/σ both are σ-free steps, one in γ̇, one in n: at one bed height n ∝ γ̇ and no σ
+  // series parts them; a second bed height does.
+  prove::BedCurve curve;
+  curve.source = "mu(I) test curve";
+  curve.sigma_Pa = 8000;
+  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0)) {
+    const double I = g * 0.30e-3 * std::sqrt(1450 / 8000.0);
+    curve.points.push_back({g, 0.30 + 0.2 * I / (I + 0.05), 0.80});
+  }
+  auto log_at = [](double height_mm, double load_N) {
+    prove::LogDesign d;
+    d.speeds_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
+    d.tare_speeds_rpm = d.speeds_rpm;
+    d.repetitions = 2;
+    d.bed_height_mm = height_mm;
+    d.added_load_N = load_N;
+    return d;
+  };
+  const std::vector<prove::LogDesign> one_height = {log_at(3, 0), log_at(3, 30)};
+  const std::vector<prove::LogDesign> two_heights = {log_at(3, 0), log_at(3, 30), log_at(5, 0), log_at(5, 30)};
+  int named = 0, told_apart_at_one_height = 0;
+  for (std::uint64_t seed : {7u, 8u, 9u}) {
+    prove::Hidden with;
+    with.effect = "rate_dependent_friction";
+    with.friction_drop = 0.1;
+    const auto two = diagnose_generated(with, seed, curve, two_heights);
+    const auto one = diagnose_generated(with, seed, curve, one_height);
+    std::printf("rate friction 0.1 seed %llu: two heights %s [%s], one height %s [%zu named]\n",
+                static_cast<unsigned long long>(seed), two.verdict.c_str(),
+                two.effects.empty() ? "" : two.effects.front().c_str(), one.verdict.c_str(), one.effects.size());
+    INFO("seed " << seed << ", two heights: " << two.text);
+    INFO("one height: " << one.text);
+    named += two.verdict == "effect" && two.effects.front() == "rate_dependent_friction";
+    // At one height a named effect would be a guess between the two.
+    told_apart_at_one_height += one.verdict == "effect";
+    const auto null = diagnose_generated(prove::Hidden{}, seed, curve, two_heights);
+    CHECK(null.verdict == "none");
+  }
+  CHECK(named == 3);
+  CHECK(told_apart_at_one_height == 0);
+}
