@@ -243,6 +243,7 @@ struct Signal {
 struct VisitPair {
   int fill = 0;  // log * 1000 + repetition
   double ratio_a = 0, ratio_b = 0, delta_a_mm = 0, delta_b_mm = 0;
+  double gamma_a = 0, gamma_b = 0, sigma_a = 0, sigma_b = 0;  // each visit's γ̇ (1/s) and σ_n (Pa)
 };
 
 std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const Hidden& a, const Hidden& b,
@@ -273,7 +274,9 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
       const auto& va = ra.repetitions[i];
       const auto& vb = rb.repetitions[it->second];
       pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio,
-                       ra.segments[va.segment_index].delta_mm.mean, rb.segments[vb.segment_index].delta_mm.mean});
+                       ra.segments[va.segment_index].delta_mm.mean, rb.segments[vb.segment_index].delta_mm.mean,
+                       va.stresses.gamma_dot_per_s, vb.stresses.gamma_dot_per_s, va.stresses.sigma_Pa,
+                       vb.stresses.sigma_Pa});
     }
   }
   return pairs;
@@ -321,6 +324,23 @@ VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& ca
   return {robust_sd(dr), robust_sd(dd)};
 }
 
+// The no-effect τ/σ read at the with-effect visit's own rate and load: what a diagnosis predicts
+// there, since Eq. 4 takes the measured bed height and Eq. 1 the measured load (an effect that
+// lifts the bed slows γ̇ at a setpoint, and that alone is no footprint). The no-effect visit at
+// the same setpoint, moved along the calibrated curve from its rate to the other's.
+std::vector<double> without_at_own_rate(const std::vector<VisitPair>& pairs, const Calibration& cal,
+                                        const BedCurve& curve) {
+  const MaterialConstants m;
+  std::vector<double> out;
+  for (const auto& p : pairs) {
+    auto plain = [&](double gamma_dot, double sigma_Pa) {
+      return bed_ratio(Hidden{}, cal, curve, m, gamma_dot, sigma_Pa, 14, m.ambient_C, 14);
+    };
+    out.push_back(p.ratio_b + plain(p.gamma_a, p.sigma_a) - plain(p.gamma_b, p.sigma_b));
+  }
+  return out;
+}
+
 // The effect's footprint on the reduced visits: each log recorded noise-free with and without it
 // (same seed, same calibration), reduced, compared visit by visit; beyond what calibration and
 // the fills' own levels take up. `ratio` is the largest τ/σ difference after the least-squares
@@ -338,15 +358,18 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, c
   const auto pairs = paired_visits(logs, hidden, Hidden{}, cal, curve, rig, seed, seed, clean);
   Signal s;
   if (pairs.empty()) return s;
-  std::vector<double> with, without, dratio, ddelta;
-  for (const auto& p : pairs) {
+  std::vector<double> with, without = without_at_own_rate(pairs, cal, curve), dratio, dlog_delta;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& p = pairs[i];
     with.push_back(p.ratio_a);
-    without.push_back(p.ratio_b);
-    dratio.push_back(p.ratio_a - p.ratio_b);
-    ddelta.push_back(p.delta_a_mm - p.delta_b_mm);
-    s.ratio_raw = std::max(s.ratio_raw, std::abs(p.ratio_a - p.ratio_b));
+    dratio.push_back(p.ratio_a - without[i]);
+    dlog_delta.push_back(std::log(p.delta_a_mm / p.delta_b_mm));
+    s.ratio_raw = std::max(s.ratio_raw, std::abs(p.ratio_a - without[i]));
   }
-  const auto rd = beyond_fills(pairs, ddelta, nullptr);
+  // The bed height: each fill's level is a factor (its own mass of powder, δ ∝ m/φ), so an effect
+  // that scales every visit of a fill alike (a looser packing at every rate) leaves nothing.
+  auto rd = beyond_fills(pairs, dlog_delta, nullptr);
+  for (std::size_t i = 0; i < rd.size(); ++i) rd[i] *= pairs[i].delta_b_mm;
   for (double r : rd) s.delta_mm = std::max(s.delta_mm, std::abs(r));
   // τ/σ: the fills' offsets are not free but scatter by the generator's own fill SD (a bed is
   // prepared anew each time, LogRecordingOptions::fill_scatter), so a difference between fills
