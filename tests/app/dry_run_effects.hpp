@@ -20,8 +20,8 @@ inline const std::string flat_curve = std::string(RHEO_SOURCE_DIR) + "/examples/
 // A plan of six speeds in `order` ("up" or "up-down"), two fills, a tare at every speed, at bed height δ.
 inline std::filesystem::path plan_at(double height_mm, const std::string& order = "up") {
   std::filesystem::create_directories(out_dir);
-  const auto plan = out_dir / ("plan-" + std::to_string(static_cast<int>(height_mm)) + "mm-" + order + "-" +
-                               std::to_string(::getpid()) + ".toml");
+  auto plan = out_dir / ("plan-" + std::to_string(static_cast<int>(height_mm)) + "mm-" + order + "-" +
+                         std::to_string(::getpid()) + ".toml");
   std::ofstream(plan)
       << "[plan]\nmaterial = \"semolina\"\nmoisture_pct = 14.0\n[bed]\nheight_mm = " << height_mm
       << "\n[speeds]\nrpm = [5, 20, 50, 100, 200, 300]\norder = \"" << order
