@@ -43,6 +43,15 @@ LogDesign base_log() {
   return d;
 }
 
+// One log of a series design: two fills at a load on the plate and a bed height.
+LogDesign series_log(double added_load_N, double bed_height_mm = 3) {
+  LogDesign d = base_log();
+  d.added_load_N = added_load_N;
+  d.bed_height_mm = bed_height_mm;
+  d.repetitions = 2;
+  return d;
+}
+
 Design design_of(const std::string& name) {
   Design d{name, "", {}};
   const std::vector<double> first_last = {sweep_rpm.front(), sweep_rpm.back()};
@@ -59,20 +68,13 @@ Design design_of(const std::string& name) {
     d.logs = {l};
     d.text = "one log, one fill, 8 speeds up once, tare at every speed, moisture not measured after the run";
   } else if (name == "sigma_series") {
-    for (double load : {0.0, 12.0, 30.0}) {
-      auto l = base_log();
-      l.added_load_N = load;
-      l.repetitions = 2;
-      d.logs.push_back(l);
-    }
+    for (double load : {0.0, 12.0, 30.0}) d.logs.push_back(series_log(load));
     d.text =
         "σ series: three logs with 0, 12 and 30 N added on the plate (σ ≈ 7.6, 13.3, 22 kPa), 14 % moisture, "
         "δ = 3 mm, 8 speeds up, 2 fills each, tare at every speed";
   } else if (name == "sigma_series_current") {
     for (double load : {0.0, 30.0}) {
-      auto l = base_log();
-      l.added_load_N = load;
-      l.repetitions = 2;
+      auto l = series_log(load);
       l.current_channel = true;
       d.logs.push_back(l);
     }
@@ -80,23 +82,14 @@ Design design_of(const std::string& name) {
         "two logs with 0 and 30 N added (σ ≈ 7.6, 22 kPa), inverter current recorded, δ = 3 mm, 8 speeds up, "
         "2 fills each";
   } else if (name == "sigma_series_two_heights") {
-    for (double height : {3.0, 5.0}) {
-      for (double load : {0.0, 30.0}) {
-        auto l = base_log();
-        l.bed_height_mm = height;
-        l.added_load_N = load;
-        l.repetitions = 2;
-        d.logs.push_back(l);
-      }
-    }
+    for (double height : {3.0, 5.0})
+      for (double load : {0.0, 30.0}) d.logs.push_back(series_log(load, height));
     d.text =
         "σ series at two bed heights: four logs, 0 and 30 N added (σ ≈ 7.6, 22 kPa) at δ = 3 and 5 mm, 14 % "
         "moisture, 8 speeds up, 2 fills each, tare at every speed";
   } else if (name == "two_heights" || name == "two_heights_tare_first_last") {
     for (double height : {3.0, 5.0}) {
-      auto l = base_log();
-      l.bed_height_mm = height;
-      l.repetitions = 2;
+      auto l = series_log(0, height);
       if (name == "two_heights_tare_first_last") l.tare_speeds_rpm = first_last;
       d.logs.push_back(l);
     }

@@ -75,6 +75,29 @@ diagnose::Diagnosis diagnose_generated(const prove::Hidden& hidden, std::uint64_
   return diagnose_generated(hidden, seed, step_curve(), {around_the_step(), around_the_step()});
 }
 
+// A μ(I)-like curve at 8 kPa (made for these tests), its φ falling by `phi_per_I` times I.
+prove::BedCurve mu_of_I_curve(double phi_per_I) {
+  prove::BedCurve curve;
+  curve.source = "mu(I) test curve";
+  curve.sigma_Pa = 8000;
+  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0)) {
+    const double I = g * 0.30e-3 * std::sqrt(1450 / 8000.0);
+    curve.points.push_back({g, 0.30 + 0.2 * I / (I + 0.05), 0.80 - phi_per_I * I});
+  }
+  return curve;
+}
+
+// A log of 8 speeds up, a tare at each, two fills, at a load on the plate and a bed height.
+prove::LogDesign log_at(double height_mm, double load_N) {
+  prove::LogDesign d;
+  d.speeds_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
+  d.tare_speeds_rpm = d.speeds_rpm;
+  d.repetitions = 2;
+  d.bed_height_mm = height_mm;
+  d.added_load_N = load_N;
+  return d;
+}
+
 bool names_first(const diagnose::Diagnosis& d, const std::string& id) {
   return (d.verdict == "effect" || d.verdict == "unidentifiable") && !d.effects.empty() && d.effects.front() == id;
 }
@@ -131,22 +154,8 @@ TEST_CASE(
   // A μ(I)-like curve whose φ falls a little with the rate (made for this test, at 8 kPa); the
   // generator's bed loses a further Δφ = k I of packing (catalogue B10), δ ∝ 1/φ, with its LVDT
   // transients; logs at 0, 10 and 30 N on the plate.
-  prove::BedCurve curve;
-  curve.source = "mu(I) test curve";
-  curve.sigma_Pa = 8000;
-  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0)) {
-    const double I = g * 0.30e-3 * std::sqrt(1450 / 8000.0);
-    curve.points.push_back({g, 0.30 + 0.2 * I / (I + 0.05), 0.80 - 0.05 * I});
-  }
-  std::vector<prove::LogDesign> series;
-  for (double load_N : {0.0, 10.0, 30.0}) {
-    prove::LogDesign d;
-    d.speeds_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
-    d.tare_speeds_rpm = d.speeds_rpm;
-    d.repetitions = 2;
-    d.added_load_N = load_N;
-    series.push_back(d);
-  }
+  const prove::BedCurve curve = mu_of_I_curve(0.05);
+  const std::vector<prove::LogDesign> series = {log_at(3, 0), log_at(3, 10), log_at(3, 30)};
   int named = 0;
   for (std::uint64_t seed : {3u, 4u, 5u}) {
     prove::Hidden with;
@@ -173,22 +182,7 @@ TEST_CASE(
   // diagnosis also knows a seal whose lifted-plate tare misses a load part k σ (1 + 2 e^{−(n/n_S)²})
   // (C12). In τ/σ both are σ-free steps, one in γ̇, one in n: at one bed height n ∝ γ̇ and no σ
   // series parts them; a second bed height does.
-  prove::BedCurve curve;
-  curve.source = "mu(I) test curve";
-  curve.sigma_Pa = 8000;
-  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0)) {
-    const double I = g * 0.30e-3 * std::sqrt(1450 / 8000.0);
-    curve.points.push_back({g, 0.30 + 0.2 * I / (I + 0.05), 0.80});
-  }
-  auto log_at = [](double height_mm, double load_N) {
-    prove::LogDesign d;
-    d.speeds_rpm = {5, 10, 20, 40, 75, 125, 200, 300};
-    d.tare_speeds_rpm = d.speeds_rpm;
-    d.repetitions = 2;
-    d.bed_height_mm = height_mm;
-    d.added_load_N = load_N;
-    return d;
-  };
+  const prove::BedCurve curve = mu_of_I_curve(0);
   const std::vector<prove::LogDesign> one_height = {log_at(3, 0), log_at(3, 30)};
   const std::vector<prove::LogDesign> two_heights = {log_at(3, 0), log_at(3, 30), log_at(5, 0), log_at(5, 30)};
   int named = 0, told_apart_at_one_height = 0;
