@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <string_view>
 
 #include "sim/material_file.hpp"
 #include "sim/moist_parts.hpp"
@@ -266,6 +268,14 @@ std::optional<PartSetting> part_for(const diagnose::Diagnosis& d, const std::str
   return std::nullopt;
 }
 
+// The named effects that part_for() maps onto a DEM contact part.
+constexpr std::array<std::string_view, 4> effects_with_a_part = {"capillary_cohesion", "bridge_lubrication",
+                                                                 "rate_dependent_friction", "grain_softening"};
+
+bool has_part(const std::string& effect) {
+  return std::find(effects_with_a_part.begin(), effects_with_a_part.end(), effect) != effects_with_a_part.end();
+}
+
 std::string why_no_part(const std::string& effect) {
   if (effect == "rolling_resistance")
     return "rolling_resistance has DEM parts (rolling_eq16, rolling_a, rolling_c), but the diagnosis cannot fit it (it "
@@ -329,10 +339,6 @@ DemConfirmation confirm_with_dem(const diagnose::Diagnosis& d, const reduction::
   }
   // With two named effects (a forward-selected second term), the first that the DEM has a part for
   // is confirmed: dilatancy beside capillary cohesion is the bed's response, not a contact law.
-  auto has_part = [](const std::string& effect) {
-    return effect == "capillary_cohesion" || effect == "bridge_lubrication" || effect == "rate_dependent_friction" ||
-           effect == "grain_softening";
-  };
   const auto first_with_part = std::find_if(d.effects.begin(), d.effects.end(), has_part);
   out.effect = first_with_part != d.effects.end() ? *first_with_part : d.effects.front();
   if (!has_part(out.effect)) {
