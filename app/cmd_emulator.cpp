@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -119,9 +120,26 @@ void run_check(const std::string& path, const std::string& db, const std::string
   const auto seed_sd = prov.value("seed_to_seed_sd", nlohmann::json::object());
   nlohmann::json report;
   report["emulator"] = path;
+  // The held-out store's own repeated seeds give a seed-to-seed SD too; where the training store
+  // had no repeats it is the only one, and the errors are judged against it.
+  std::optional<emulator::TrainingSet> held_out;
+  if (!db.empty()) held_out = emulator::read_training(db);
+  auto reference_sd = [&](const std::string& output) {
+    const double own = seed_sd.value(output, 0.0);
+    if (own > 0 || !held_out) return own;
+    const auto it = held_out->seed_sd.find(output);
+    return it == held_out->seed_sd.end() ? 0.0 : it->second;
+  };
   std::cout << fmt::format("emulator {}: {} training points from {} DEM runs ({}), free: {}\n", path,
                            e.training().size(), prov.value("rows", 0), prov.value("software_version", "?"),
                            fmt::join(e.free_parameters(), ", "));
+  if (held_out && !held_out->seed_sd.empty())
+    std::cout << fmt::format(
+        "seed-to-seed SD of {} ({} parameter sets with repeated seeds, {} dof): tau/sigma {:.4f}, phi {:.4f}{}\n", db,
+        held_out->seed_sd_groups, held_out->seed_sd.at("dof"), held_out->seed_sd.at("ratio"),
+        held_out->seed_sd.at("solid_fraction"),
+        seed_sd.value("ratio", 0.0) > 0 ? ""
+                                        : " (the training store has no repeats: the errors are judged against this)");
   std::cout << fmt::format("{:<15} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8}\n", "output", "test", "points", "RMSE",
                            "seed SD", "RMSE/SD", "cover95");
   auto print = [&](const char* output, const char* test, const ErrorSummary& s, double sd) {
@@ -145,35 +163,40 @@ void run_check(const std::string& path, const std::string& db, const std::string
     loo.rmse = std::sqrt(ss / static_cast<double>(loo.n));
     loo.coverage95 = static_cast<double>(inside) / static_cast<double>(loo.n);
     loo.mean_sd = sd_sum / static_cast<double>(loo.n);
-    const double sd = seed_sd.value(output, 0.0);
+    const double sd = reference_sd(output);
     print(output.c_str(), "LOO", loo, sd);
     report[output]["leave_one_out"] = summary_json(loo);
     report[output]["seed_to_seed_sd"] = sd;
-    if (!db.empty()) {
+    if (held_out) {
       // Held out: the DEM points of the store that are not training points of this emulator.
-      const auto t = emulator::read_training(db);
+      const auto& t = *held_out;
       std::set<std::pair<std::int64_t, std::uint64_t>> trained;
       const bool same_store = prov.value("db_sha256", "") == sha256_hex(file_bytes(db));
       if (same_store)
         for (const auto& p : e.training()) trained.insert({p.run, p.seed});
       ErrorSummary held;
       double hs = 0, hsd = 0;
-      std::size_t hin = 0;
+      std::size_t hin = 0, lacking_input = 0;
       for (const auto& p : t.points) {
         if (trained.count({p.run, p.seed})) continue;
+        // An input is the point's own (a parameter that varies over the held-out store), else the
+        // held-out store's one value of it, else the emulator's fixed value.
         std::vector<double> raw;
         bool known = true;
         for (const auto& in : e.inputs()) {
-          const auto it = p.inputs.find(in.name);
-          if (it == p.inputs.end()) {
-            const auto f = e.fixed_parameters().find(in.name);
-            known = known && f != e.fixed_parameters().end();
-            raw.push_back(known ? f->second : 0);
-          } else {
+          if (const auto it = p.inputs.find(in.name); it != p.inputs.end())
             raw.push_back(it->second);
-          }
+          else if (const auto f = t.fixed.find(in.name); f != t.fixed.end())
+            raw.push_back(f->second);
+          else if (const auto g = e.fixed_parameters().find(in.name); g != e.fixed_parameters().end())
+            raw.push_back(g->second);
+          else
+            known = false;
         }
-        if (!known) continue;
+        if (!known) {
+          ++lacking_input;
+          continue;
+        }
         const auto pred = output == "ratio" ? e.predict_ratio(raw.data()) : e.predict_solid_fraction(raw.data());
         const double y = output == "ratio" ? p.ratio : p.solid_fraction;
         const double se = output == "ratio" ? p.ratio_se : p.solid_fraction_se;
@@ -190,10 +213,12 @@ void run_check(const std::string& path, const std::string& db, const std::string
         print(output.c_str(), "held-out", held, sd);
         report[output]["held_out"] = summary_json(held);
       } else {
-        std::cout << fmt::format("{:<15} {:>9} no point of {} is outside the training set\n", output, "held-out", db);
+        std::cout << fmt::format("{:<15} {:>9} no point of {} {}\n", output, "held-out", db,
+                                 lacking_input > 0 ? "has all the emulator's inputs" : "is outside the training set");
       }
     }
   }
+  if (held_out && !held_out->seed_sd.empty()) report["held_out_store_seed_to_seed_sd"] = held_out->seed_sd;
   std::cout << "(RMSE of single DEM points, which scatter by the seed-to-seed SD themselves; cover95: the share "
                "inside the 95 % band of the emulator's SD, the point's SE and the nugget)\n";
   if (!json_out.empty()) {

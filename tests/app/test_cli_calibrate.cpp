@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
+#include "sweep_fixture.hpp"
 
 using namespace rheo::test;
 using Catch::Matchers::Contains;
@@ -51,6 +52,41 @@ TEST_CASE("rheo emulator suggest writes a points design and rheo emulator check 
   REQUIRE(c.exit_status == 0);
   CHECK_THAT(c.out, Contains("LOO"));
   CHECK_THAT(c.out, Contains("0.0565"));  // the pooled seed-to-seed SD of τ/σ
+}
+
+TEST_CASE("rheo emulator check takes the seed-to-seed SD of a held-out store with repeated seeds") {
+  // Two DEM curves at one parameter set, seeds 1 and 2, two rates: the pooled SD is
+  // sqrt(sum over rates of (r1 - r2)^2 / 2, over 2 dof), computed here from their own JSON.
+  const auto dir = fresh_dir("cli-emulator-seed-sd");
+  const auto db = (dir / "held.sqlite").string();
+  std::vector<nlohmann::json> curves;
+  for (const int seed : {1, 2}) {
+    const auto json = (dir / ("seed-" + std::to_string(seed) + ".json")).string();
+    const auto r = run_command(
+        rheo_binary() +
+        " simulate --quiet --particles 160 --strip-length-mm 2 --min-layer-diameters 10 --kappa 2000 --max-strain 0.3"
+        " --transient-strain 0.05 --sample-strain 0.01 --settle-time-s 0.001 --compaction-time-s 0.001"
+        " --normal-stress-Pa 2000 --rates 200,50 --mu 0.4 --mu-rol 0.1 --damping 0.2 --seed " +
+        std::to_string(seed) + " --db " + db + " --json " + json);
+    INFO(r.err);
+    REQUIRE(r.exit_status == 0);
+    curves.push_back(nlohmann::json::parse(slurp(json)));
+  }
+  double ss = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double d = curves[0]["points"][i]["ratio"].get<double>() - curves[1]["points"][i]["ratio"].get<double>();
+    ss += d * d / 2;
+  }
+  const auto report = (dir / "check.json").string();
+  const auto c = run_command(rheo_binary() + " emulator check " + bundled() + " --db " + db + " --json " + report);
+  INFO(c.err);
+  REQUIRE(c.exit_status == 0);
+  CHECK_THAT(c.out, Contains("seed-to-seed SD of " + db + " (1 parameter sets with repeated seeds, 2 dof)"));
+  const auto j = nlohmann::json::parse(slurp(report));
+  CHECK(j["held_out_store_seed_to_seed_sd"]["ratio"].get<double>() == Approx(std::sqrt(ss / 2)).epsilon(1e-12));
+  // The held-out store's parameters are the same in both runs, so they are its fixed values, not
+  // the points' inputs: all four points are still predicted.
+  CHECK(j["ratio"]["held_out"]["points"] == 4);
 }
 
 TEST_CASE("rheo diagnose --emulator takes its baseline from the emulator at the calibrated parameters") {
