@@ -33,7 +33,7 @@ CandidatePtr motor_slip() {
             // n = n_set − s(T): slip roughly fixed in rpm at a given torque, T ∝ F_t (catalogue C11).
             for (std::size_t i = 0; i < v.size(); ++i) {
               const double n = std::max(v.n_rpm[i], 1e-3);
-              p.rate_factor[i] *= std::max(0.05, 1.0 - th[0] * std::max(v.Ft_N[i], 0.0) / n);
+              p.speed_factor[i] *= std::max(0.05, 1.0 - th[0] * std::max(v.Ft_N[i], 0.0) / n);
             }
           },
       .describe =
@@ -159,7 +159,8 @@ CandidatePtr radial_rate_variation() {
               double num = 0, den = 0;
               for (int k = 0; k < 8; ++k) {
                 const double r = 0.5 * (ro + ri) + 0.5 * (ro - ri) * x[k];
-                num += w[k] * r * r * b.ratio_at(i, v.gamma_dot_per_s[i] * p.rate_factor[i] * r / rm);
+                num +=
+                    w[k] * r * r * b.ratio_at(i, v.gamma_dot_per_s[i] * p.rate_factor[i] * p.speed_factor[i] * r / rm);
                 den += w[k] * r * r;
               }
               p.sim[i] = num / den;

@@ -44,6 +44,11 @@ constexpr double minimum_footprint = 0.002;
 // ... or the predicted bed height by this much (RMS, mm): the visit scatter floor of the height
 // (model.hpp), below which a height change is the LVDT's resolution, not the bed [E].
 constexpr double minimum_height_footprint_mm = 0.003;
+// ... or the cell speed the visits were recorded at by this share (RMS of the relative error): a
+// drive with slip compensation holds its speed to 0.5-1 % (catalogue C11), so a speed error below
+// 1 % is the drive's own accuracy, while one above it moves every rate the lab reports. (A shear
+// band's rate is not a misread speed: it rescales γ̇ through τ/σ, where its footprint is judged.)
+constexpr double minimum_speed_footprint = 0.01;
 
 VisitColumns columns(const DiagnosisInput& in) {
   const auto& visits = in.visits.visits;
@@ -261,13 +266,17 @@ struct Tried {
   double delta_bic = 0;
   double footprint = 0;            // RMS change of the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // RMS change of the predicted bed height
+  double speed_footprint = 0;      // RMS relative error of the recorded cell speed
   double height_heldout_mm = 0;
   double visit_heldout = 0;  // RMSE with visits left out within their fills, τ/σ
   // The best of its held-out errors (whole fills, visits within fills, bed heights) as a share of
   // the baseline's same error: below 1, it predicts what it was not shown.
   double heldout_share = 1;
   bool supported = false;
-  bool material() const { return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm; }
+  bool material() const {
+    return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm ||
+           speed_footprint >= minimum_speed_footprint;
+  }
   // Whether its law touches τ/σ or the bed height at all (a law that does not leaves it unchanged
   // to rounding; the thresholds are far below any noise).
   bool moves_ratio() const { return footprint > 1e-6; }
@@ -364,6 +373,14 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       ++n_used;
     }
     t.footprint = std::sqrt(footprint / static_cast<double>(std::max<std::size_t>(n_used, 1)));
+    {
+      Prediction moved;
+      predict(model, t.fit.terms, t.fit.theta, moved);
+      double rate = 0;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (use[i]) rate += std::pow(moved.speed_factor[i] - 1, 2);
+      t.speed_footprint = std::sqrt(rate / static_cast<double>(std::max<std::size_t>(n_used, 1)));
+    }
     bool predicts = t.fit.heldout_rmse < heldout_improvement * base.heldout_rmse ||
                     visit_heldout < heldout_improvement * base_visit_heldout;
     if (model.fits_heights()) {
@@ -410,8 +427,10 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   if (!supported.empty() && !supported.front()->material()) {
     notes.push_back(
         fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
-                    "below the {:.3f} that a fill-to-fill repeatability allows: not named",
-                    supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint));
+                    "below the {:.3f} that a fill-to-fill repeatability allows, and the cell speed by {:.1f} %, "
+                    "within the drive's {:.0f} %: not named",
+                    supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint,
+                    100 * supported.front()->speed_footprint, 100 * minimum_speed_footprint));
     for (auto* t : supported) t->supported = false;
     supported.clear();
   }
@@ -524,6 +543,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       r.heldout_rmse = t.fit.heldout_rmse;
       r.footprint = t.footprint;
       r.height_footprint_mm = t.height_footprint_mm;
+      r.speed_footprint = t.speed_footprint;
       r.height_heldout_mm = t.height_heldout_mm;
       r.visit_heldout_rmse = t.visit_heldout;
       r.heldout_share = t.heldout_share;

@@ -61,6 +61,7 @@ struct CandidateResult {
   double heldout_share = 1;        // its best held-out error as a share of the baseline's (heights too)
   double footprint = 0;            // RMS change it makes to the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // ... and to the predicted bed height, mm (0 when heights are not fitted)
+  double speed_footprint = 0;      // ... and to the shear rate the visits are read at (RMS relative change)
   double height_heldout_mm = 0;    // held-out RMSE of the bed height (visits left out within fills), mm
   bool supported = false;          // earned its place (ΔBIC, held-out error, footprint)
   std::map<std::string, double> parameters;

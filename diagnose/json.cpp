@@ -53,6 +53,7 @@ nlohmann::json to_json(const Diagnosis& d) {
           std::isfinite(c.visit_heldout_rmse) ? nlohmann::json(c.visit_heldout_rmse) : nlohmann::json(nullptr);
       cj["heldout_share"] = c.heldout_share;
       cj["footprint"] = c.footprint;
+      if (c.speed_footprint > 0) cj["speed_footprint"] = c.speed_footprint;
       if (c.height_footprint_mm > 0) {
         cj["height_footprint_mm"] = c.height_footprint_mm;
         cj["height_heldout_mm"] = c.height_heldout_mm;

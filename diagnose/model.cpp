@@ -37,6 +37,7 @@ void profile_out_calibration(const Eigen::MatrixXd& G, double logdet, std::size_
 
 void Prediction::reset(std::size_t n) {
   rate_factor.assign(n, 1.0);
+  speed_factor.assign(n, 1.0);
   cap.assign(n, std::numeric_limits<double>::infinity());
   delta.assign(n, 0.0);
   phi_shift.assign(n, 0.0);
@@ -128,10 +129,10 @@ void Model::simulated(const Prediction& p, std::vector<double>& s) const {
     double x;
     if (p.sim_given) {
       x = p.sim[i];
-    } else if (p.rate_factor[i] == 1.0) {
+    } else if (const double f = p.rate_factor[i] * p.speed_factor[i]; f == 1.0) {
       x = nominal_[i];
     } else {
-      x = base_.ratio_at(i, v_.gamma_dot_per_s[i] * p.rate_factor[i]);
+      x = base_.ratio_at(i, v_.gamma_dot_per_s[i] * f);
     }
     s[i] = std::min(x, p.cap[i]);
   }

@@ -26,11 +26,12 @@ namespace rheo::diagnose {
 
 // What a candidate changes about the baseline prediction.
 struct Prediction {
-  std::vector<double> rate_factor;  // s_i is the curve at γ̇_i · rate_factor_i
-  std::vector<double> cap;          // ... and at most cap_i (raw curve units)
-  std::vector<double> delta;        // Δ_i, added to the calibrated prediction
-  std::vector<double> sim;          // set by candidates that compute s_i themselves (sim_given)
-  std::vector<double> phi_shift;    // Δφ_i taken off the simulated solid fraction (bed height)
+  std::vector<double> rate_factor;   // s_i is the curve at γ̇_i · rate_factor_i · speed_factor_i
+  std::vector<double> speed_factor;  // the cell's true speed as a share of the recorded one (drive slip)
+  std::vector<double> cap;           // ... and at most cap_i (raw curve units)
+  std::vector<double> delta;         // Δ_i, added to the calibrated prediction
+  std::vector<double> sim;           // set by candidates that compute s_i themselves (sim_given)
+  std::vector<double> phi_shift;     // Δφ_i taken off the simulated solid fraction (bed height)
   bool sim_given = false;
   void reset(std::size_t n);
 };

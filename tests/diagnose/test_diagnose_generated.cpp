@@ -6,6 +6,7 @@
 // densely around the step at one bed height.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -205,4 +206,50 @@ TEST_CASE(
   }
   CHECK(named == 3);
   CHECK(told_apart_at_one_height == 0);
+}
+
+TEST_CASE(
+    "motor slip made by the proof's generator is named by the cell speed it misreads even where its τ/σ footprint is "
+    "below the repeatability floor, and the same logs without it give none",
+    "[diagnose][effects]") {
+  // The generator's rotor lags by slip_rpm_per_N · F_t (catalogue C11), with the inverter current
+  // recorded. On a curve rising 0.05 in τ/σ per decade of rate (made for this test) a lag of a few
+  // per cent moves τ/σ by about 0.001, under the repeatability floor, but it moves every rate the
+  // lab reports beyond the 0.5-1 % a compensated drive holds.
+  prove::BedCurve curve;
+  curve.source = "log-linear test curve";
+  curve.sigma_Pa = 8000;
+  for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0))
+    curve.points.push_back({g, 0.30 + 0.05 * std::log10(g), 0.80});
+  auto with_current = [](prove::LogDesign d) {
+    d.current_channel = true;
+    return d;
+  };
+  const std::vector<prove::LogDesign> series = {with_current(log_at(3, 0)), with_current(log_at(3, 30))};
+  int named = 0, named_below_ratio_floor = 0;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    prove::Hidden with;
+    with.effect = "motor_slip";
+    with.slip_rpm_per_N = 0.25;
+    const auto d = diagnose_generated(with, seed, curve, series);
+    const auto slip = std::find_if(d.candidates.begin(), d.candidates.end(),
+                                   [](const diagnose::CandidateResult& c) { return c.id == "motor_slip"; });
+    REQUIRE(slip != d.candidates.end());
+    std::printf("motor slip 0.25 rpm/N seed %llu: %s [%s], ΔBIC %.1f, τ/σ footprint %.4f, speed %.3f\n",
+                static_cast<unsigned long long>(seed), d.verdict.c_str(),
+                d.effects.empty() ? "" : d.effects.front().c_str(), slip->delta_bic, slip->footprint,
+                slip->speed_footprint);
+    INFO("seed " << seed << ": " << d.text);
+    CHECK((d.verdict == "none" || names_first(d, "motor_slip")));
+    if (names_first(d, "motor_slip")) {
+      ++named;
+      CHECK(slip->speed_footprint >= 0.01);
+      named_below_ratio_floor += slip->footprint < 0.002;
+    }
+    const auto null = diagnose_generated(prove::Hidden{}, seed, curve, series);
+    INFO("without it: " << null.text);
+    CHECK(null.verdict == "none");
+  }
+  CHECK(named >= 2);
+  CHECK(named_below_ratio_floor >= 1);  // the speed, not τ/σ, made it material
 }
