@@ -76,7 +76,8 @@ void run_build(const BuildArgs& a) {
   prov["points"] = points.size();
   prov["points_thinned"] = thinned;
   prov["points_skipped"] = t.points_skipped;
-  prov["software_version"] = software_version();
+  prov["software_version"] = software_version();            // the build that trained the emulator
+  prov["dem_software_versions"] = t.dem_software_versions;  // ... and those that ran the DEM
   prov["design"] = a.design_name.empty() ? t.design : a.design_name;
   if (!a.design_file.empty()) {
     prov["design_file"] = a.design_file;

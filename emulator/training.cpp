@@ -150,9 +150,11 @@ TrainingSet read_training(const std::string& db_path) {
   auto db = store::Store::open(db_path, options);
   std::vector<std::pair<nlohmann::json, nlohmann::json>> records;
   std::vector<std::int64_t> ids;
+  std::set<std::string> versions;
   for (const auto id : db.list_simulations()) {
     const auto rec = db.simulation(id);
     if (rec.kind != "dem-shear-cell-2d") continue;
+    versions.insert(rec.software_version);
     try {
       records.emplace_back(nlohmann::json::parse(rec.parameters_json), nlohmann::json::parse(rec.result_json));
     } catch (const nlohmann::json::parse_error& e) {
@@ -165,7 +167,9 @@ TrainingSet read_training(const std::string& db_path) {
         fmt::format("{}: no DEM run (kind \"dem-shear-cell-2d\", from rheo simulate --db or rheo "
                     "sweep) to train on",
                     db_path));
-  return training_from_records(records, ids, db_path);
+  auto t = training_from_records(records, ids, db_path);
+  t.dem_software_versions.assign(versions.begin(), versions.end());
+  return t;
 }
 
 }  // namespace rheo::emulator

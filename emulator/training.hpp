@@ -16,14 +16,15 @@ struct TrainingSet {
   std::vector<std::string> free;        // candidate parameters that vary, in candidate order
   std::map<std::string, double> fixed;  // the others, at their one value
   double particle_d_mm = 0, particle_density_kg_m3 = 0;
-  std::size_t runs = 0;                    // DEM curves read
-  std::size_t points_skipped = 0;          // points without a finite ratio, SE or I
-  std::string design;                      // the sweep's name, when the runs say
-  std::map<std::string, double> seed_sd;   // pooled seed-to-seed SD of ratio and solid_fraction
-  std::size_t seed_sd_groups = 0;          // parameter sets with two or more seeds
-  std::vector<double> rates_per_s;         // the simulated rates (union over runs)
-  std::vector<double> normal_stresses_Pa;  // the runs' normal stresses
-  nlohmann::json dem;                      // the first run's strip and numerics (for suggested designs)
+  std::size_t runs = 0;                            // DEM curves read
+  std::size_t points_skipped = 0;                  // points without a finite ratio, SE or I
+  std::string design;                              // the sweep's name, when the runs say
+  std::map<std::string, double> seed_sd;           // pooled seed-to-seed SD of ratio and solid_fraction
+  std::size_t seed_sd_groups = 0;                  // parameter sets with two or more seeds
+  std::vector<double> rates_per_s;                 // the simulated rates (union over runs)
+  std::vector<double> normal_stresses_Pa;          // the runs' normal stresses
+  nlohmann::json dem;                              // the first run's strip and numerics (for suggested designs)
+  std::vector<std::string> dem_software_versions;  // the builds that ran the DEM (read_training only)
 };
 
 // Reads every DEM run of `db_path`. Throws naming the file and the run when a record is malformed

@@ -54,7 +54,9 @@ TEST_CASE("rheo emulator suggest writes a points design and rheo emulator check 
   CHECK_THAT(c.out, Contains("0.0565"));  // the pooled seed-to-seed SD of τ/σ
 }
 
-TEST_CASE("rheo emulator check takes the seed-to-seed SD of a held-out store with repeated seeds") {
+TEST_CASE(
+    "rheo emulator check takes the seed-to-seed SD of a held-out store with repeated seeds and emulator build keeps "
+    "it with the build that ran the DEM") {
   // Two DEM curves at one parameter set, seeds 1 and 2, two rates: the pooled SD is
   // sqrt(sum over rates of (r1 - r2)^2 / 2, over 2 dof), computed here from their own JSON.
   const auto dir = fresh_dir("cli-emulator-seed-sd");
@@ -87,6 +89,26 @@ TEST_CASE("rheo emulator check takes the seed-to-seed SD of a held-out store wit
   // The held-out store's parameters are the same in both runs, so they are its fixed values, not
   // the points' inputs: all four points are still predicted.
   CHECK(j["ratio"]["held_out"]["points"] == 4);
+
+  // A third run at another μ makes the store an emulator's training set: its provenance keeps the
+  // same seed-to-seed SD and names the build that ran the DEM.
+  const auto third = run_command(
+      rheo_binary() +
+      " simulate --quiet --particles 160 --strip-length-mm 2 --min-layer-diameters 10 --kappa 2000 --max-strain 0.3"
+      " --transient-strain 0.05 --sample-strain 0.01 --settle-time-s 0.001 --compaction-time-s 0.001"
+      " --normal-stress-Pa 2000 --rates 200,50 --mu 0.6 --mu-rol 0.1 --damping 0.2 --seed 1 --db " +
+      db);
+  REQUIRE(third.exit_status == 0);
+  const auto built = (dir / "built.json").string();
+  const auto b = run_command(rheo_binary() + " emulator build -q --starts 1 --db " + db + " --out " + built);
+  INFO(b.err);
+  REQUIRE(b.exit_status == 0);
+  const auto e = nlohmann::json::parse(slurp(built));
+  CHECK(e["provenance"]["seed_to_seed_sd"]["ratio"].get<double>() == Approx(std::sqrt(ss / 2)).epsilon(1e-12));
+  CHECK(e["provenance"]["seed_to_seed_groups"] == 1);
+  const auto version = run_command(rheo_binary() + " --version");
+  auto line = version.out.substr(0, version.out.find('\n'));
+  CHECK(e["provenance"]["dem_software_versions"] == nlohmann::json::array({line}));
 }
 
 TEST_CASE("rheo diagnose --emulator takes its baseline from the emulator at the calibrated parameters") {
