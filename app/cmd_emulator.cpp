@@ -24,7 +24,7 @@ namespace rheo::app {
 namespace {
 
 struct BuildArgs {
-  std::string db, out, design_file, design_name;
+  std::string db, out, design_file, design_name, seed_sd_db;
   std::size_t max_points = 800;
   std::uint64_t seed = 1;
   int starts = 6;
@@ -83,10 +83,28 @@ void run_build(const BuildArgs& a) {
     prov["design_file"] = a.design_file;
     prov["design_file_sha256"] = sha256_hex(file_bytes(a.design_file));
   }
-  prov["command"] = fmt::format("rheo emulator build --db {} --out {} --max-points {} --seed {} --starts {}", a.db,
-                                a.out, a.max_points, a.seed, a.starts);
+  prov["command"] =
+      fmt::format("rheo emulator build --db {} --out {} --max-points {} --seed {} --starts {}{}", a.db, a.out,
+                  a.max_points, a.seed, a.starts, a.seed_sd_db.empty() ? "" : " --seed-sd-db " + a.seed_sd_db);
   prov["seed_to_seed_sd"] = t.seed_sd;
   prov["seed_to_seed_groups"] = t.seed_sd_groups;
+  if (!a.seed_sd_db.empty()) {
+    // A training design of one seed per point leaves the seed-to-seed SD to another store's
+    // repeated seeds (the held-out check runs): it is taken from there, and the store named.
+    if (!t.seed_sd.empty())
+      throw std::runtime_error(
+          fmt::format("rheo emulator build: --seed-sd-db: {} has repeated seeds of its own ({} "
+                      "parameter sets); leave --seed-sd-db out",
+                      a.db, t.seed_sd_groups));
+    const auto other = emulator::read_training(a.seed_sd_db);
+    if (other.seed_sd.empty())
+      throw std::runtime_error(fmt::format(
+          "rheo emulator build: --seed-sd-db: {} has no parameter set run with two or more DEM seeds", a.seed_sd_db));
+    prov["seed_to_seed_sd"] = other.seed_sd;
+    prov["seed_to_seed_groups"] = other.seed_sd_groups;
+    prov["seed_to_seed_db"] = a.seed_sd_db;
+    prov["seed_to_seed_db_sha256"] = sha256_hex(file_bytes(a.seed_sd_db));
+  }
   prov["rates_per_s"] = t.rates_per_s;
   prov["normal_stresses_Pa"] = t.normal_stresses_Pa;
   prov["dem"] = t.dem;
@@ -261,6 +279,9 @@ void add_emulator_commands(CLI::App& rheo) {
       ->capture_default_str();
   b->add_option("--seed", build->seed, "seed of the hyperparameter starts and the thinning")->capture_default_str();
   b->add_option("--starts", build->starts, "starts of the marginal-likelihood maximisation")->capture_default_str();
+  b->add_option("--seed-sd-db", build->seed_sd_db,
+                "store whose repeated DEM seeds give the seed-to-seed SD, when the training store has none (the "
+                "held-out check runs)");
   b->add_flag("-q,--quiet", build->quiet, "no progress lines");
   b->callback([build] { run_build(*build); });
 
