@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "run_command.hpp"
 #include "sweep_fixture.hpp"
@@ -36,10 +38,10 @@ TEST_CASE("rheo calibrate of the bundled log writes parameters with intervals, c
     CHECK(j["correlation"][name][name].get<double>() == Approx(1.0));
   }
   // The synthetic semolina (τ/σ 0.59-0.75) lies above every emulated curve: μ at the top of its
-  // range, said in a warning; 10 of 12 points inside the emulator's I range.
+  // range, said in a warning; all 12 points inside the emulator's I range (3.5-570 1/s at 8 kPa).
   CHECK(j["parameters"]["mu"]["value"].get<double>() > 0.85);
-  CHECK(j["points_used"] == 10);
-  CHECK(j["points_outside_range"] == 2);
+  CHECK(j["points_used"] == 12);
+  CHECK(j["points_outside_range"] == 0);
   CHECK(j["r_squared"].get<double>() < 0);
   CHECK(j["rmse"].get<double>() > 0.2);
   CHECK_THAT(j["warnings"].dump(), Contains("edge of the emulator"));
@@ -59,7 +61,28 @@ TEST_CASE("rheo emulator suggest writes a points design and rheo emulator check 
   const auto c = run_command(rheo_binary() + " emulator check " + bundled());
   REQUIRE(c.exit_status == 0);
   CHECK_THAT(c.out, Contains("LOO"));
-  CHECK_THAT(c.out, Contains("0.0565"));  // the pooled seed-to-seed SD of τ/σ
+  // The pooled seed-to-seed SD of τ/σ, from the check runs' seeds 2 and 3 (45 dof), by hand:
+  const auto sd =
+      run_command("sqlite3 " + source_path("examples/emulator/stores/opalinski-2016-check.sqlite") +
+                  " \"SELECT json_extract(parameters_json, '$.sweep.point'), json_extract(parameters_json, "
+                  "'$.cell.normal-stress-Pa'), json_extract(p.value, '$.gamma_dot_per_s'), "
+                  "json_extract(p.value, '$.ratio') FROM simulations, json_each(result_json, '$.points') p\"");
+  std::map<std::string, std::vector<double>> groups;
+  std::istringstream rows(sd.out);
+  for (std::string row; std::getline(rows, row);) {
+    const auto bar = row.rfind('|');
+    groups[row.substr(0, bar)].push_back(std::stod(row.substr(bar + 1)));
+  }
+  double ss = 0;
+  std::size_t dof = 0;
+  for (const auto& [key, ratios] : groups) {
+    double mean = 0;
+    for (double x : ratios) mean += x / static_cast<double>(ratios.size());
+    for (double x : ratios) ss += (x - mean) * (x - mean);
+    dof += ratios.size() - 1;
+  }
+  CHECK(dof == 45);
+  CHECK_THAT(c.out, Contains(fmt_sd(std::sqrt(ss / static_cast<double>(dof)))));
 }
 
 TEST_CASE(
