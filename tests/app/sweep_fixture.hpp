@@ -26,7 +26,7 @@ inline std::filesystem::path write_file(const std::filesystem::path& path, const
 }
 
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / (name + "-" + std::to_string(::getpid()));
+  auto dir = std::filesystem::path(RHEO_BINARY_DIR) / "test-output" / (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
