@@ -102,7 +102,9 @@ TEST_CASE("rheo sweep --refine stores the suggested runs once and writes their d
   REQUIRE(runs.size() == 2);
   std::set<double> stored_mu, suggested_mu;
   for (const auto& [key, run] : runs) {
-    CHECK(run.parameters["sweep"]["name"] == "refine small-lhs-30");
+    // The refinement is named after the emulator's own design (its provenance).
+    CHECK(run.parameters["sweep"]["name"] ==
+          "refine " + nlohmann::json::parse(slurp(bundled()))["provenance"]["design"].get<std::string>());
     CHECK(run.parameters["sweep"]["design"] == "points");
     CHECK(run.parameters["numerics"]["seed"] == 1001);
     CHECK(run.parameters["cell"]["particles"] == 160);
