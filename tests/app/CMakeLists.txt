@@ -17,6 +17,9 @@ rheo_add_test(test_cli_effects_long SOURCES test_cli_effects_long.cpp LIBS nlohm
 add_dependencies(test_cli_effects_long rheo)
 rheo_add_test(test_cli_calibrate SOURCES test_cli_calibrate.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_calibrate rheo)
+rheo_add_test(test_cli_emulator_stores SOURCES test_cli_emulator_stores.cpp LIBS nlohmann_json::nlohmann_json
+              LABEL slow)
+add_dependencies(test_cli_emulator_stores rheo)
 rheo_add_test(test_cli_sweep SOURCES test_cli_sweep.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_sweep rheo)
 rheo_add_test(test_cli_sweep_refine SOURCES test_cli_sweep_refine.cpp LIBS nlohmann_json::nlohmann_json)
