@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include "forcelog/detail/line_reader.hpp"
 #include "forcelog/detail/memory.hpp"
 #include "forcelog/detail/numbers.hpp"
+#include "forcelog/detail/separators.hpp"
 #include "profile/rig_profile.hpp"
 
 namespace rheo::forcelog {
@@ -423,6 +425,14 @@ class Parser {
   // nullptr for what row() has to judge.
   template <bool Raw>
   const char* fast_row(const char* p, const char* const end) {
+    if constexpr (Raw) {
+      if (end - p >= 64) {
+        const auto separators = detail::separators64(p);
+        if (separators.newlines != 0) {
+          return indexed_row(p, end, separators);
+        }
+      }
+    }
     const std::size_t row = block_.rows;
     const std::size_t n = columns_.size();
     for (std::size_t c = 0; c < n; ++c) {
@@ -487,6 +497,79 @@ class Parser {
       return nullptr;
     }
     return Raw ? p : end;
+  }
+
+  // fast_row for a row that ends within the 64 bytes at `line` (its line end is among
+  // `separators.newlines`), [line, end) being the input from there on: each field's bounds come
+  // from the separator masks, so no field waits for the one before it to be parsed, and each field
+  // is then read as fast_row reads it and must end exactly at its bound. It takes and refuses the
+  // same rows as fast_row's field-by-field path: tests/forcelog/test_fast_read.cpp holds both, on
+  // short rows and long ones, mutated at random, to the errors and values of the old reader.
+  const char* indexed_row(const char* const line, const char* const end, const detail::Separators& separators) {
+    const std::size_t row = block_.rows;
+    const std::size_t n = columns_.size();
+    const auto newline = static_cast<unsigned>(std::countr_zero(separators.newlines));
+    std::uint64_t commas = separators.commas & ((std::uint64_t{1} << newline) - 1);
+    const char* const row_end = line + newline;  // the '\n'
+    const char* const last_end = newline > 0 && row_end[-1] == '\r' ? row_end - 1 : row_end;
+    const char* p = line;
+    for (std::size_t c = 0; c < n; ++c) {
+      // A wrong field count (too few commas here, too many after the loop) is row()'s to name.
+      if (c + 1 < n && commas == 0) {
+        return nullptr;
+      }
+      const char* field_end = last_end;
+      if (c + 1 < n) {
+        field_end = line + std::countr_zero(commas);
+        commas &= commas - 1;
+      }
+      const Column& column = columns_[c];
+      switch (column.kind) {
+        case Kind::number:
+          if (detail::scan_number(p, end, column.values[row]) != field_end) {
+            return nullptr;
+          }
+          break;
+        case Kind::numeric_text: {
+          double unused = 0;
+          if (detail::scan_number(p, end, unused) != field_end) {
+            return nullptr;
+          }
+          fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+          break;
+        }
+        case Kind::phase: {
+          const auto phase = field_end - p == 4 ? phase_at(p) : std::nullopt;
+          if (!phase) {
+            return nullptr;
+          }
+          block_.phase[row] = *phase;
+          break;
+        }
+        case Kind::rep: {
+          std::uint64_t rep = 0;
+          if (detail::read_digits(p, end, rep) != field_end || field_end - p > 9 || rep < 1) {
+            return nullptr;
+          }
+          block_.rep[row] = static_cast<std::int32_t>(rep);
+          break;
+        }
+        case Kind::text: {
+          std::string_view text(p, static_cast<std::size_t>(field_end - p));
+          if (!text.empty() &&
+              (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
+            text = trim(text);
+          }
+          fields_[c] = text;
+          break;
+        }
+      }
+      p = field_end + 1;
+    }
+    if (commas != 0 || (rows_ > 0 && !(columns_[time_column_].values[row] > last_t_s_))) {
+      return nullptr;
+    }
+    return row_end + 1;
   }
 
   // A text field at p: up to the next ',' (or, when Raw, line end), trimmed as split() trims.

@@ -231,12 +231,36 @@ TEST_CASE("a generated log reads exactly as the old reader read it, through a st
 }
 
 TEST_CASE("the fast reader fails and skips exactly as the old one on mutated logs", "[forcelog][errors]") {
+  // Rows of full-precision numbers (longer than 64 bytes: the field-by-field path) and rows of
+  // short ones, as a DAQ writes them (under 64 bytes: the path that finds the separators first).
+  const bool short_rows = GENERATE(false, true);
   std::ostringstream out;
   ForceLog base = rheo::test::generated_log(60, 9);
-  for (std::size_t i = 0; i < base.rows(); ++i) base.Fn_N[i] = std::round(base.Fn_N[i] * 1000) / 1000;  // short numbers
+  const auto rounded = [](double v) { return std::round(v * 1000) / 1000; };
+  for (std::size_t i = 0; i < base.rows(); ++i) {
+    base.Fn_N[i] = rounded(base.Fn_N[i]);
+    if (short_rows) {
+      base.t_s[i] = rounded(0.02 * static_cast<double>(i));
+      for (auto* column : {&base.Ft_N, &base.delta_mm, &base.n_rpm, &base.setpoint_rpm})
+        (*column)[i] = rounded((*column)[i]);
+    }
+  }
+  if (short_rows) {
+    std::vector<std::string> freq, comment;
+    for (std::size_t i = 0; i < base.rows(); ++i) {
+      freq.push_back(detail::shortest(rounded(base.setpoint_rpm[i] * 2 * 19.6 / 60)));
+      comment.emplace_back(base.extra[1].second[i]);
+    }
+    base.extra = {{"drive_freq_hz", freq}, {"comment", comment}};
+  }
   write_forcelog(base, out);
   const std::string good = out.str();
-  std::mt19937 random(2027);
+  if (short_rows) {
+    const auto last_row = good.substr(good.rfind('\n', good.size() - 2) + 1);
+    INFO(last_row);
+    REQUIRE(last_row.size() < 64);
+  }
+  std::mt19937 random(short_rows ? 2028 : 2027);
   const std::string alphabet = ",\n\r#: .-+eE0123456789abcnaifworktdl\t";
   for (int trial = 0; trial < 400; ++trial) {
     std::string text = good;
