@@ -38,11 +38,22 @@ void ContactLaw::find_direct_parts() {
   direct_ = hertz_ != nullptr && tsuji_ != nullptr && mindlin_ != nullptr && coulomb_ != nullptr;
 }
 
+bool ContactLaw::paper_law_with_rolling_eq16() const {
+  return direct_ && parts_.size() == 5 && dynamic_cast<const RollingSlipEq16*>(parts_[4].get()) != nullptr;
+}
+
 ContactLaw::PaperLawConstants ContactLaw::paper_law_constants() const {
   if (!direct_) throw std::logic_error("contact law: not the paper's four parts");
   // The same products as HertzNormal, TsujiDamping and MindlinTangential form in apply().
-  return {4.0 / 3.0 * hertz_->elastic().youngs_eff_Pa, tsuji_->alpha() * tsuji_->stiffness_sqrt(),
-          8.0 * mindlin_->elastic().shear_eff_Pa, coulomb_->friction()};
+  PaperLawConstants c{4.0 / 3.0 * hertz_->elastic().youngs_eff_Pa, tsuji_->alpha() * tsuji_->stiffness_sqrt(),
+                      8.0 * mindlin_->elastic().shear_eff_Pa, coulomb_->friction()};
+  if (paper_law_with_rolling_eq16()) {
+    // ... and RollingSlipEq16's first product, 8 G* (its own elastic pair).
+    const auto* rolling = dynamic_cast<const RollingSlipEq16*>(parts_[4].get());
+    c.rolling_Pa = 8.0 * rolling->elastic().shear_eff_Pa;
+    c.rolling_friction = rolling->rolling_friction();
+  }
+  return c;
 }
 
 double ContactLaw::critical_time_step_s(const ContactScale& scale, std::string* limiting_part) const {

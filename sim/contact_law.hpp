@@ -41,11 +41,16 @@ class ContactLaw {
   // one fused kernel over blocks of contacts (DemSystem), with these constants, operation for
   // operation as the parts' apply() (the same results bit for bit).
   bool paper_law_only() const { return direct_ && parts_.size() == 4; }
+  // ... or those four and the paper's rolling rule (RollingSlipEq16) after them, the law of the
+  // paper's Table 2 material: the same kernel with the rolling spring in it.
+  bool paper_law_with_rolling_eq16() const;
   struct PaperLawConstants {
-    double hertz_Pa;         // 4/3 E*
-    double damping_sqrt_Pa;  // sqrt(2) alpha(e) sqrt(4/3 E*)
-    double mindlin_Pa;       // 8 G*
-    double friction;         // mu
+    double hertz_Pa;              // 4/3 E*
+    double damping_sqrt_Pa;       // sqrt(2) alpha(e) sqrt(4/3 E*)
+    double mindlin_Pa;            // 8 G*
+    double friction;              // mu
+    double rolling_Pa = 0;        // 8 G* of the rolling spring (paper_law_with_rolling_eq16)
+    double rolling_friction = 0;  // mu_rol
   };
   PaperLawConstants paper_law_constants() const;
   // Whether any part uses ContactHistory::extra (the step copies those slots only then).

@@ -122,6 +122,8 @@ class RollingSlipEq16 final : public ContactPart {
   ContactStage stage() const override { return ContactStage::rolling; }
   void apply(const ContactGeometry& c, ContactHistory& h, ContactForce& f) const override;
   double critical_time_step_s(const ContactScale& scale) const override;
+  const ElasticPair& elastic() const { return elastic_; }
+  double rolling_friction() const { return rolling_friction_; }
 
  private:
   ElasticPair elastic_;

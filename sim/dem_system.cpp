@@ -64,7 +64,8 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
     else
       flow_runs_.emplace_back(k, k + 1);
   }
-  paper_law_ = law_.paper_law_only();
+  paper_rolling_ = law_.paper_law_with_rolling_eq16();
+  paper_law_ = law_.paper_law_only() || paper_rolling_;
   if (paper_law_) paper_ = law_.paper_law_constants();
 }
 
@@ -373,7 +374,8 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
 // the list of those that touch (so that the law itself has no branch a random packing would
 // mispredict), the law on that list as straight-line arithmetic with selects (which the compiler
 // vectorises: two square roots and a division per contact), and the forces added in pair order.
-template <bool add_in_place>
+// With `rolling`, RollingSlipEq16 follows the four, operation for operation as its apply() too.
+template <bool add_in_place, bool rolling>
 void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
   constexpr std::size_t block = 64;
   Particles& p = particles_;
@@ -389,6 +391,7 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
   const PairIndex* const pairs = pairs_.data();
   const double* const touch_m = touch_m_.data();
   double* const tangential_history = tangential_force_N_.data();
+  double* const rolling_history = rolling_moment_Nm_.data();
   std::uint8_t* const touching = touching_.data();
   const double length = box_.length_x_m, half = 0.5 * length;
   const bool periodic = box_.periodic_x;
@@ -401,6 +404,7 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
   alignas(64) double fx_b[block], fy_b[block], torque_i_b[block], torque_j_b[block];
   // Flags as doubles (1 or 0): a loop of one element width is what the compiler vectorises.
   alignas(64) double bad_b[block], touch_now_b[block];
+  alignas(64) double spin_difference_b[block], rolling_b[block];
   std::uint32_t contact_b[block];
   for (std::size_t start = begin; start < end; start += block) {
     const std::size_t n = std::min(block, end - start);
@@ -422,6 +426,7 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
       contacts += candidate ? 1 : 0;
       if (!candidate) {
         tangential_history[k] = 0;
+        if constexpr (rolling) rolling_history[k] = 0;
         touching[k] = 0;
         if constexpr (!add_in_place) pair_forces_[k] = PairForce{0, 0, 0, 0};
       }
@@ -442,6 +447,10 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
       vn_y_b[c] = vy[pr.i] - vy[pr.j];
       spin_sum_b[c] = radius[pr.i] * spin[pr.i] + radius[pr.j] * spin[pr.j];
       history_b[c] = tangential_history[k];
+      if constexpr (rolling) {
+        spin_difference_b[c] = spin[pr.i] - spin[pr.j];
+        rolling_b[c] = rolling_history[k];
+      }
     }
     // 4. The law: no branch, every contact alike (an overlap <= 0 after the square root gives
     // zero force and history, as ContactLaw::evaluate).
@@ -476,13 +485,26 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
       fy_b[c] = normal_force * ny + tangential * nx;
       // Lever arms to the contact point, r - overlap/2 (as LAMMPS pair granular).
       const double half_overlap = 0.5 * (pressed ? overlap : 0.0);
-      torque_i_b[c] = -(ri - half_overlap) * tangential + 0.0;
-      torque_j_b[c] = -(rj - half_overlap) * tangential - 0.0;
+      double moment = 0.0;
+      if constexpr (rolling) {
+        // The paper's Eq. 16 in our reading (RollingSlipEq16): a rolling spring k_r = 8 G* a R*^2
+        // loaded by the relative spin, slipping at mu_rol R* |F_n|.
+        const double k_r = law.rolling_Pa * a * radius_eff_b[c] * radius_eff_b[c];
+        const double rolling_limit = law.rolling_friction * radius_eff_b[c] * std::abs(normal);
+        const double rolling_spring = rolling_b[c] - k_r * spin_difference_b[c] * dt;
+        const double rolling_limited = std::copysign(rolling_limit, rolling_spring);
+        const double held = std::abs(rolling_spring) > rolling_limit ? rolling_limited : rolling_spring;
+        rolling_b[c] = pressed ? held : 0.0;
+        moment = 0.0 + rolling_b[c];
+      }
+      torque_i_b[c] = -(ri - half_overlap) * tangential + moment;
+      torque_j_b[c] = -(rj - half_overlap) * tangential - moment;
     }
     // 5. Results in pair order.
     for (std::size_t c = 0; c < contacts; ++c) {
       const std::size_t k = start + contact_b[c];
       tangential_history[k] = history_b[c];
+      if constexpr (rolling) rolling_history[k] = rolling_b[c];
       touching[k] = touch_now_b[c] != 0 ? 1 : 0;
       if (bad_b[c] != 0) keep_smallest(first_blow_up_, k);
       if constexpr (add_in_place) {
@@ -525,7 +547,7 @@ void DemSystem::add_pair_forces_in_pair_order() {
   std::fill(p.torque_Nm.begin(), p.torque_Nm.end(), 0.0);
   const std::size_t pair_count = pairs_.size();
   if (paper_law_) {
-    paper_law_forces<true>(0, pair_count);
+    fused_law_forces<true>(0, pair_count);
     return;
   }
   for (std::size_t k = 0; k < pair_count; ++k) {
@@ -544,7 +566,7 @@ void DemSystem::add_pair_forces_in_pair_order() {
 // Several threads, the first half: every pair's force into its own slot (pairs [first, last)).
 void DemSystem::store_pair_forces(std::size_t first, std::size_t last) {
   if (paper_law_) {
-    paper_law_forces<false>(first, last);
+    fused_law_forces<false>(first, last);
     return;
   }
   for (std::size_t k = first; k < last; ++k)

@@ -61,6 +61,8 @@ class DemSystem {
   std::uint64_t steps() const { return steps_; }
   std::uint64_t neighbour_builds() const { return builds_; }
   const std::vector<PairIndex>& pairs() const { return pairs_; }
+  // Whether the step evaluates the law with the fused kernel (paper_law_forces) or part by part.
+  bool uses_fused_law() const { return paper_law_; }
   bool touching(std::size_t pair) const { return touching_[pair] != 0; }
   ContactHistory history(std::size_t pair) const;
   const ContactLaw& law() const { return law_; }
@@ -77,10 +79,18 @@ class DemSystem {
   void find_neighbours();
   void compute_contact_forces();
   bool pair_force(std::size_t k, PairForce& out);
-  // The paper's law (ContactLaw::paper_law_only) fused over pairs [begin, end), in blocks: with
-  // add_in_place the forces are added to the grains in pair order, otherwise stored per pair.
-  template <bool add_in_place>
+  // The paper's law (ContactLaw::paper_law_only; with `rolling`, paper_law_with_rolling_eq16)
+  // fused over pairs [begin, end), in blocks: with add_in_place the forces are added to the grains
+  // in pair order, otherwise stored per pair.
+  template <bool add_in_place, bool rolling>
   void paper_law_forces(std::size_t begin, std::size_t end);
+  template <bool add_in_place>
+  void fused_law_forces(std::size_t begin, std::size_t end) {
+    if (paper_rolling_)
+      paper_law_forces<add_in_place, true>(begin, end);
+    else
+      paper_law_forces<add_in_place, false>(begin, end);
+  }
   void add_pair_forces_in_pair_order();
   void store_pair_forces(std::size_t first, std::size_t last);
   void gather_pair_forces(std::size_t first, std::size_t last);
@@ -105,7 +115,8 @@ class DemSystem {
   std::vector<double> touch_m_, radius_eff_m_, mass_eff_kg_, mass_eff_sqrt_, rolling_inertia_kgm2_;
   std::vector<double> tangential_force_N_, rolling_moment_Nm_;
   std::vector<std::array<double, 4>> history_extra_;
-  bool paper_law_ = false;
+  bool paper_law_ = false;      // the fused kernel evaluates the law ...
+  bool paper_rolling_ = false;  // ... with the rolling spring of Eq. 16 in it
   ContactLaw::PaperLawConstants paper_{};
   std::vector<PairForce> pair_forces_;  // with several threads: each pair's force, then gathered
   std::vector<std::uint8_t> touching_;

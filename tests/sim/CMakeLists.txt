@@ -9,3 +9,4 @@ rheo_add_test(sim_momentum_balance_test SOURCES momentum_balance_test.cpp LIBS r
 rheo_add_test(sim_spin_up_test SOURCES spin_up_test.cpp LIBS rheo::sim LABEL slow)
 rheo_add_test(sim_se_scatter_test SOURCES se_scatter_test.cpp LIBS rheo::sim LABEL slow)
 rheo_add_test(sim_inertial_mapping_test SOURCES inertial_mapping_test.cpp LIBS rheo::sim LABEL slow)
+rheo_add_test(sim_fused_law_test SOURCES fused_law_test.cpp LIBS rheo::sim)
