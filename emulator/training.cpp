@@ -145,8 +145,10 @@ TrainingSet training_from_records(const std::vector<std::pair<nlohmann::json, nl
 }
 
 TrainingSet read_training(const std::string& db_path) {
+  // Read only: a training store is often a file committed to the repository (the bundled
+  // emulator's), which reading must not change.
   store::OpenOptions options;
-  options.must_exist = true;
+  options.read_only = true;
   auto db = store::Store::open(db_path, options);
   std::vector<std::pair<nlohmann::json, nlohmann::json>> records;
   std::vector<std::int64_t> ids;

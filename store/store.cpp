@@ -263,7 +263,7 @@ struct Store::Impl {
     }
   }
 
-  void migrate() {
+  void migrate(bool read_only) {
     int current = 0;
     if (db.tableExists("schema_version")) {
       SQLite::Statement q(db, "SELECT version FROM schema_version");
@@ -282,6 +282,13 @@ struct Store::Impl {
     if (current > target) {
       throw StoreError(name, "written by a newer rheo (schema version " + std::to_string(current) +
                                  "); this rheo reads up to version " + std::to_string(target));
+    }
+    if (read_only && current < target) {
+      throw StoreError(name, "schema version " + std::to_string(current) + ", and this rheo needs version " +
+                                 std::to_string(target) +
+                                 ", which it cannot migrate to while reading only: open the store once with a "
+                                 "command that may write to it (rheo runs --db FILE migrates it), or copy it somewhere "
+                                 "writable");
     }
     for (const auto& step : detail::migrations()) {
       if (step.version <= current) {
@@ -314,10 +321,10 @@ struct Store::Impl {
 namespace {
 
 int open_flags(const std::filesystem::path& file, const OpenOptions& options) {
-  if (options.must_exist && !std::filesystem::exists(file)) {
+  if ((options.must_exist || options.read_only) && !std::filesystem::exists(file)) {
     throw StoreError(file.string(), "no such store (expected an existing rheo database file)");
   }
-  return SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
+  return options.read_only ? SQLite::OPEN_READONLY : SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE;
 }
 
 const std::string& insert_stop_sql() {
@@ -338,8 +345,10 @@ Store Store::open(const std::filesystem::path& file, const OpenOptions& options)
   try {
     impl = std::make_unique<Impl>(file, flags);
     auto& db = impl->db;
-    db.exec("PRAGMA journal_mode = WAL");
-    db.exec(options.sync_full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+    if (!options.read_only) {
+      db.exec("PRAGMA journal_mode = WAL");
+      db.exec(options.sync_full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+    }
     db.exec("PRAGMA foreign_keys = ON");
     db.setBusyTimeout(5000);
     if (options.max_size_bytes) {
@@ -350,7 +359,7 @@ Store Store::open(const std::filesystem::path& file, const OpenOptions& options)
   } catch (const SQLite::Exception& e) {
     throw StoreError(file.string(), std::string("cannot open as a SQLite database: ") + e.what());
   }
-  impl->migrate();
+  impl->migrate(options.read_only);
   try {
     impl->insert_block.emplace(impl->db, detail::insert_sql(detail::sample_blocks_table, {"stream_id", "payload"}));
   } catch (const SQLite::Exception& e) {

@@ -37,6 +37,12 @@ struct OpenOptions {
   bool sync_full = true;
   // Refuse to create a file that does not exist (e.g. `rheo runs` on a mistyped path).
   bool must_exist = false;
+  // Open an existing store for reading only (SQLITE_OPEN_READONLY; implies must_exist): the file
+  // is left byte for byte, its journal mode is not switched to WAL, and a store in rollback-journal
+  // mode gets no -wal or -shm file beside it, so a store committed to a repository can be read
+  // from a read-only checkout without showing up as changed. A store of an older schema is
+  // refused (it cannot be migrated without writing). Every write fails with a StoreError.
+  bool read_only = false;
   // A quota: the store refuses to grow beyond about this size, exactly as on a full disk
   // (StoreFullError). Tests use it to fill the "disk" without filling the machine's.
   // (The {} lets designated initialisers leave it out without -Wmissing-field-initializers.)

@@ -25,7 +25,7 @@ std::vector<MergedSource> merge_simulations(const std::vector<std::filesystem::p
     std::error_code ec;
     if (std::filesystem::equivalent(file, into.file(), ec))
       throw store::StoreError(file.string(), "is the store merged into; name each source once and --into another file");
-    auto source = store::Store::open(file, {.sync_full = true, .must_exist = true});
+    auto source = store::Store::open(file, {.sync_full = true, .must_exist = true, .read_only = true});
     const auto c = source.counts();
     if (c.runs + c.reductions + c.fits + c.diagnoses > 0)
       throw store::StoreError(file.string(),
