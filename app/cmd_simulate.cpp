@@ -147,14 +147,16 @@ void run_simulate(const SimulateArgs& args) {
                         {"particles", particles},
                         {"flow_particles", cell.flow_particles()},
                         {"threads", config.numerics.threads},
+                        {"simd", sim::to_string(cell.dem().simd())},
                         {"kappa", kappa},
                         {"time_step_s", cell.time_step_s()},
                         {"gamma_dot_per_s", args.rates.front()},
                         {"software_version", software_version()}};
     std::cout << fmt::format(
         "{} steps of {} particles in {:.3f} s wall, {:.3f} s CPU: {:.4g} particle-steps/s "
-        "({:.4g} per CPU second) on {} thread(s)\n",
-        *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads);
+        "({:.4g} per CPU second) on {} thread(s), contact kernel {}\n",
+        *args.steps, particles, wall_s, timing.cpu_s, rate, per_cpu_s, config.numerics.threads,
+        sim::to_string(cell.dem().simd()));
     if (!args.json_path.empty()) write_json(args.json_path, j);
     return;
   }
@@ -246,6 +248,9 @@ void add_simulate_commands(CLI::App& rheo) {
   simulate->add_option("--particles", args->overrides.particles, "number of flowing grains");
   simulate->add_option("--seed", args->overrides.seed, "random seed (recorded)");
   simulate->add_option("--threads", args->overrides.threads, "OpenMP threads");
+  simulate->add_option("--simd", args->overrides.simd,
+                       "the contact kernel's instruction set: auto (the widest this CPU has) | baseline | avx2 | "
+                       "avx512; every one gives the same results bit for bit");
   simulate->add_option("--steady-count", args->overrides.steady_count, "successive values that must agree (paper: 10)");
   simulate->add_option("--rolling-model", args->overrides.rolling_model, "eq16 | ai_a | ai_c | none");
   simulate->add_option("--spin-up", args->overrides.spin_up,

@@ -107,6 +107,16 @@ void apply_overrides(const ConfigOverrides& o, SimulationConfig& config, const s
   if (o.steady_count) config.protocol.steady_count = *o.steady_count;
   if (o.rolling_model) config.material.rolling_model = *o.rolling_model;
   if (o.spin_up) config.protocol.spin_up = *o.spin_up;
+  if (o.simd) {
+    const auto simd = parse_simd(*o.simd);
+    if (!simd)
+      throw InputError({source, 0, field_prefix + "simd"},
+                       "expected auto, baseline, avx2 or avx512, got '" + *o.simd + "'");
+    if (!simd_supported(*simd))
+      throw InputError({source, 0, field_prefix + "simd"}, "this CPU cannot run the contact kernel with " + *o.simd +
+                                                               "; expected auto, baseline or a level it has");
+    config.numerics.simd = *simd;
+  }
   if (o.extra_parts) config.material.extra_parts = *o.extra_parts;
   if (o.force) config.numerics.force = true;
   if (o.kappa) {

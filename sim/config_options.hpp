@@ -33,6 +33,7 @@ struct ConfigOverrides {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> rolling_model;
   std::optional<std::string> spin_up;
+  std::optional<std::string> simd;  // "auto", "baseline", "avx2", "avx512"
   std::optional<std::vector<std::string>> extra_parts;
   bool force = false;
   std::optional<double> kappa;      // choose the stiffness scale that gives this kappa

@@ -64,6 +64,9 @@ DemSystem::DemSystem(Particles particles, Box box, ContactLaw law, DemOptions op
     else
       flow_runs_.emplace_back(k, k + 1);
   }
+  if (!simd_supported(options_.simd))
+    throw std::invalid_argument("DemSystem: this CPU cannot run the contact kernel with " + to_string(options_.simd));
+  simd_ = options_.simd == Simd::automatic ? widest_simd() : options_.simd;
   paper_rolling_ = law_.paper_law_with_rolling_eq16();
   paper_law_ = law_.paper_law_only() || paper_rolling_;
   if (paper_law_) paper_ = law_.paper_law_constants();
@@ -376,7 +379,7 @@ inline __attribute__((always_inline)) bool DemSystem::pair_force(std::size_t k, 
 // vectorises: two square roots and a division per contact), and the forces added in pair order.
 // With `rolling`, RollingSlipEq16 follows the four, operation for operation as its apply() too.
 template <bool add_in_place, bool rolling>
-void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline void DemSystem::paper_law_blocks(std::size_t begin, std::size_t end) {
   constexpr std::size_t block = 64;
   Particles& p = particles_;
   const double* const x = p.x_m.data();
@@ -519,6 +522,49 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
         pair_forces_[k] = PairForce{fx_b[c], fy_b[c], torque_i_b[c], torque_j_b[c]};
       }
     }
+  }
+}
+
+// The kernel compiled three times, for the baseline and for AVX2 and AVX-512F (the law's loop is
+// vectorised four and eight doubles wide there instead of two); the target attributes make GCC
+// compile the inlined body for that instruction set, and paper_law_forces picks one by simd_.
+template <bool add_in_place, bool rolling>
+void DemSystem::paper_law_blocks_baseline(std::size_t begin, std::size_t end) {
+  paper_law_blocks<add_in_place, rolling>(begin, end);
+}
+#if defined(__x86_64__)
+template <bool add_in_place, bool rolling>
+__attribute__((target("avx2"))) void DemSystem::paper_law_blocks_avx2(std::size_t begin, std::size_t end) {
+  paper_law_blocks<add_in_place, rolling>(begin, end);
+}
+template <bool add_in_place, bool rolling>
+__attribute__((target("avx512f"))) void DemSystem::paper_law_blocks_avx512(std::size_t begin, std::size_t end) {
+  paper_law_blocks<add_in_place, rolling>(begin, end);
+}
+#else
+template <bool add_in_place, bool rolling>
+void DemSystem::paper_law_blocks_avx2(std::size_t begin, std::size_t end) {
+  paper_law_blocks<add_in_place, rolling>(begin, end);
+}
+template <bool add_in_place, bool rolling>
+void DemSystem::paper_law_blocks_avx512(std::size_t begin, std::size_t end) {
+  paper_law_blocks<add_in_place, rolling>(begin, end);
+}
+#endif
+
+template <bool add_in_place, bool rolling>
+void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
+  switch (simd_) {
+    case Simd::avx512:
+      paper_law_blocks_avx512<add_in_place, rolling>(begin, end);
+      return;
+    case Simd::avx2:
+      paper_law_blocks_avx2<add_in_place, rolling>(begin, end);
+      return;
+    case Simd::automatic:
+    case Simd::baseline:
+      paper_law_blocks_baseline<add_in_place, rolling>(begin, end);
+      return;
   }
 }
 

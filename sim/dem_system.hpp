@@ -15,6 +15,7 @@
 #include "sim/neighbour_grid.hpp"
 #include "sim/particle_parts.hpp"
 #include "sim/particles.hpp"
+#include "sim/simd.hpp"
 
 namespace rheo::sim {
 
@@ -37,6 +38,7 @@ struct DemOptions {
   double skin_m = 0;
   double max_overlap_fraction = 0.05;
   int threads = 1;
+  Simd simd = Simd::automatic;  // a level the CPU lacks is refused (std::invalid_argument)
 };
 
 class DemSystem {
@@ -63,6 +65,8 @@ class DemSystem {
   const std::vector<PairIndex>& pairs() const { return pairs_; }
   // Whether the step evaluates the law with the fused kernel (paper_law_forces) or part by part.
   bool uses_fused_law() const { return paper_law_; }
+  // The instruction set the fused kernel runs with (never automatic).
+  Simd simd() const { return simd_; }
   bool touching(std::size_t pair) const { return touching_[pair] != 0; }
   ContactHistory history(std::size_t pair) const;
   const ContactLaw& law() const { return law_; }
@@ -83,7 +87,16 @@ class DemSystem {
   // fused over pairs [begin, end), in blocks: with add_in_place the forces are added to the grains
   // in pair order, otherwise stored per pair.
   template <bool add_in_place, bool rolling>
-  void paper_law_forces(std::size_t begin, std::size_t end);
+  void paper_law_forces(std::size_t begin, std::size_t end);  // the dispatch on simd_
+  // The kernel itself (inlined into each of the three below, each compiled for its target).
+  template <bool add_in_place, bool rolling>
+  void paper_law_blocks(std::size_t begin, std::size_t end);
+  template <bool add_in_place, bool rolling>
+  void paper_law_blocks_baseline(std::size_t begin, std::size_t end);
+  template <bool add_in_place, bool rolling>
+  void paper_law_blocks_avx2(std::size_t begin, std::size_t end);
+  template <bool add_in_place, bool rolling>
+  void paper_law_blocks_avx512(std::size_t begin, std::size_t end);
   template <bool add_in_place>
   void fused_law_forces(std::size_t begin, std::size_t end) {
     if (paper_rolling_)
@@ -117,6 +130,7 @@ class DemSystem {
   std::vector<std::array<double, 4>> history_extra_;
   bool paper_law_ = false;      // the fused kernel evaluates the law ...
   bool paper_rolling_ = false;  // ... with the rolling spring of Eq. 16 in it
+  Simd simd_ = Simd::baseline;
   ContactLaw::PaperLawConstants paper_{};
   std::vector<PairForce> pair_forces_;  // with several threads: each pair's force, then gathered
   std::vector<std::uint8_t> touching_;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/simd.hpp"
+
 namespace rheo::sim {
 
 struct Material {
@@ -76,6 +78,7 @@ struct Numerics {
   double max_overlap_fraction = 0.05;  // blow-up: overlap beyond this fraction of the smaller radius
   std::uint64_t seed = 1;
   int threads = 1;
+  Simd simd = Simd::automatic;  // the contact kernel's instruction set (the same results at every level)
 };
 
 // The shear test: preparation, then each rate until steady.

@@ -134,6 +134,7 @@ void ShearCell::build() {
   options.skin_m = n.skin_fraction * d_mean;
   options.max_overlap_fraction = n.max_overlap_fraction;
   options.threads = n.threads;
+  options.simd = n.simd;
   dem_ = std::make_unique<DemSystem>(std::move(p), Box{length_m_, true}, std::move(law), options);
   auto gravity = std::make_unique<Gravity>(c.gravity_m_s2);
   gravity_ = gravity.get();

@@ -27,6 +27,10 @@ while [ "$pass" -le "$passes" ]; do
     # shellcheck disable=SC2086
     "$rheo" simulate $common --threads $threads --steps "$steps" --json "$out/ours_t${threads}_p$pass.json"
   done
+  # One thread with the contact kernel compiled for the x86-64 baseline (SSE2) instead of the
+  # widest instruction set this CPU has (the default): what the wider vectors give.
+  # shellcheck disable=SC2086
+  "$rheo" simulate $common --threads 1 --simd baseline --steps "$steps" --json "$out/ours_t1_baseline_p$pass.json"
   # The same with threads that sleep instead of spinning at the barriers (see docs/dem.md).
   # shellcheck disable=SC2086
   OMP_WAIT_POLICY=passive "$rheo" simulate $common --threads 2 --steps "$steps" --json "$out/ours_t2_passive_p$pass.json"
@@ -43,15 +47,22 @@ rows = []
 for p in range(1, passes + 1):
     seconds, n_steps, atoms = open(f"{out}/lammps_loop_p{p}.txt").read().split()
     lammps = int(n_steps) * int(atoms) / float(seconds)
-    one, two, passive = (json.load(open(f"{out}/{name}_p{p}.json")) for name in ("ours_t1", "ours_t2", "ours_t2_passive"))
-    rows.append((lammps, one["particle_steps_per_s"], two["particle_steps_per_s"], passive["particle_steps_per_s"]))
-print("| pass | LAMMPS 1 core | ours 1 thread | ours 2 threads | 2 threads passive | ours / LAMMPS | 2 / 1 thread | passive 2 / 1 |")
-print("|---|---|---|---|---|---|---|---|")
-for p, (l, o1, o2, op) in enumerate(rows, 1):
-    print(f"| {p} | {l:.3g} | {o1:.3g} | {o2:.3g} | {op:.3g} | {o1 / l:.2f} x | {o2 / o1:.2f} x | {op / o1:.2f} x |")
+    one, two, passive, base = (json.load(open(f"{out}/{name}_p{p}.json"))
+                               for name in ("ours_t1", "ours_t2", "ours_t2_passive", "ours_t1_baseline"))
+    kernel = one.get("simd", "?")
+    rows.append((lammps, one["particle_steps_per_s"], two["particle_steps_per_s"], passive["particle_steps_per_s"],
+                 base["particle_steps_per_s"]))
+print(f"(ours: contact kernel {kernel}; 'baseline kernel' = the same on 1 thread with --simd baseline)")
+print("| pass | LAMMPS 1 core | ours 1 thread | ours 2 threads | 2 threads passive | 1 thread, baseline kernel "
+      "| ours / LAMMPS | 2 / 1 thread | passive 2 / 1 | baseline kernel / LAMMPS |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for p, (l, o1, o2, op, b) in enumerate(rows, 1):
+    print(f"| {p} | {l:.3g} | {o1:.3g} | {o2:.3g} | {op:.3g} | {b:.3g} | {o1 / l:.2f} x | {o2 / o1:.2f} x "
+          f"| {op / o1:.2f} x | {b / l:.2f} x |")
 med = lambda v: statistics.median(v)
-print(f"median of {passes} passes: ours 1 thread / LAMMPS 1 core {med([o1 / l for l, o1, _, _ in rows]):.2f} x; "
-      f"2 / 1 thread {med([o2 / o1 for _, o1, o2, _ in rows]):.2f} x (passive {med([op / o1 for _, o1, _, op in rows]):.2f} x)")
+print(f"median of {passes} passes: ours 1 thread / LAMMPS 1 core {med([r[1] / r[0] for r in rows]):.2f} x "
+      f"(baseline kernel {med([r[4] / r[0] for r in rows]):.2f} x); "
+      f"2 / 1 thread {med([r[2] / r[1] for r in rows]):.2f} x (passive {med([r[3] / r[1] for r in rows]):.2f} x)")
 PY
 if [ "${FULL_CURVE:-0}" = 1 ]; then
   echo "load before the full curve: $(cat /proc/loadavg)"

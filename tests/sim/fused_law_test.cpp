@@ -1,7 +1,8 @@
 // The fused kernel of the paper's law (DemSystem::paper_law_forces) against the parts' own apply()
 // (ContactLaw::evaluate, the path every other law takes): the same grains, the same steps, the same
 // results bit for bit, with and without the paper's rolling rule (RollingSlipEq16), on one thread
-// and on two.
+// and on two, and with the kernel compiled for each instruction set this CPU runs (baseline, AVX2,
+// AVX-512F: the levels it lacks are skipped and said so).
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cstdint>
@@ -51,7 +52,7 @@ struct Run {
   std::vector<double> tangential, rolling;
 };
 
-Run run(double rolling_friction, bool through_parts, int threads) {
+Run run(double rolling_friction, bool through_parts, int threads, Simd simd = Simd::baseline) {
   Material m;
   m.shear_modulus_Pa = 1e8;
   m.rolling_friction = rolling_friction;
@@ -61,6 +62,7 @@ Run run(double rolling_friction, bool through_parts, int threads) {
   o.time_step_s = 2e-9;
   o.skin_m = 1e-5;
   o.threads = threads;
+  o.simd = simd;
   DemSystem dem(pressed_grains(), Box{14 * 1.99e-4, true}, build_contact_law(m), o);
   for (int s = 0; s < 400; ++s) dem.step();
   Run out{dem.uses_fused_law(), dem.particles(), {}, {}};
@@ -94,11 +96,17 @@ TEST_CASE("the fused kernel gives the parts' results bit for bit, with the rolli
           "[sim][contact]") {
   register_contact_part("test_inert", [](const Material&) { return std::make_unique<InertPart>(); });
   const int threads = GENERATE(1, 2);
-  INFO("threads " << threads);
+  const Simd simd = GENERATE(Simd::baseline, Simd::avx2, Simd::avx512);
+  INFO("threads " << threads << ", kernel for " << to_string(simd));
+  if (!simd_supported(simd)) {
+    WARN("this CPU lacks " << to_string(simd) << ": that kernel is not tested here");
+    CHECK_THROWS_AS(run(0.3, false, threads, simd), std::invalid_argument);
+    return;
+  }
   for (const double rolling_friction : {0.0, 0.3}) {
     INFO("mu_rol " << rolling_friction);
-    const Run fused = run(rolling_friction, false, threads);
-    const Run parts = run(rolling_friction, true, threads);
+    const Run fused = run(rolling_friction, false, threads, simd);
+    const Run parts = run(rolling_friction, true, threads, simd);
     REQUIRE(fused.fused);
     REQUIRE_FALSE(parts.fused);
     check_same(fused, parts);
@@ -107,9 +115,27 @@ TEST_CASE("the fused kernel gives the parts' results bit for bit, with the rolli
     for (const double moment : fused.rolling) loaded += moment != 0 ? 1 : 0;
     if (rolling_friction > 0) {
       CHECK(loaded > 100);
-      CHECK_FALSE(same_bits(fused.particles.spin_rad_s, run(0.0, false, threads).particles.spin_rad_s));
+      CHECK_FALSE(same_bits(fused.particles.spin_rad_s, run(0.0, false, threads, simd).particles.spin_rad_s));
     } else {
       CHECK(loaded == 0);
     }
   }
+}
+
+TEST_CASE("the kernel picked for this CPU is its widest, and reports what it runs", "[sim][contact]") {
+  DemOptions o;
+  o.time_step_s = 1e-9;
+  o.skin_m = 1e-6;
+  const DemSystem dem(pressed_grains(), Box{14 * 1.99e-4, true}, build_contact_law(Material{}), o);
+  const Simd widest =
+      simd_supported(Simd::avx512) ? Simd::avx512 : (simd_supported(Simd::avx2) ? Simd::avx2 : Simd::baseline);
+  CHECK(dem.simd() == widest);
+  CHECK(simd_supported(Simd::baseline));
+}
+
+TEST_CASE("kernel levels read back by name, and a level that is not one is refused", "[sim][contact]") {
+  for (const Simd s : {Simd::automatic, Simd::baseline, Simd::avx2, Simd::avx512}) CHECK(parse_simd(to_string(s)) == s);
+  CHECK(parse_simd("auto") == Simd::automatic);
+  CHECK_FALSE(parse_simd("avx9").has_value());
+  CHECK_FALSE(parse_simd("").has_value());
 }
