@@ -54,6 +54,25 @@ inline std::string text_of(const std::string& dom, const std::string& id) {
   return std::regex_search(dom, match, pattern) ? match[1].str() : std::string("(missing)");
 }
 
+// The DOM of `url` once the page has taken in the server's hello and at least one frame (its
+// "messages-count" is 2 or more; the server sends the hello at once and its first frame one frame
+// interval later, in real time), trying up to `attempts` times. Why: --virtual-time-budget runs
+// the page's clock ahead whenever nothing is pending, and a WebSocket that is open but waiting for
+// the server's next frame is not pending, so on a busy machine the dump can come before the first
+// frame (seen 22 Dec 2026: the connection "live", every field still empty). A page that never
+// takes in a frame still fails, after the last attempt, on the values the caller checks.
+inline std::string dump_dom_with_feed(const std::string& url, const fs::path& profile_dir, int attempts = 3) {
+  std::string dom;
+  for (int attempt = 1; attempt <= attempts; ++attempt) {
+    dom = run_chromium(fmt::format("--virtual-time-budget=4000 --dump-dom {}", url), profile_dir);
+    const auto messages = text_of(dom, "messages-count");
+    if (messages.size() > 1 || (messages.size() == 1 && messages[0] >= '2' && messages[0] <= '9')) break;
+    std::cout << "note  attempt " << attempt << ": the page had taken in no frame of the feed when Chromium dumped it"
+              << (attempt < attempts ? "; again\n" : "\n");
+  }
+  return dom;
+}
+
 // Width and height from a PNG's IHDR chunk, or 0 x 0 if it is not a PNG.
 inline std::pair<unsigned, unsigned> png_size(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

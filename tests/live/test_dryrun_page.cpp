@@ -51,8 +51,7 @@ int main() {
   check(run_feed.points_published() == 4,
         fmt::format("{} points published (2 speeds x 2 repetitions)", run_feed.points_published()));
 
-  const auto dom = run_chromium(fmt::format("--virtual-time-budget=4000 --dump-dom {}", view.url()),
-                                out_dir / "chromium-profile-dryrun");
+  const auto dom = dump_dom_with_feed(view.url(), out_dir / "chromium-profile-dryrun");
   std::ofstream(out_dir / "dryrun-page-dom.html") << dom;
   check(text_of(dom, "phase") == "done", "phase shows " + text_of(dom, "phase"));
   check(text_of(dom, "rep") == "2 / 2", "repetition shows " + text_of(dom, "rep"));

@@ -52,8 +52,7 @@ int main() {
   WebView view(feed, 0);
   std::cout << "live page at " << view.url() << " with " << points << " reduced points published\n";
 
-  const auto dom = run_chromium(fmt::format("--virtual-time-budget=4000 --dump-dom {}", view.url()),
-                                out_dir / "chromium-profile-dom");
+  const auto dom = dump_dom_with_feed(view.url(), out_dir / "chromium-profile-dom");
   std::ofstream(out_dir / "page-dom.html") << dom;
   check(text_of(dom, "fn-latest") == "0.40", "F_n shows " + text_of(dom, "fn-latest") + " N");
   check(text_of(dom, "ft-latest") == "0.37", "F_t shows " + text_of(dom, "ft-latest") + " N");
