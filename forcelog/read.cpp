@@ -436,45 +436,10 @@ class Parser {
     const std::size_t row = block_.rows;
     const std::size_t n = columns_.size();
     for (std::size_t c = 0; c < n; ++c) {
-      const Column& column = columns_[c];
-      const char* field_end = nullptr;
-      switch (column.kind) {
-        case Kind::number:
-          field_end = detail::scan_number(p, end, column.values[row]);
-          if (field_end == nullptr) {
-            return nullptr;
-          }
-          break;
-        case Kind::numeric_text: {
-          double unused = 0;
-          field_end = detail::scan_number(p, end, unused);
-          if (field_end == nullptr) {
-            return nullptr;
-          }
-          fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
-          break;
-        }
-        case Kind::phase: {
-          const auto phase = end - p >= 4 ? phase_at(p) : std::nullopt;
-          if (!phase) {
-            return nullptr;
-          }
-          block_.phase[row] = *phase;
-          field_end = p + 4;
-          break;
-        }
-        case Kind::rep: {
-          std::uint64_t rep = 0;
-          field_end = detail::read_digits(p, end, rep);
-          if (field_end - p > 9 || rep < 1) {  // also no digits at all
-            return nullptr;
-          }
-          block_.rep[row] = static_cast<std::int32_t>(rep);
-          break;
-        }
-        case Kind::text:
-          field_end = text_field<Raw>(p, end, fields_[c]);
-          break;
+      const char* field_end =
+          columns_[c].kind == Kind::text ? text_field<Raw>(p, end, fields_[c]) : typed_field(c, p, end, row);
+      if (field_end == nullptr) {
+        return nullptr;
       }
       if (c + 1 < n) {
         if (field_end == end || *field_end != ',') {
@@ -523,46 +488,10 @@ class Parser {
         field_end = line + std::countr_zero(commas);
         commas &= commas - 1;
       }
-      const Column& column = columns_[c];
-      switch (column.kind) {
-        case Kind::number:
-          if (detail::scan_number(p, end, column.values[row]) != field_end) {
-            return nullptr;
-          }
-          break;
-        case Kind::numeric_text: {
-          double unused = 0;
-          if (detail::scan_number(p, end, unused) != field_end) {
-            return nullptr;
-          }
-          fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
-          break;
-        }
-        case Kind::phase: {
-          const auto phase = field_end - p == 4 ? phase_at(p) : std::nullopt;
-          if (!phase) {
-            return nullptr;
-          }
-          block_.phase[row] = *phase;
-          break;
-        }
-        case Kind::rep: {
-          std::uint64_t rep = 0;
-          if (detail::read_digits(p, end, rep) != field_end || field_end - p > 9 || rep < 1) {
-            return nullptr;
-          }
-          block_.rep[row] = static_cast<std::int32_t>(rep);
-          break;
-        }
-        case Kind::text: {
-          std::string_view text(p, static_cast<std::size_t>(field_end - p));
-          if (!text.empty() &&
-              (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
-            text = trim(text);
-          }
-          fields_[c] = text;
-          break;
-        }
+      if (columns_[c].kind == Kind::text) {
+        fields_[c] = without_blanks(std::string_view(p, static_cast<std::size_t>(field_end - p)));
+      } else if (typed_field(c, p, end, row) != field_end) {
+        return nullptr;
       }
       p = field_end + 1;
     }
@@ -570,6 +499,48 @@ class Parser {
       return nullptr;
     }
     return row_end + 1;
+  }
+
+  // Field c of the block's next row, starting at p in [p, end), when its column is not text: read
+  // and stored, and where it ends returned (nullptr for what row() has to judge). Both fast paths
+  // read their fields with it; fast_row's field-by-field path then wants a separator there,
+  // indexed_row the bound its masks gave.
+  [[gnu::always_inline]] const char* typed_field(std::size_t c, const char* p, const char* const end, std::size_t row) {
+    const Column& column = columns_[c];
+    switch (column.kind) {
+      case Kind::number:
+        return detail::scan_number(p, end, column.values[row]);
+      case Kind::numeric_text: {
+        double unused = 0;
+        const char* const field_end = detail::scan_number(p, end, unused);
+        if (field_end != nullptr) fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+        return field_end;
+      }
+      case Kind::phase: {
+        const auto phase = end - p >= 4 ? phase_at(p) : std::nullopt;
+        if (!phase) return nullptr;
+        block_.phase[row] = *phase;
+        return p + 4;
+      }
+      case Kind::rep: {
+        std::uint64_t rep = 0;
+        const char* const field_end = detail::read_digits(p, end, rep);
+        if (field_end - p > 9 || rep < 1) return nullptr;  // also no digits at all
+        block_.rep[row] = static_cast<std::int32_t>(rep);
+        return field_end;
+      }
+      case Kind::text:
+        break;
+    }
+    return nullptr;
+  }
+
+  // A text field as split() leaves it: blanks around it trimmed (the test first, since few have any).
+  static std::string_view without_blanks(std::string_view text) {
+    if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
+      return trim(text);
+    }
+    return text;
   }
 
   // A text field at p: up to the next ',' (or, when Raw, line end), trimmed as split() trims.
@@ -590,9 +561,7 @@ class Parser {
       field_end = comma != nullptr ? comma : end;
       text = std::string_view(p, static_cast<std::size_t>(field_end - p));
     }
-    if (!text.empty() && (text.front() == ' ' || text.front() == '\t' || text.back() == ' ' || text.back() == '\t')) {
-      text = trim(text);
-    }
+    text = without_blanks(text);
     return field_end;
   }
 

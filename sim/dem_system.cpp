@@ -526,31 +526,26 @@ template <bool add_in_place, bool rolling>
 }
 
 // The kernel compiled three times, for the baseline and for AVX2 and AVX-512F (the law's loop is
-// vectorised four and eight doubles wide there instead of two); the target attributes make GCC
+// vectorised four and eight doubles wide there instead of two): the target attribute makes GCC
 // compile the inlined body for that instruction set, and paper_law_forces picks one by simd_.
-template <bool add_in_place, bool rolling>
-void DemSystem::paper_law_blocks_baseline(std::size_t begin, std::size_t end) {
-  paper_law_blocks<add_in_place, rolling>(begin, end);
-}
+// Elsewhere than x86-64 there is no such target, and both are the baseline (simd_supported
+// refuses them there anyway).
 #if defined(__x86_64__)
-template <bool add_in_place, bool rolling>
-__attribute__((target("avx2"))) void DemSystem::paper_law_blocks_avx2(std::size_t begin, std::size_t end) {
-  paper_law_blocks<add_in_place, rolling>(begin, end);
-}
-template <bool add_in_place, bool rolling>
-__attribute__((target("avx512f"))) void DemSystem::paper_law_blocks_avx512(std::size_t begin, std::size_t end) {
-  paper_law_blocks<add_in_place, rolling>(begin, end);
-}
+#define RHEO_KERNEL_TARGET(isa) __attribute__((target(isa)))
 #else
+#define RHEO_KERNEL_TARGET(isa)
+#endif
 template <bool add_in_place, bool rolling>
+RHEO_KERNEL_TARGET("avx2")
 void DemSystem::paper_law_blocks_avx2(std::size_t begin, std::size_t end) {
   paper_law_blocks<add_in_place, rolling>(begin, end);
 }
 template <bool add_in_place, bool rolling>
+RHEO_KERNEL_TARGET("avx512f")
 void DemSystem::paper_law_blocks_avx512(std::size_t begin, std::size_t end) {
   paper_law_blocks<add_in_place, rolling>(begin, end);
 }
-#endif
+#undef RHEO_KERNEL_TARGET
 
 template <bool add_in_place, bool rolling>
 void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
@@ -563,7 +558,7 @@ void DemSystem::paper_law_forces(std::size_t begin, std::size_t end) {
       return;
     case Simd::automatic:
     case Simd::baseline:
-      paper_law_blocks_baseline<add_in_place, rolling>(begin, end);
+      paper_law_blocks<add_in_place, rolling>(begin, end);
       return;
   }
 }

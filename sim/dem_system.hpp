@@ -88,11 +88,10 @@ class DemSystem {
   // in pair order, otherwise stored per pair.
   template <bool add_in_place, bool rolling>
   void paper_law_forces(std::size_t begin, std::size_t end);  // the dispatch on simd_
-  // The kernel itself (inlined into each of the three below, each compiled for its target).
+  // The kernel itself (inlined into the dispatch for the baseline and into each of the two below,
+  // each compiled for its target).
   template <bool add_in_place, bool rolling>
   void paper_law_blocks(std::size_t begin, std::size_t end);
-  template <bool add_in_place, bool rolling>
-  void paper_law_blocks_baseline(std::size_t begin, std::size_t end);
   template <bool add_in_place, bool rolling>
   void paper_law_blocks_avx2(std::size_t begin, std::size_t end);
   template <bool add_in_place, bool rolling>
