@@ -237,6 +237,7 @@ struct VisitPair {
   int fill = 0;  // log * 1000 + repetition
   double ratio_a = 0, ratio_b = 0, delta_a_mm = 0, delta_b_mm = 0;
   double gamma_a = 0, gamma_b = 0, sigma_a = 0, sigma_b = 0;  // each visit's γ̇ (1/s) and σ_n (Pa)
+  double t_a_s = 0, tare_t_a_s = 0;                           // recording a: the steady window's centre and its tare's
 };
 
 std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const Hidden& a, const Hidden& b,
@@ -269,7 +270,9 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
       pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio,
                        ra.segments[va.segment_index].delta_mm.mean, rb.segments[vb.segment_index].delta_mm.mean,
                        va.stresses.gamma_dot_per_s, vb.stresses.gamma_dot_per_s, va.stresses.sigma_Pa,
-                       vb.stresses.sigma_Pa});
+                       vb.stresses.sigma_Pa,
+                       0.5 * (ra.segments[va.segment_index].steady_begin_s + ra.segments[va.segment_index].t_end_s),
+                       va.tare.t_mid_s});
     }
   }
   return pairs;
@@ -334,13 +337,45 @@ std::vector<double> without_at_own_rate(const std::vector<VisitPair>& pairs, con
   return out;
 }
 
+// A random walk of both load cells' zeros (variance s² per second each, independent) as visit
+// covariance: visit i reads the zero's increment W(t_i) − W(T_i) between its window and its tare,
+// and two increments of a Brownian motion covary by s² times the signed overlap of their
+// intervals. Through Eqs. 1 and 3 an F_t increment moves τ/σ by ∂(τ/σ)/∂F_t = k/σ, an F_n one by
+// −(τ/σ)/(σ A).
+void add_zero_walk(const std::vector<VisitPair>& pairs, const std::vector<double>& ratio,
+                   const profile::RigProfile& rig, double walk_N2_per_s, Eigen::MatrixXd& cov) {
+  const double k_Pa_per_N = reduction::shear_stress_Pa(rig.geometry, 1.0, 0.0);  // Eq. 3 per newton of F_t
+  const double area_m2 = reduction::annulus_area_m2(rig.geometry);
+  const auto n = static_cast<Eigen::Index>(pairs.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& a = pairs[static_cast<std::size_t>(i)];
+    const double ka_t = k_Pa_per_N / a.sigma_a, ka_n = ratio[static_cast<std::size_t>(i)] / (a.sigma_a * area_m2);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto& b = pairs[static_cast<std::size_t>(j)];
+      const double lo = std::max(std::min(a.t_a_s, a.tare_t_a_s), std::min(b.t_a_s, b.tare_t_a_s));
+      const double hi = std::min(std::max(a.t_a_s, a.tare_t_a_s), std::max(b.t_a_s, b.tare_t_a_s));
+      if (hi <= lo) continue;
+      const double orientation = ((a.t_a_s > a.tare_t_a_s) == (b.t_a_s > b.tare_t_a_s)) ? 1.0 : -1.0;
+      const double kb_t = k_Pa_per_N / b.sigma_a, kb_n = ratio[static_cast<std::size_t>(j)] / (b.sigma_a * area_m2);
+      cov(i, j) += orientation * walk_N2_per_s * (hi - lo) * (ka_t * kb_t + ka_n * kb_n);
+    }
+  }
+}
+
 // The effect's footprint on the reduced visits: each log recorded noise-free with and without it
 // (same seed, same calibration), reduced, compared visit by visit; beyond what calibration and
 // the fills' own levels take up. `ratio` is the largest τ/σ difference after the least-squares
 // calibration e ≈ a + b n (b held to 0.8-1.3); `noncentrality` is Σ(r/σ_visit)² over τ/σ and δ.
-Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, const Calibration& cal,
+//
+// Only the effect's systematic part is footprint: a random part (the drift's random walk) has no
+// form a diagnosis could know in advance, and no fill predicts another's walk, so it counts as
+// what it is to any law, one more correlated noise in Σ, while the recordings keep it.
+Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
                      const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed,
                      const VisitNoise& noise) {
+  Hidden hidden = with_effect;
+  hidden.drift_walk_N_per_sqrt_h = 0;
+  const double walk_N2_per_s = with_effect.drift_walk_N_per_sqrt_h * with_effect.drift_walk_N_per_sqrt_h / 3600;
   LogRecordingOptions clean;
   clean.force_noise_N = 0;
   clean.height_noise_mm = 0;
@@ -378,6 +413,7 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& hidden, c
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j)
         if (pairs[static_cast<std::size_t>(i)].fill == pairs[static_cast<std::size_t>(j)].fill) cov(i, j) += tau * tau;
+    if (walk_N2_per_s > 0) add_zero_walk(pairs, without, rig, walk_N2_per_s, cov);
     Eigen::MatrixXd X(n, 2);
     Eigen::VectorXd y(n);
     for (Eigen::Index i = 0; i < n; ++i) {

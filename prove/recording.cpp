@@ -94,6 +94,11 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   const double d = m.d_mm * 1e-3;
   const double phi_ref = curve.solid_fraction_at(curve.min_rate_per_s());
   Rng rng(seed);
+  // The effect's own randomness (the drift's sign and random walk) draws from a stream of its own:
+  // the instrument's draws differ between a noisy recording and the noise-free one the truth's
+  // footprint is computed from (an outlier visit draws its size only when it happens), so on one
+  // shared stream the case's logs would realise a different walk from the one its truth describes.
+  Rng effect_rng(splitmix64(seed ^ 0xd71f7ULL));
 
   RecordedLog out;
   auto& log = out.log;
@@ -120,7 +125,10 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   double T = m.ambient_C, X = design.moisture_pct, drift_n = 0, drift_t = 0;
   double e_fn = 0, e_ft = 0, e_d = 0;
   double fill_scale = 1, delta_rest = design.bed_height_mm, t_fill = 0;
-  const double drift_sign = rng.uniform() < 0.5 ? -1 : 1;
+  const double drift_sign = effect_rng.uniform() < 0.5 ? -1 : 1;
+  rng.uniform();  // the draw the drift's sign once took here: every other case keeps its recordings
+  constexpr double drift_walk_step_s = 60;
+  double walk_knot_s = 0, walk_t_from = 0, walk_t_to = 0, walk_n_from = 0, walk_n_to = 0;
   const double ar = opt.noise_correlation, ar_innov = std::sqrt(1 - ar * ar);
   std::size_t row = 0;
 
@@ -223,11 +231,20 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
                                  h.drying_rate_per_s * physics::arrhenius_factor(T, m.ambient_C, 40e3), dt);
       }
       if (h.effect == "load_cell_drift") {
-        // Zero drift: a trend plus a random walk, each cell its own (catalogue C15).
-        const double hours = dt / 3600;
-        drift_t += drift_sign * h.drift_N_per_h * hours + h.drift_walk_N_per_sqrt_h * std::sqrt(hours) * rng.normal();
-        drift_n +=
-            0.5 * drift_sign * h.drift_N_per_h * hours + h.drift_walk_N_per_sqrt_h * std::sqrt(hours) * rng.normal();
+        // Zero drift: a trend plus a random walk, each cell its own (catalogue C15: creep and the
+        // zero's temperature coefficient, both slow). The walk takes a step per minute and is
+        // interpolated between, since a thermal zero wanders over minutes, not from sample to sample.
+        const double t_now = static_cast<double>(row) * dt;
+        while (t_now >= walk_knot_s + drift_walk_step_s) {
+          walk_knot_s += drift_walk_step_s;
+          walk_t_from = walk_t_to, walk_n_from = walk_n_to;
+          const double step_sd = h.drift_walk_N_per_sqrt_h * std::sqrt(drift_walk_step_s / 3600);
+          walk_t_to += step_sd * effect_rng.normal();
+          walk_n_to += step_sd * effect_rng.normal();
+        }
+        const double w = (t_now - walk_knot_s) / drift_walk_step_s;
+        drift_t = drift_sign * h.drift_N_per_h * t_now / 3600 + walk_t_from + w * (walk_t_to - walk_t_from);
+        drift_n = 0.5 * drift_sign * h.drift_N_per_h * t_now / 3600 + walk_n_from + w * (walk_n_to - walk_n_from);
       }
       // AR(1)-coloured transducer noise.
       e_fn = ar * e_fn + ar_innov * opt.force_noise_N * rng.normal();

@@ -114,6 +114,14 @@ TEST_CASE("a case is reproducible from its seed and changes with it", "[prove]")
   CHECK(big.truth.identifiable);
   CHECK(big.truth.signal_ratio > 0.01);
   CHECK_THROWS_AS(make_case({"capillary_cohesion", 1, "no_such_design", 9}, curve, rig), std::invalid_argument);
+
+  // A zero that wanders 0.2-0.6 × its trend per √h hides the trend in an hour's run however large
+  // it is: the trend alone moves the visits by far more than their noise, but the walk, which no
+  // fill predicts for another, counts as noise, and against it the trend stays below λ = 25.
+  const auto drift = make_case({"load_cell_drift", 0.5, "drift_check", 9}, curve, rig);
+  CHECK(drift.truth.signal_ratio > 5 * drift.truth.visit_noise_ratio);
+  CHECK(drift.truth.signal_noncentrality < 25);
+  CHECK_FALSE(drift.truth.detectable);
 }
 
 TEST_CASE("write_case keeps the truth in its own file and the logs read back unchanged", "[prove]") {

@@ -233,6 +233,42 @@ TEST_CASE("load-cell drift moves a repeated reference speed with time", "[prove]
   CHECK(std::abs(sum - sum_null) / n == Approx(0.4 * t_sum / n / 3600).margin(0.006));
 }
 
+TEST_CASE("the drift walk is its own random stream and wanders by minutes", "[prove]") {
+  Hidden h = hidden("load_cell_drift");
+  h.drift_N_per_h = 0;
+  h.drift_walk_N_per_sqrt_h = 0.3;
+  auto d = plain_design();
+  const auto curve = test::synthetic_test_curve();
+  const auto rig = test::test_rig();
+  LogRecordingOptions clean;
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.quantise = false;
+  clean.outlier_probability = 0;
+  LogRecordingOptions lumpy = clean;
+  lumpy.outlier_probability = 1;  // every visit draws a lump's size: the instrument's stream moves on
+  const auto a = record_log(d, h, {}, curve, rig, 11, clean), b = record_log(d, h, {}, curve, rig, 11, lumpy);
+  const auto null = record_log(d, hidden("none"), {}, curve, rig, 11, clean);
+  // With the plate lifted no lump acts, so the tares read the same zero walk in both recordings.
+  std::vector<double> walk;
+  for (std::size_t i = 0; i < a.log.rows(); ++i) {
+    if (a.log.phase[i] != forcelog::Phase::tare) continue;
+    CHECK(a.log.Ft_N[i] == b.log.Ft_N[i]);
+    walk.push_back(a.log.Ft_N[i] - null.log.Ft_N[i]);
+  }
+  REQUIRE(walk.size() > 100);
+  // Between knots the walk is a straight line (zero second differences within a minute), and it
+  // does move: a step of 0.3 N/√h × √(1/60 h) = 0.039 N SD per minute.
+  const double first = walk.front(), last = walk.back();
+  CHECK(std::abs(last - first) > 1e-4);
+  int straight = 0;
+  for (std::size_t i = 2; i < walk.size(); ++i)
+    if (std::abs(walk[i] - 2 * walk[i - 1] + walk[i - 2]) < 2e-4) ++straight;
+  CHECK(straight > static_cast<int>(0.8 * static_cast<double>(walk.size())));
+}
+
 TEST_CASE("centrifugal weakening grows as n²", "[prove]") {
   Hidden h = hidden("centrifugal_vibration");
   h.weakening_at_300rpm = 0.05;
