@@ -11,6 +11,7 @@ rheo_library(diagnose STATIC
   json.cpp
   locate.cpp
   model.cpp
-  registry.cpp)
+  registry.cpp
+  tares.cpp)
 target_link_libraries(rheo_diagnose PUBLIC rheo::reduction nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt NLopt::nlopt Eigen3::Eigen Boost::headers)

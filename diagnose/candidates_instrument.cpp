@@ -6,6 +6,7 @@
 #include <map>
 
 #include "diagnose/described_candidate.hpp"
+#include "diagnose/tares.hpp"
 
 namespace rheo::diagnose {
 namespace {
@@ -180,9 +181,14 @@ CandidatePtr load_cell_drift() {
       .signature = "a trend with the time between a visit and its tare, the same at every speed",
       .separating = "a zero reading before and after, a repeated reference speed, and a randomised speed order",
       .plan = "repeat_reference",
+      // The tares bound it: fills tared at the same speeds read how far the zero moved between
+      // them, so a drift faster than that is ruled out, and does not stand in for a law of the
+      // bed whose pattern it shares (c/σ when each load has its own log and the gaps repeat).
       .variants =
-          [](const VisitColumns&) {
-            return std::vector<Variant>{{"linear zero drift", {{"drift_N_per_h", "N/h", -3, 3, false}}}};
+          [](const VisitColumns& v) {
+            double bound = 3;
+            if (const auto shift = zero_shift_between_fills(v)) bound = std::min(bound, shift->rate_bound_N_per_h);
+            return std::vector<Variant>{{"linear zero drift", {{"drift_N_per_h", "N/h", -bound, bound, false}}}};
           },
       .cannot_constrain = [](const VisitColumns& v) -> std::optional<std::string> {
         const auto [lo, hi] = std::minmax_element(v.tare_gap_s.begin(), v.tare_gap_s.end());

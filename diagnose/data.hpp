@@ -24,6 +24,10 @@ struct VisitColumns {
   std::vector<double> elapsed_s, strain;
   std::vector<double> tare_gap_s;                      // window centre minus the matched tare's centre
   std::vector<double> tare_lower_rpm, tare_upper_rpm;  // the tares the match used (equal: same setpoint)
+  // The matched tare as read: F_t (N) and its centre time (s from the log's start), and whether it
+  // is the fill's own tare at the visit's setpoint (not interpolated, not another fill's).
+  std::vector<double> tare_Ft_N, tare_t_s;
+  std::vector<char> tare_own;
   std::vector<double> Ft_variance_N2;
   std::vector<int> log, fill, leg, rep;  // leg: 0 up, 1 down, 2 single; fill = (log, rep)
   std::vector<double> setpoint_rpm;

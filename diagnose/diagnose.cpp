@@ -101,6 +101,9 @@ VisitColumns columns(const DiagnosisInput& in) {
     c.tare_gap_s.push_back(v.t_mid_s - v.tare_t_mid_s);
     c.tare_lower_rpm.push_back(v.tare.interpolated ? v.tare.lower_rpm : v.setpoint_rpm);
     c.tare_upper_rpm.push_back(v.tare.interpolated ? v.tare.upper_rpm : v.setpoint_rpm);
+    c.tare_Ft_N.push_back(v.tare.Ft_N);
+    c.tare_t_s.push_back(v.tare_t_mid_s - (v.t_mid_s - v.elapsed_s));
+    c.tare_own.push_back(v.tare.same_repetition && !v.tare.interpolated ? 1 : 0);
     c.Ft_variance_N2.push_back(v.Ft_variance_N2);
     c.log.push_back(static_cast<int>(v.log_index));
     logs = std::max(logs, v.log_index + 1);

@@ -1,5 +1,5 @@
 rheo_add_test(test_diagnose
-  SOURCES test_baseline.cpp test_model.cpp
+  SOURCES test_baseline.cpp test_model.cpp test_tares.cpp
   LIBS rheo::diagnose)
 # Hundreds of diagnoses over seeds, noise levels and designs: seconds in a release build, but
 # minutes under the sanitizers, so they run in the release suite only.
