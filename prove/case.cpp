@@ -595,8 +595,14 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       p = {{"gap_taper_mm", s}};
     } else if (e == "load_cell_drift") {
       h.drift_N_per_h = s;
-      h.drift_walk_N_per_sqrt_h = s * r.uniform(0.2, 0.6);
-      p = {{"drift_N_per_h", s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
+      // The zero's wander is the room's temperature through the zero's coefficient, whatever the
+      // trend: 0.002-0.01 % FS/K of the 200 N cell (catalogue C15) in a lab whose air wanders by
+      // about a kelvin per √h [E]. (It was 0.2-0.6 × the trend per √h until 22 Dec 2026: a walk
+      // that grew with the trend, and hid it on every design.)
+      h.drift_walk_N_per_sqrt_h = r.uniform(0.004, 0.02);
+      h.drift_sign = r.uniform() < 0.5 ? -1 : 1;
+      // The zero drifts up or down: the truth states the signed rate a diagnosis should find.
+      p = {{"drift_N_per_h", h.drift_sign * s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
     } else if (e == "centrifugal_vibration") {
       h.weakening_at_300rpm = s;
       p = {{"weakening_at_300rpm", s}};

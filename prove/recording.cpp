@@ -94,7 +94,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   const double d = m.d_mm * 1e-3;
   const double phi_ref = curve.solid_fraction_at(curve.min_rate_per_s());
   Rng rng(seed);
-  // The effect's own randomness (the drift's sign and random walk) draws from a stream of its own:
+  // The effect's own randomness (the drift's random walk) draws from a stream of its own:
   // the instrument's draws differ between a noisy recording and the noise-free one the truth's
   // footprint is computed from (an outlier visit draws its size only when it happens), so on one
   // shared stream the case's logs would realise a different walk from the one its truth describes.
@@ -125,7 +125,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   double T = m.ambient_C, X = design.moisture_pct, drift_n = 0, drift_t = 0;
   double e_fn = 0, e_ft = 0, e_d = 0;
   double fill_scale = 1, delta_rest = design.bed_height_mm, t_fill = 0;
-  const double drift_sign = effect_rng.uniform() < 0.5 ? -1 : 1;
+  const double drift_sign = h.drift_sign < 0 ? -1 : 1;
   rng.uniform();  // the draw the drift's sign once took here: every other case keeps its recordings
   constexpr double drift_walk_step_s = 60;
   double walk_knot_s = 0, walk_t_from = 0, walk_t_to = 0, walk_n_from = 0, walk_n_to = 0;

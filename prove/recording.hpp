@@ -73,7 +73,8 @@ struct Hidden {
   double taper_mm = 0;
   bool radial_integral = false;
   // C15 load-cell drift
-  double drift_N_per_h = 0;
+  double drift_N_per_h = 0;  // the trend's size; its direction is drift_sign
+  double drift_sign = 1;
   double drift_walk_N_per_sqrt_h = 0;
   // C16 centrifugal / vibration weakening
   double weakening_at_300rpm = 0;

@@ -64,7 +64,11 @@ CaseScore score_case(const Truth& truth, const nlohmann::json& diagnosis) {
   if (truth.expected.empty()) s.acceptable = s.right;
   if (truth.effect != "none" && s.verdict == "effect" && s.right && diagnosis.contains("parameters")) {
     s.estimate = parameter_value(diagnosis["parameters"], truth.size_parameter);
-    if (s.estimate && truth.size != 0) s.relative_error = std::abs(*s.estimate - truth.size) / std::abs(truth.size);
+    // The truth's own value of the parameter where it states one (signed: a drift runs up or
+    // down), else the size.
+    const auto stated = truth.parameters.find(truth.size_parameter);
+    const double truth_value = stated != truth.parameters.end() ? stated->second : truth.size;
+    if (s.estimate && truth_value != 0) s.relative_error = std::abs(*s.estimate - truth_value) / std::abs(truth_value);
   }
   return s;
 }

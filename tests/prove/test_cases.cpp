@@ -115,13 +115,16 @@ TEST_CASE("a case is reproducible from its seed and changes with it", "[prove]")
   CHECK(big.truth.signal_ratio > 0.01);
   CHECK_THROWS_AS(make_case({"capillary_cohesion", 1, "no_such_design", 9}, curve, rig), std::invalid_argument);
 
-  // A zero that wanders 0.2-0.6 × its trend per √h hides the trend in an hour's run however large
-  // it is: the trend alone moves the visits by far more than their noise, but the walk, which no
-  // fill predicts for another, counts as noise, and against it the trend stays below λ = 25.
+  // A drift at the top of its range on the drift check: found through its own zero's wander (the
+  // room's temperature through the cell's coefficient, 0.004-0.02 N/√h, counted as noise).
   const auto drift = make_case({"load_cell_drift", 0.5, "drift_check", 9}, curve, rig);
-  CHECK(drift.truth.signal_ratio > 5 * drift.truth.visit_noise_ratio);
-  CHECK(drift.truth.signal_noncentrality < 25);
-  CHECK_FALSE(drift.truth.detectable);
+  const double walk = drift.truth.parameters.at("drift_walk_N_per_sqrt_h");
+  CHECK(walk >= 0.004);
+  CHECK(walk <= 0.02);
+  CHECK(drift.truth.detectable);
+  CHECK(drift.truth.identifiable);
+  // One fill swept up once cannot tell a drift from a rate law: the same drift is below the limit.
+  CHECK_FALSE(make_case({"load_cell_drift", 0.5, "single_rep_up", 9}, curve, rig).truth.detectable);
 }
 
 TEST_CASE("write_case keeps the truth in its own file and the logs read back unchanged", "[prove]") {
