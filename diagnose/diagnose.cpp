@@ -41,6 +41,12 @@ constexpr double isolated_outlier_robust_sd = 4.5;
 // τ/σ) to be named: below it, it is smaller than the rig's repeatability from fill to fill and
 // no lab decision would change.
 constexpr double minimum_footprint = 0.002;
+// ... or by half that where the evidence is more than twice the naming threshold: an effect below
+// the fill-to-fill repeatability but far beyond anything the noise makes. The null cases' spurious
+// laws reached ΔBIC −20 at such footprints (seal friction with tares first and last, heating on a
+// plain sweep; rheo prove --effects none, seeds 7-9), a frictional heating of 3 K at −45.
+constexpr double minimum_footprint_strong = 0.001;
+constexpr double strong_evidence_bic = -30;
 // ... or the predicted bed height by this much (RMS, mm): the visit scatter floor of the height
 // (model.hpp), below which a height change is the LVDT's resolution, not the bed [E].
 constexpr double minimum_height_footprint_mm = 0.003;
@@ -200,13 +206,16 @@ std::vector<char> screen_outliers(const VisitColumns& v, std::vector<std::string
 }
 
 // Outliers the repetitions cannot vote on (two fills, or one): a visit far from the calibrated
-// baseline, in units of the robust SD of all residuals, whose repetitions at the same setpoint are
-// not off the same way. A systematic effect is in every repetition and is never removed.
+// baseline with its fill's offset, in units of the robust SD of all such residuals, whose
+// repetitions at the same setpoint are not off the same way. A systematic effect is in every
+// repetition and is never removed. (The fill's offset is taken off first: two fills a few
+// thousandths apart would otherwise set the scale, and hide a lump five times the visit scatter.)
 void screen_isolated_outliers(const VisitColumns& v, const GlsFit& base, std::vector<char>& use,
                               std::vector<std::string>& notes) {
   std::vector<double> r(v.size()), a;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    r[i] = v.ratio[i] - base.fitted[i];
+    const auto fill = static_cast<std::size_t>(v.fill[i]);
+    r[i] = v.ratio[i] - base.fitted[i] - (fill < base.fill_offset.size() ? base.fill_offset[fill] : 0.0);
     if (use[i]) a.push_back(std::abs(r[i]));
   }
   if (a.size() < 8) return;
@@ -262,10 +271,10 @@ FitSummary summary(const VisitColumns& v, const ModelFit& f, const std::vector<c
 }
 
 struct Tried {
-  const Candidate* candidate;
-  ModelFit fit;
+  const Candidate* candidate = nullptr;
+  ModelFit fit{};
   bool constrained = true;
-  std::string why_not;
+  std::string why_not{};
   double delta_bic = 0;
   double footprint = 0;            // RMS change of the calibrated prediction, τ/σ
   double height_footprint_mm = 0;  // RMS change of the predicted bed height
@@ -276,15 +285,38 @@ struct Tried {
   // the baseline's same error: below 1, it predicts what it was not shown.
   double heldout_share = 1;
   bool supported = false;
+  std::string at_range_edge{};  // the parameter whose fit ran to the end of its physical range, if any
   bool material() const {
-    return footprint >= minimum_footprint || height_footprint_mm >= minimum_height_footprint_mm ||
-           speed_footprint >= minimum_speed_footprint;
+    return footprint >= minimum_footprint ||
+           (footprint >= minimum_footprint_strong && delta_bic <= strong_evidence_bic) ||
+           height_footprint_mm >= minimum_height_footprint_mm || speed_footprint >= minimum_speed_footprint;
   }
   // Whether its law touches τ/σ or the bed height at all (a law that does not leaves it unchanged
   // to rounding; the thresholds are far below any noise).
   bool moves_ratio() const { return footprint > 1e-6; }
   bool moves_height() const { return height_footprint_mm > 1e-6; }
 };
+
+// A law of one parameter whose fit runs to the end of its physical range does not explain the
+// residual: the data ask for more than the physics allows (a drive slipping by 40 % of its speed,
+// to follow two lumps at one speed), and what it fits is something else. (With two or more, a fit
+// at one end is often a ridge: a drying whose rate and depth only show as their ratio runs the
+// depth to its end and the time with it, and explains the data well.) The parameter's name, or
+// nothing.
+std::string at_range_edge(const ModelFit& f) {
+  constexpr double edge_share = 1e-3;  // of the range (of its logarithm on a log scale)
+  if (f.specs.size() != 1) return {};
+  for (std::size_t k = 0; k < f.specs.size() && k < f.theta.size(); ++k) {
+    const auto& spec = f.specs[k];
+    const double x = f.theta[k];
+    const bool log_scale = spec.log_scale && spec.low > 0 && x > 0;
+    const double lo = log_scale ? std::log(spec.low) : spec.low, hi = log_scale ? std::log(spec.high) : spec.high;
+    const double at = log_scale ? std::log(x) : x;
+    if (!(hi > lo)) continue;
+    if (std::min(at - lo, hi - at) < edge_share * (hi - lo)) return spec.name;
+  }
+  return {};
+}
 
 // Two laws are rival explanations only where both move the same measurement. One that moves only
 // τ/σ and one that moves only the bed height explain different residuals: both can be true at once
@@ -346,7 +378,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
 
   std::vector<Tried> tried;
   for (const auto& c : candidates()) {
-    Tried t{c.get(), {}, true, "", 0, 0, 0, 0, 0, 1, false};
+    Tried t;
+    t.candidate = c.get();
     if (auto why = c->cannot_constrain(v)) {
       t.constrained = false;
       t.why_not = *why;
@@ -397,7 +430,8 @@ Diagnosis diagnose(const DiagnosisInput& input) {
         t.heldout_share = std::min(t.heldout_share, share(t.height_heldout_mm, base_height_heldout));
       }
     }
-    t.supported = t.delta_bic <= name_threshold_bic && predicts;
+    t.at_range_edge = at_range_edge(t.fit);
+    t.supported = t.delta_bic <= name_threshold_bic && predicts && t.at_range_edge.empty();
     tried.push_back(std::move(t));
   }
   std::vector<Tried*> supported;
@@ -428,12 +462,12 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
   // would only be fitting the noise harder).
   if (!supported.empty() && !supported.front()->material()) {
-    notes.push_back(
-        fmt::format("the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
-                    "below the {:.3f} that a fill-to-fill repeatability allows, and the cell speed by {:.1f} %, "
-                    "within the drive's {:.0f} %: not named",
-                    supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint,
-                    100 * supported.front()->speed_footprint, 100 * minimum_speed_footprint));
+    notes.push_back(fmt::format(
+        "the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
+        "below the {:.3f} that a fill-to-fill repeatability allows (or {:.3f} with ΔBIC ≤ {:g}), and the "
+        "cell speed by {:.1f} %, within the drive's {:.0f} %: not named",
+        supported.front()->candidate->id(), supported.front()->footprint, minimum_footprint, minimum_footprint_strong,
+        strong_evidence_bic, 100 * supported.front()->speed_footprint, 100 * minimum_speed_footprint));
     for (auto* t : supported) t->supported = false;
     supported.clear();
   }

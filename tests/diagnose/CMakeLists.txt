@@ -12,3 +12,8 @@ rheo_add_test(test_diagnose_generated
   SOURCES test_diagnose_generated.cpp
   LIBS rheo::diagnose rheo::prove rheo::reduction rheo::profile
   LABEL slow)
+# Cases of the blind proof that once went wrong, drawn and diagnosed as `rheo prove` does.
+rheo_add_test(test_diagnose_proof_cases
+  SOURCES test_diagnose_proof_cases.cpp
+  LIBS rheo::diagnose rheo::prove rheo::reduction rheo::profile
+  LABEL slow)

@@ -1,0 +1,74 @@
+// Two cases of the blind proof, drawn exactly as `rheo prove` draws them (prove::draw_cases and
+// make_case on the bundled DEM curve), diagnosed as it diagnoses them. Each once went wrong.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <string>
+
+#include "diagnose/diagnosis.hpp"
+#include "profile/rig_profile.hpp"
+#include "prove/case.hpp"
+#include "prove/curve.hpp"
+#include "reduction/visits.hpp"
+
+using namespace rheo;
+
+namespace {
+
+const std::string curve_file = std::string(RHEO_SOURCE_DIR) + "/examples/dem-opalinski-2016-14pct.json";
+
+nlohmann::json curve_json() {
+  std::ifstream in(curve_file);
+  return nlohmann::json::parse(in);
+}
+
+// Case `number` (1-based, as in the proof's folders) of `rheo prove --cases N --seed S [--effects E]`.
+diagnose::Diagnosis proof_case(int cases, std::uint64_t seed, const std::vector<std::string>& effects, int number,
+                               prove::Truth* truth = nullptr) {
+  const auto rig = profile::load_profile(std::string(RHEO_SOURCE_DIR) + "/hw-profiles/opalinski-2016.toml");
+  const auto specs = prove::draw_cases(cases, seed, effects);
+  const auto c = prove::make_case(specs.at(static_cast<std::size_t>(number - 1)),
+                                  prove::bed_curve_from_json(curve_json(), curve_file), rig);
+  if (truth) *truth = c.truth;
+  std::vector<profile::RigProfile> rigs(c.logs.size(), rig);
+  reduction::ReduceOptions options;
+  options.skip_unsteady = true;
+  diagnose::DiagnosisInput in;
+  in.visits = reduction::reduce_visits(c.logs, rigs, options);
+  in.rigs = rigs;
+  in.curves = {diagnose::simulated_curve_from_json(curve_json(), curve_file)};
+  for (const auto& log : c.logs) {
+    in.log_sources.push_back(log.source);
+    if (const auto* after = log.find_metadata("moisture_after_pct"))
+      in.log_metadata_moisture_after[log.source] = *after;
+  }
+  return diagnose::diagnose(in);
+}
+
+}  // namespace
+
+TEST_CASE("a null case with lumps at one speed in two of three fills names no motor slip", "[diagnose]") {
+  // rheo prove --cases 100 --seed 11 --effects none, case 14: tares first and last only, lumps at
+  // 10 rpm in fills 2 and 3. Motor slip followed them with its slip at the top of its range (3 rpm
+  // per N, the cell 40 % slower than recorded) and was named, the worst answer a null can get.
+  prove::Truth truth;
+  const auto d = proof_case(100, 11, {"none"}, 14, &truth);
+  REQUIRE(truth.effect == "none");
+  REQUIRE(truth.outlier_visits.size() >= 2);
+  CHECK(d.verdict == "none");
+}
+
+TEST_CASE("a frictional heating of 3 K beside a lump is named", "[diagnose]") {
+  // rheo prove --cases 120 --seed 2026, case 59: τ/σ falls by 0.0012 per K on a heating check.
+  // The lump (fill 2, 75 rpm down) set the outlier screen's scale while the two fills' offsets were
+  // in it, and stayed in; the heating's footprint (0.0012 RMS) is under the 0.002 floor but its
+  // evidence (ΔBIC −45) is three times the naming threshold.
+  prove::Truth truth;
+  const auto d = proof_case(120, 2026, {}, 59, &truth);
+  REQUIRE(truth.effect == "frictional_heating");
+  REQUIRE(d.verdict == "effect");
+  REQUIRE_FALSE(d.effects.empty());
+  CHECK(d.effects.front() == "frictional_heating");
+  REQUIRE(truth.outlier_visits.size() == 1);
+  CHECK(std::count(d.visit_used.begin(), d.visit_used.end(), 0) == 1);  // the lump, left out
+}
