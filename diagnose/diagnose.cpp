@@ -305,17 +305,13 @@ struct Tried {
 // nothing.
 std::string at_range_edge(const ModelFit& f) {
   constexpr double edge_share = 1e-3;  // of the range (of its logarithm on a log scale)
-  if (f.specs.size() != 1) return {};
-  for (std::size_t k = 0; k < f.specs.size() && k < f.theta.size(); ++k) {
-    const auto& spec = f.specs[k];
-    const double x = f.theta[k];
-    const bool log_scale = spec.log_scale && spec.low > 0 && x > 0;
-    const double lo = log_scale ? std::log(spec.low) : spec.low, hi = log_scale ? std::log(spec.high) : spec.high;
-    const double at = log_scale ? std::log(x) : x;
-    if (!(hi > lo)) continue;
-    if (std::min(at - lo, hi - at) < edge_share * (hi - lo)) return spec.name;
-  }
-  return {};
+  if (f.specs.size() != 1 || f.theta.size() != 1) return {};
+  const auto& spec = f.specs.front();
+  const double x = f.theta.front();
+  const bool log_scale = spec.log_scale && spec.low > 0 && x > 0;
+  const double lo = log_scale ? std::log(spec.low) : spec.low, hi = log_scale ? std::log(spec.high) : spec.high;
+  const double at = log_scale ? std::log(x) : x;
+  return hi > lo && std::min(at - lo, hi - at) < edge_share * (hi - lo) ? spec.name : std::string{};
 }
 
 // Two laws are rival explanations only where both move the same measurement. One that moves only
