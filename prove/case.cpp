@@ -227,22 +227,26 @@ constexpr double detectable_noncentrality = 25;
 
 struct Signal {
   double ratio = 0, ratio_raw = 0, delta_mm = 0;
-  double noncentrality = 0;  // λ: the footprint's squared length in units of the visit noise (below)
+  double noncentrality = 0;        // λ: the footprint's squared length in units of the visit noise (below)
+  double noncentrality_delta = 0;  // the bed height's share of λ
 };
 
 // One visit of a log recorded twice (two recordings of the same design), met by setpoint,
 // repetition and occurrence so that up and down legs and repeated reference speeds stay apart as
 // a diagnosis sees them.
 struct VisitPair {
-  int fill = 0;  // log * 1000 + repetition
+  int fill = 0;           // log * 1000 + repetition
+  long setpoint_key = 0;  // 10 × the setpoint (rpm)
+  int occurrence = 0;     // how many visits of this fill at this setpoint came before
   double ratio_a = 0, ratio_b = 0, delta_a_mm = 0, delta_b_mm = 0;
   double gamma_a = 0, gamma_b = 0, sigma_a = 0, sigma_b = 0;  // each visit's γ̇ (1/s) and σ_n (Pa)
   double t_a_s = 0, tare_t_a_s = 0;                           // recording a: the steady window's centre and its tare's
 };
 
 std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const Hidden& a, const Hidden& b,
-                                     const Calibration& cal, const BedCurve& curve, const profile::RigProfile& rig,
-                                     std::uint64_t seed_a, std::uint64_t seed_b, const LogRecordingOptions& recording) {
+                                     const Calibration& cal_a, const Calibration& cal_b, const BedCurve& curve,
+                                     const profile::RigProfile& rig, std::uint64_t seed_a, std::uint64_t seed_b,
+                                     const LogRecordingOptions& recording_a, const LogRecordingOptions& recording_b) {
   reduction::ReduceOptions options;
   options.skip_unsteady = true;  // as a diagnosis reduces them; a segment that never settles is no footprint
   using Key = std::tuple<int, long, int>;
@@ -258,16 +262,16 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
   std::vector<VisitPair> pairs;
   for (std::size_t k = 0; k < logs.size(); ++k) {
     const auto ra = reduction::reduce_log(
-        record_log(logs[k], a, cal, curve, rig, splitmix64(seed_a + 1 + k), recording).log, rig, options);
+        record_log(logs[k], a, cal_a, curve, rig, splitmix64(seed_a + 1 + k), recording_a).log, rig, options);
     const auto rb = reduction::reduce_log(
-        record_log(logs[k], b, cal, curve, rig, splitmix64(seed_b + 1 + k), recording).log, rig, options);
+        record_log(logs[k], b, cal_b, curve, rig, splitmix64(seed_b + 1 + k), recording_b).log, rig, options);
     const auto kb = keys(rb);
     for (const auto& [key, i] : keys(ra)) {
       const auto it = kb.find(key);
       if (it == kb.end()) continue;
       const auto& va = ra.repetitions[i];
       const auto& vb = rb.repetitions[it->second];
-      pairs.push_back({static_cast<int>(k) * 1000 + va.rep, va.ratio, vb.ratio,
+      pairs.push_back({static_cast<int>(k) * 1000 + va.rep, std::get<1>(key), std::get<2>(key), va.ratio, vb.ratio,
                        ra.segments[va.segment_index].delta_mm.mean, rb.segments[vb.segment_index].delta_mm.mean,
                        va.stresses.gamma_dot_per_s, vb.stresses.gamma_dot_per_s, va.stresses.sigma_Pa,
                        vb.stresses.sigma_Pa,
@@ -306,8 +310,8 @@ struct VisitNoise {
 
 VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
                        const profile::RigProfile& rig, std::uint64_t seed) {
-  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed1),
-                                   splitmix64(seed ^ 0x5eed2), {});
+  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, cal, curve, rig, splitmix64(seed ^ 0x5eed1),
+                                   splitmix64(seed ^ 0x5eed2), {}, {});
   std::vector<double> dr, dd;
   for (const auto& p : pairs) dr.push_back(p.ratio_a - p.ratio_b), dd.push_back(p.delta_a_mm - p.delta_b_mm);
   auto robust_sd = [&](const std::vector<double>& d) {
@@ -337,6 +341,67 @@ std::vector<double> without_at_own_rate(const std::vector<VisitPair>& pairs, con
   return out;
 }
 
+// The recording options of a footprint: the rig's dynamics (ramps, settling, seal) without its
+// noise, fill scatter, outliers or quantisation.
+LogRecordingOptions noise_free() {
+  LogRecordingOptions clean;
+  clean.dilation_scatter = 0;
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.outlier_probability = 0;
+  clean.quantise = false;
+  return clean;
+}
+
+// What the calibration and the fills take up, recorded visit by visit. The calibration's offset a
+// and gain b are of the bed's τ/σ (ratio = b · curve + a), so they pass through the cell's
+// settling lag as every level of the bed does: at the first speed of a fill the force is still
+// settling inside the steady window, and short of a higher level by more. A column of ones for
+// the offset left that shortfall to any effect that raises the level and called it footprint.
+// Likewise the bed height: a fill's dilation from rest scatters (LogRecordingOptions::
+// dilation_scatter), and the first speed, still rising from the poured height, shows it, where a
+// factor per fill takes up only the steady visits. Rolling resistance, a level and a looser sheared
+// bed, was detectable by these two transients alone until 22 Dec 2026. Each response is a
+// noise-free recording of the design with the one quantity moved a little, against one without,
+// reduced and differenced per unit.
+struct NuisanceResponse {
+  struct Visit {
+    double per_offset = 1, per_gain = 0;  // ∂(τ/σ)/∂a, ∂(τ/σ)/∂b
+    double per_dilation = 1;              // ∂ln δ/∂(the fill's dilation)
+  };
+  std::map<std::tuple<int, long, int>, Visit> per_visit;
+};
+
+NuisanceResponse nuisance_response(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
+                                   const profile::RigProfile& rig, std::uint64_t seed) {
+  constexpr double d_offset = 0.02, d_gain = 0.05, d_dilation = 0.01;  // small, and far above rounding
+  Calibration level = cal, scale = cal;
+  level.offset += d_offset;
+  scale.gain += d_gain;
+  LogRecordingOptions dilated = noise_free();
+  dilated.dilation_shift = d_dilation;
+  auto visits = [&](const Calibration& moved, const LogRecordingOptions& options) {
+    std::map<std::tuple<int, long, int>, VisitPair> out;
+    for (const auto& p :
+         paired_visits(logs, Hidden{}, Hidden{}, moved, cal, curve, rig, seed, seed, options, noise_free()))
+      out[{p.fill, p.setpoint_key, p.occurrence}] = p;
+    return out;
+  };
+  const auto by_level = visits(level, noise_free()), by_scale = visits(scale, noise_free());
+  const auto by_dilation = visits(cal, dilated);
+  NuisanceResponse out;
+  for (const auto& [key, p] : by_level) {
+    const auto s = by_scale.find(key);
+    const auto d = by_dilation.find(key);
+    if (s == by_scale.end() || d == by_dilation.end()) continue;
+    out.per_visit[key] = {(p.ratio_a - p.ratio_b) / d_offset, (s->second.ratio_a - s->second.ratio_b) / d_gain,
+                          std::log(d->second.delta_a_mm / d->second.delta_b_mm) / d_dilation};
+  }
+  return out;
+}
+
 // A random walk of both load cells' zeros (variance s² per second each, independent) as visit
 // covariance: visit i reads the zero's increment W(t_i) − W(T_i) between its window and its tare,
 // and two increments of a Brownian motion covary by s² times the signed overlap of their
@@ -362,74 +427,136 @@ void add_zero_walk(const std::vector<VisitPair>& pairs, const std::vector<double
   }
 }
 
-// The effect's footprint on the reduced visits: each log recorded noise-free with and without it
-// (same seed, same calibration), reduced, compared visit by visit; beyond what calibration and
-// the fills' own levels take up. `ratio` is the largest τ/σ difference after the least-squares
-// calibration e ≈ a + b n (b held to 0.8-1.3); `noncentrality` is Σ(r/σ_visit)² over τ/σ and δ.
-//
-// Only the effect's systematic part is footprint: a random part (the drift's random walk) has no
-// form a diagnosis could know in advance, and no fill predicts another's walk, so it counts as
-// what it is to any law, one more correlated noise in Σ, while the recordings keep it.
-Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
-                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed,
-                     const VisitNoise& noise) {
+// An effect's footprint on the reduced visits: each log recorded noise-free with and without it
+// (same seed, same calibration), reduced, compared visit by visit. The drift's random walk is left
+// out: a random part has no form a diagnosis could know in advance, and no fill predicts another's
+// walk, so it counts as what it is to any law, one more correlated noise in Σ (`walk_N2_per_s`),
+// while the recordings keep it.
+struct Footprint {
+  std::vector<VisitPair> pairs;
+  std::vector<double> with, without;  // τ/σ with the effect; without it, read at the same rate and load
+  std::vector<double> dratio, dlog_delta;
+  double walk_N2_per_s = 0;
+};
+
+Footprint footprint_of(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
+                       const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed) {
   Hidden hidden = with_effect;
   hidden.drift_walk_N_per_sqrt_h = 0;
-  const double walk_N2_per_s = with_effect.drift_walk_N_per_sqrt_h * with_effect.drift_walk_N_per_sqrt_h / 3600;
-  LogRecordingOptions clean;
-  clean.force_noise_N = 0;
-  clean.height_noise_mm = 0;
-  clean.fill_scatter = 0;
-  clean.height_scatter_mm = 0;
-  clean.outlier_probability = 0;
-  clean.quantise = false;
-  const auto pairs = paired_visits(logs, hidden, Hidden{}, cal, curve, rig, seed, seed, clean);
-  Signal s;
-  if (pairs.empty()) return s;
-  std::vector<double> with, without = without_at_own_rate(pairs, cal, curve), dratio, dlog_delta;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const auto& p = pairs[i];
-    with.push_back(p.ratio_a);
-    dratio.push_back(p.ratio_a - without[i]);
-    dlog_delta.push_back(std::log(p.delta_a_mm / p.delta_b_mm));
-    s.ratio_raw = std::max(s.ratio_raw, std::abs(p.ratio_a - without[i]));
+  Footprint f;
+  f.walk_N2_per_s = with_effect.drift_walk_N_per_sqrt_h * with_effect.drift_walk_N_per_sqrt_h / 3600;
+  f.pairs = paired_visits(logs, hidden, Hidden{}, cal, cal, curve, rig, seed, seed, noise_free(), noise_free());
+  f.without = without_at_own_rate(f.pairs, cal, curve);
+  for (std::size_t i = 0; i < f.pairs.size(); ++i) {
+    const auto& p = f.pairs[i];
+    f.with.push_back(p.ratio_a);
+    f.dratio.push_back(p.ratio_a - f.without[i]);
+    f.dlog_delta.push_back(std::log(p.delta_a_mm / p.delta_b_mm));
   }
-  // The bed height: each fill's level is a factor (its own mass of powder, δ ∝ m/φ), so an effect
-  // that scales every visit of a fill alike (a looser packing at every rate) leaves nothing.
-  auto rd = beyond_fills(pairs, dlog_delta, nullptr);
-  for (std::size_t i = 0; i < rd.size(); ++i) rd[i] *= pairs[i].delta_b_mm;
-  for (double r : rd) s.delta_mm = std::max(s.delta_mm, std::abs(r));
-  // τ/σ: the fills' offsets are not free but scatter by the generator's own fill SD (a bed is
-  // prepared anew each time, LogRecordingOptions::fill_scatter), so a difference between fills
-  // counts against that scatter: λ = rᵀΣ⁻¹r after generalised least squares on the calibration
-  // (a level, a scale), Σ = σ_visit² I + τ_fill² (same fill). The bed height's fill level is free.
-  double lambda = 0;
+  return f;
+}
+
+// λ of a footprint: its squared length in units of the visit noise beyond what calibration and
+// the fills take up (`NuisanceResponse`), τ/σ and bed height together.
+//
+// τ/σ: the fills' offsets are not free but scatter by the generator's own fill SD (a bed is
+// prepared anew each time, LogRecordingOptions::fill_scatter), so a difference between fills
+// counts against that scatter: λ = rᵀΣ⁻¹r after generalised least squares on the calibration
+// (an offset, a gain), Σ = σ_visit² I + τ_fill² (same fill) + the drift's walk.
+// The bed height: each fill's level is a free factor (its own mass of powder, δ ∝ m/φ), so an
+// effect that scales every visit of a fill alike (a looser packing at every rate) leaves nothing;
+// each fill's dilation from rest scatters by the generator's SD about a mean that is free (how a
+// lab pours is its own, and no simulation predicts the poured packing), and counts against it,
+// Σ = σ_δ² I + s² c cᵀ within a fill (c: the visits' response to that fill's dilation, in mm).
+struct Noncentrality {
+  double total = 0, delta = 0;
+};
+
+Noncentrality noncentrality_of(const Footprint& f, const Calibration& cal, const profile::RigProfile& rig,
+                               const VisitNoise& noise, const NuisanceResponse& nuisance) {
+  const auto& pairs = f.pairs;
+  const auto n = static_cast<Eigen::Index>(pairs.size());
+  // A visit the moved recordings did not reduce (it settled in one and not the other) takes the
+  // steady responses: one per unit offset, the curve per unit gain, a factor per unit dilation.
+  auto response_at = [&](std::size_t i) {
+    const auto& p = pairs[i];
+    const auto it = nuisance.per_visit.find({p.fill, p.setpoint_key, p.occurrence});
+    if (it != nuisance.per_visit.end()) return it->second;
+    return NuisanceResponse::Visit{1.0, (f.without[i] - cal.offset) / cal.gain, 1.0};
+  };
+  auto whitened_residual = [](const Eigen::MatrixXd& cov, const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+    const Eigen::MatrixXd wx = llt.matrixL().solve(X);
+    const Eigen::VectorXd wy = llt.matrixL().solve(y);
+    return (wy - wx * wx.colPivHouseholderQr().solve(wy)).squaredNorm();
+  };
+  auto same_fill = [&](Eigen::Index i, Eigen::Index j) {
+    return pairs[static_cast<std::size_t>(i)].fill == pairs[static_cast<std::size_t>(j)].fill;
+  };
+  Noncentrality out;
+  if (n == 0) return out;
+  if (noise.delta_mm > 0) {
+    std::map<int, Eigen::Index> column;
+    for (const auto& p : pairs) column.emplace(p.fill, static_cast<Eigen::Index>(column.size()));
+    const double s_dilation = LogRecordingOptions{}.dilation_scatter;
+    const auto fills = static_cast<Eigen::Index>(column.size());
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, fills + 1);
+    Eigen::VectorXd y(n), c(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      X(i, column.at(pairs[k].fill)) = pairs[k].delta_b_mm;
+      y(i) = f.dlog_delta[k] * pairs[k].delta_b_mm;
+      c(i) = response_at(k).per_dilation * pairs[k].delta_b_mm;
+      X(i, fills) = c(i);  // the mean dilation from rest: the lab's pour, which no simulation predicts
+    }
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(n, n) * (noise.delta_mm * noise.delta_mm);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (same_fill(i, j)) cov(i, j) += s_dilation * s_dilation * c(i) * c(j);
+    out.delta = whitened_residual(cov, X, y);
+  }
+  double ratio = 0;
   if (noise.ratio > 0) {
-    const auto n = static_cast<Eigen::Index>(pairs.size());
     double mean_ratio = 0;
-    for (double x : without) mean_ratio += x / static_cast<double>(without.size());
+    for (double x : f.without) mean_ratio += x / static_cast<double>(f.without.size());
     const double tau = LogRecordingOptions{}.fill_scatter * mean_ratio;
     Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(n, n) * (noise.ratio * noise.ratio);
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j)
-        if (pairs[static_cast<std::size_t>(i)].fill == pairs[static_cast<std::size_t>(j)].fill) cov(i, j) += tau * tau;
-    if (walk_N2_per_s > 0) add_zero_walk(pairs, without, rig, walk_N2_per_s, cov);
+        if (same_fill(i, j)) cov(i, j) += tau * tau;
+    if (f.walk_N2_per_s > 0) add_zero_walk(pairs, f.without, rig, f.walk_N2_per_s, cov);
     Eigen::MatrixXd X(n, 2);
     Eigen::VectorXd y(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      X(i, 0) = 1;
-      X(i, 1) = without[static_cast<std::size_t>(i)];
-      y(i) = dratio[static_cast<std::size_t>(i)];
+      const auto v = response_at(static_cast<std::size_t>(i));
+      X(i, 0) = v.per_offset;
+      X(i, 1) = v.per_gain;
+      y(i) = f.dratio[static_cast<std::size_t>(i)];
     }
-    const Eigen::LLT<Eigen::MatrixXd> llt(cov);
-    const Eigen::MatrixXd wx = llt.matrixL().solve(X);
-    const Eigen::VectorXd wy = llt.matrixL().solve(y);
-    const Eigen::VectorXd r = wy - wx * wx.colPivHouseholderQr().solve(wy);
-    lambda += r.squaredNorm();
+    ratio = whitened_residual(cov, X, y);
   }
-  if (noise.delta_mm > 0)
-    for (double r : rd) lambda += (r / noise.delta_mm) * (r / noise.delta_mm);
-  s.noncentrality = lambda;
+  out.total = ratio + out.delta;
+  return out;
+}
+
+// The footprint's λ with its descriptive sizes: `ratio` is the largest τ/σ difference after the
+// least-squares calibration e ≈ a + b n (b held to 0.8-1.3), `ratio_raw` before it, `delta_mm`
+// the largest height difference beyond the fill factors.
+Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
+                     const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed, const VisitNoise& noise,
+                     const NuisanceResponse& nuisance) {
+  const Footprint f = footprint_of(logs, with_effect, cal, curve, rig, seed);
+  Signal s;
+  if (f.pairs.empty()) return s;
+  const auto& with = f.with;
+  const auto& without = f.without;
+  for (double d : f.dratio) s.ratio_raw = std::max(s.ratio_raw, std::abs(d));
+  auto rd = beyond_fills(f.pairs, f.dlog_delta, nullptr);
+  for (std::size_t i = 0; i < rd.size(); ++i)
+    s.delta_mm = std::max(s.delta_mm, std::abs(rd[i] * f.pairs[i].delta_b_mm));
+  const Noncentrality lambda = noncentrality_of(f, cal, rig, noise, nuisance);
+  s.noncentrality = lambda.total;
+  s.noncentrality_delta = lambda.delta;
   const double m = static_cast<double>(with.size());
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < with.size(); ++i) mx += without[i] / m, my += with[i] / m;
@@ -440,6 +567,79 @@ Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& with_effe
   const double a = my - b * mx;
   for (std::size_t i = 0; i < with.size(); ++i) s.ratio = std::max(s.ratio, std::abs(with[i] - a - b * without[i]));
   return s;
+}
+
+// How far apart two footprints on the same design are, as λ of their difference visit by visit
+// (the visits both reduced): what tells an effect from a look-alike beyond calibration, fills
+// and noise. The walk is the recording's, that is the first footprint's.
+double separation_noncentrality(const Footprint& a, const Footprint& b, const Calibration& cal,
+                                const profile::RigProfile& rig, const VisitNoise& noise,
+                                const NuisanceResponse& nuisance) {
+  std::map<std::tuple<int, long, int>, std::size_t> in_b;
+  for (std::size_t j = 0; j < b.pairs.size(); ++j)
+    in_b[{b.pairs[j].fill, b.pairs[j].setpoint_key, b.pairs[j].occurrence}] = j;
+  Footprint d;
+  d.walk_N2_per_s = a.walk_N2_per_s;
+  for (std::size_t i = 0; i < a.pairs.size(); ++i) {
+    const auto it = in_b.find({a.pairs[i].fill, a.pairs[i].setpoint_key, a.pairs[i].occurrence});
+    if (it == in_b.end()) continue;
+    d.pairs.push_back(a.pairs[i]);
+    d.with.push_back(a.with[i]);
+    d.without.push_back(a.without[i]);
+    d.dratio.push_back(a.dratio[i] - b.dratio[it->second]);
+    d.dlog_delta.push_back(a.dlog_delta[i] - b.dlog_delta[it->second]);
+  }
+  return noncentrality_of(d, cal, rig, noise, nuisance).total;
+}
+
+// The look-alike that mimics a footprint best, and λ of what it leaves. Each look-alike in the
+// catalogue's list (the effect itself aside) is made by the generator's own mechanism at sizes on
+// a log grid over its range, with its secondary parameters drawn anew for each of a few streams,
+// and the best grid point refined by golden section; the search stops at the first mimic within
+// 25, since that alone decides. A search can miss a better mimic, so the λ returned is an upper
+// bound: the truth errs toward `identifiable`, the side it erred on before.
+template <class HiddenOf>
+std::pair<std::string, double> closest_look_alike(const std::vector<LogDesign>& logs, const Footprint& own,
+                                                  const EffectInfo& info, HiddenOf& hidden_of, const Calibration& cal,
+                                                  const BedCurve& curve, const profile::RigProfile& rig,
+                                                  std::uint64_t seed, const VisitNoise& noise,
+                                                  const NuisanceResponse& nuisance) {
+  constexpr int grid = 10, streams = 6, refinements = 6;
+  std::pair<std::string, double> best{"", std::numeric_limits<double>::infinity()};
+  std::map<std::string, double> scratch;
+  for (const auto& id : info.look_alikes) {
+    if (id == info.id) continue;
+    const EffectInfo& other = effect_info(id);
+    const double lo = std::log(other.size_min), hi = std::log(other.size_max), step = (hi - lo) / grid;
+    double best_log_size = lo, best_lambda = std::numeric_limits<double>::infinity();
+    std::uint64_t best_stream = 0;
+    auto lambda_at = [&](std::uint64_t stream, double log_size) {
+      const Footprint mimic =
+          footprint_of(logs, hidden_of(id, std::exp(log_size), Rng(stream), scratch), cal, curve, rig, seed);
+      const double lambda = separation_noncentrality(own, mimic, cal, rig, noise, nuisance);
+      if (lambda < best_lambda) best_lambda = lambda, best_log_size = log_size, best_stream = stream;
+      return lambda;
+    };
+    for (int k = 0; k < streams && best_lambda >= detectable_noncentrality; ++k) {
+      const std::uint64_t stream = splitmix64(seed ^ (0x100a11ceULL + static_cast<std::uint64_t>(k)));
+      for (int g = 0; g < grid && best_lambda >= detectable_noncentrality; ++g)
+        lambda_at(stream, lo + step * (g + 0.5));
+    }
+    // Golden section on the best stream around its best grid point.
+    double a = std::max(lo, best_log_size - step), b = std::min(hi, best_log_size + step);
+    const double golden = 0.5 * (std::sqrt(5.0) - 1);
+    const std::uint64_t stream = best_stream;
+    for (int r = 0; r < refinements && best_lambda >= detectable_noncentrality; ++r) {
+      const double c = b - golden * (b - a), d = a + golden * (b - a);
+      if (lambda_at(stream, c) < lambda_at(stream, d))
+        b = d;
+      else
+        a = c;
+    }
+    if (best_lambda < best.second) best = {id, best_lambda};
+    if (best.second < detectable_noncentrality) break;
+  }
+  return best;
 }
 
 }  // namespace
@@ -521,11 +721,10 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
   // The hidden mechanism at size `s`; its secondary draws come from a copy of the case's stream so
   // that every trial size of the detection-limit search sees the same ones.
   const Rng secondary = rng;
-  auto hidden_at = [&](double s, std::map<std::string, double>& p) {
-    Rng r = secondary;
+  auto hidden_of = [&](const std::string& id, double s, Rng r, std::map<std::string, double>& p) {
     Hidden h;
-    h.effect = e;
-    if (e == "capillary_cohesion") {
+    h.effect = id;
+    if (id == "capillary_cohesion") {
       h.wet_contact_share = s / capillary_cohesion_Pa(material, x_ref, 1);
       const bool limited = r.uniform() < 0.5;
       h.formation_time_s = limited ? h.contact_time_k / r.log_uniform(30, 300) : 1e-5;
@@ -534,10 +733,10 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
            {"formation_time_s", h.formation_time_s},
            {"contact_time_k", h.contact_time_k},
            {"moisture_pct", x_ref}};
-    } else if (e == "bridge_lubrication") {
+    } else if (id == "bridge_lubrication") {
       h.eta_Pa_s = s;
       p = {{"eta_Pa_s", s}};
-    } else if (e == "rate_dependent_friction") {
+    } else if (id == "rate_dependent_friction") {
       h.friction_drop = s;
       const double gd_c = r.log_uniform(15, 250);
       h.slip_speed_c_m_s = h.slip_speed_factor * gd_c * material.d_mm * 1e-3;
@@ -547,39 +746,39 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
            {"transition_rate_per_s", gd_c},
            {"stribeck_exponent", h.stribeck_exponent},
            {"slip_speed_factor", h.slip_speed_factor}};
-    } else if (e == "rolling_resistance") {
+    } else if (id == "rolling_resistance") {
       h.mu_r = s;
       p = {{"mu_r", s}};
-    } else if (e == "grain_softening") {
+    } else if (id == "grain_softening") {
       h.soft_friction_drop = s;
       h.soft_width_K = r.uniform(5, 12);
       p = {{"soft_friction_drop", s}, {"soft_width_K", h.soft_width_K}};
-    } else if (e == "inertial_rheology") {
+    } else if (id == "inertial_rheology") {
       h.mu2_minus_mus = s;
       h.I0 = r.uniform(0.1, 0.3);
       p = {{"mu2_minus_mus", s}, {"I0", h.I0}};
-    } else if (e == "cohesive_rheology") {
+    } else if (id == "cohesive_rheology") {
       h.cohesion_Pa = s;
       h.fade_I = r.log_uniform(0.005, 0.04);
       p = {{"cohesion_Pa", s}, {"fade_I", h.fade_I}};
-    } else if (e == "shear_localisation") {
+    } else if (id == "shear_localisation") {
       h.band_width_mm = s;
       p = {{"band_width_mm", s}};
-    } else if (e == "dilatancy") {
+    } else if (id == "dilatancy") {
       h.dphi_dI = s;
       h.transient_strain = r.uniform(0.1, 1.0);
       p = {{"dphi_dI", s}, {"transient_strain", h.transient_strain}};
-    } else if (e == "motor_slip") {
+    } else if (id == "motor_slip") {
       h.slip_rpm_per_N = s;
       p = {{"slip_rpm_per_N", s}};
-    } else if (e == "seal_friction") {
+    } else if (id == "seal_friction") {
       h.seal_load_N_per_kPa = s;
       h.seal_stribeck_N = 10 * s;
       h.seal_stribeck_rpm = r.log_uniform(15, 80);
       p = {{"seal_load_N_per_kPa", s},
            {"seal_stribeck_N", h.seal_stribeck_N},
            {"seal_stribeck_rpm", h.seal_stribeck_rpm}};
-    } else if (e == "wall_slip") {
+    } else if (id == "wall_slip") {
       // μ_w below the bulk's highest τ/σ on this design's first log by the drawn deficit.
       double bulk_max = 0;
       for (double rpm : sweep_rpm) {
@@ -590,10 +789,10 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       h.mu_w = (1 - s) * bulk_max;
       h.mu_w_clog_rise = r.uniform(0, 0.08);
       p = {{"mu_w_deficit", s}, {"mu_w", h.mu_w}, {"mu_w_clog_rise", h.mu_w_clog_rise}, {"clog_time_s", h.clog_time_s}};
-    } else if (e == "radial_rate_variation") {
+    } else if (id == "radial_rate_variation") {
       h.taper_mm = s;
       p = {{"gap_taper_mm", s}};
-    } else if (e == "load_cell_drift") {
+    } else if (id == "load_cell_drift") {
       h.drift_N_per_h = s;
       // The zero's wander is the room's temperature through the zero's coefficient, whatever the
       // trend: 0.002-0.01 % FS/K of the 200 N cell (catalogue C15) in a lab whose air wanders by
@@ -603,27 +802,31 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       h.drift_sign = r.uniform() < 0.5 ? -1 : 1;
       // The zero drifts up or down: the truth states the signed rate a diagnosis should find.
       p = {{"drift_N_per_h", h.drift_sign * s}, {"drift_walk_N_per_sqrt_h", h.drift_walk_N_per_sqrt_h}};
-    } else if (e == "centrifugal_vibration") {
+    } else if (id == "centrifugal_vibration") {
       h.weakening_at_300rpm = s;
       p = {{"weakening_at_300rpm", s}};
-    } else if (e == "moisture_loss") {
+    } else if (id == "moisture_loss") {
       h.drying_rate_per_s = s;
       h.moisture_eq_pct = r.uniform(8, 10);
       p = {{"drying_rate_per_s", s}, {"moisture_eq_pct", h.moisture_eq_pct}};
-    } else if (e == "frictional_heating") {
+    } else if (id == "frictional_heating") {
       h.dratio_dT_per_K = s;
       p = {{"dratio_dT_per_K", s}};
     }
     return h;
   };
+  auto hidden_at = [&](double s, std::map<std::string, double>& p) { return hidden_of(e, s, secondary, p); };
   double size = spec.size;
   const VisitNoise noise = null_case ? VisitNoise{} : visit_noise(design.logs, cal, curve, rig, spec.seed);
+  const NuisanceResponse nuisance =
+      null_case ? NuisanceResponse{} : nuisance_response(design.logs, cal, curve, rig, spec.seed);
   if (!null_case && spec.above_detection_limit) {
     const double u =
         std::clamp(std::log(spec.size / info->size_min) / std::log(info->size_max / info->size_min), 0.0, 1.0);
     std::map<std::string, double> scratch;
     auto visible = [&](double trial) {
-      const Signal sg = effect_signal(design.logs, hidden_at(trial, scratch), cal, curve, rig, spec.seed, noise);
+      const Signal sg =
+          effect_signal(design.logs, hidden_at(trial, scratch), cal, curve, rig, spec.seed, noise, nuisance);
       return sg.noncentrality >= detectable_noncentrality;
     };
     double limit = info->size_min;
@@ -652,15 +855,30 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
     truth.size_unit = info->unit;
     truth.design_separates =
         !never_identifiable(e) && (info->blind_design.empty() || design.name != info->blind_design);
-    const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed, noise);
+    const Signal signal = effect_signal(design.logs, h, cal, curve, rig, spec.seed, noise, nuisance);
     truth.signal_noncentrality = signal.noncentrality;
+    truth.signal_noncentrality_delta = signal.noncentrality_delta;
     truth.visit_noise_ratio = noise.ratio;
     truth.visit_noise_delta_mm = noise.delta_mm;
     truth.signal_ratio = signal.ratio;
     truth.signal_ratio_raw = signal.ratio_raw;
     truth.signal_delta_mm = signal.delta_mm;
     truth.detectable = signal.noncentrality >= detectable_noncentrality;
-    truth.identifiable = truth.design_separates && truth.detectable;
+    if (truth.design_separates && truth.detectable) {
+      // The design separates the effect from its look-alikes in kind; at this size, does it? The
+      // generator's own look-alike mechanisms mimic the footprint as well as they can (each one's
+      // size over its range, its secondary parameters drawn several times), and the difference
+      // that is left is measured as a footprint is. Below 25 no diagnosis can tell them apart,
+      // and `unidentifiable` is a right answer (since 22 Dec 2026; before, the design alone decided).
+      const Footprint own = footprint_of(design.logs, h, cal, curve, rig, spec.seed);
+      const auto closest =
+          closest_look_alike(design.logs, own, *info, hidden_of, cal, curve, rig, spec.seed, noise, nuisance);
+      truth.closest_look_alike = closest.first;
+      // A look-alike shrunk to nothing leaves the footprint itself.
+      truth.separation_noncentrality = std::min(closest.second, signal.noncentrality);
+      truth.separated = truth.separation_noncentrality >= detectable_noncentrality;
+    }
+    truth.identifiable = truth.design_separates && truth.detectable && truth.separated;
     truth.expected = {{"effect", e}};
     if (!truth.identifiable) {
       truth.expected.push_back({"unidentifiable", e});
@@ -668,6 +886,9 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
     }
     if (!truth.design_separates)
       truth.design_text += "; cannot tell " + e + " from its look-alikes under this design";
+    else if (!truth.separated)
+      truth.design_text += "; this design separates " + e + " in kind, but at this size " + truth.closest_look_alike +
+                           " mimics it within the noise (λ of the difference below 25)";
     else
       truth.design_text += "; this design separates " + e;
     if (!truth.detectable) {
@@ -703,10 +924,14 @@ nlohmann::json to_json(const Truth& t) {
           {"size_unit", t.size_unit},
           {"identifiable", t.identifiable},
           {"design_separates", t.design_separates},
+          {"separated", t.separated},
+          {"closest_look_alike", t.closest_look_alike},
+          {"separation_noncentrality", t.separation_noncentrality},
           {"detectable", t.detectable},
           {"signal_ratio", t.signal_ratio},
           {"detection_limit", t.detection_limit},
           {"signal_noncentrality", t.signal_noncentrality},
+          {"signal_noncentrality_delta", t.signal_noncentrality_delta},
           {"visit_noise_ratio", t.visit_noise_ratio},
           {"visit_noise_delta_mm", t.visit_noise_delta_mm},
           {"signal_ratio_raw", t.signal_ratio_raw},
@@ -729,9 +954,13 @@ Truth truth_from_json(const nlohmann::json& j) {
   t.size_unit = j.value("size_unit", std::string{});
   t.identifiable = j.value("identifiable", true);
   t.design_separates = j.value("design_separates", true);
+  t.separated = j.value("separated", true);
+  t.closest_look_alike = j.value("closest_look_alike", std::string{});
+  t.separation_noncentrality = j.value("separation_noncentrality", 0.0);
   t.detectable = j.value("detectable", true);
   t.signal_ratio = j.value("signal_ratio", 0.0);
   t.signal_noncentrality = j.value("signal_noncentrality", 0.0);
+  t.signal_noncentrality_delta = j.value("signal_noncentrality_delta", 0.0);
   t.detection_limit = j.value("detection_limit", 0.0);
   t.visit_noise_ratio = j.value("visit_noise_ratio", 0.0);
   t.visit_noise_delta_mm = j.value("visit_noise_delta_mm", 0.0);

@@ -48,13 +48,18 @@ struct Truth {
   std::string size_unit;         // e.g. "Pa"
   bool identifiable = true;      // design_separates && detectable
   bool design_separates = true;  // the design is the one that tells the effect from its look-alikes
-  bool detectable = true;        // the effect's signal (below) is above what noise and calibration hide
-  double detection_limit = 0;    // the smallest detectable size on this design (0: not searched; size_max: none)
+  // At this size, the footprint differs from the best mimic each look-alike makes by λ ≥ 25.
+  bool separated = true;
+  std::string closest_look_alike;
+  double separation_noncentrality = 0;
+  bool detectable = true;      // the effect's signal (below) is above what noise and calibration hide
+  double detection_limit = 0;  // the smallest detectable size on this design (0: not searched; size_max: none)
   // Largest change the effect makes to a visit's reduced τ/σ (one work segment with its tare),
   // noise-free, after the best calibration ratio·b + a (b in 0.8-1.3) over all the case's
   // visits; and to a visit's bed height.
   double signal_ratio = 0;
-  double signal_noncentrality = 0;  // λ = Σ(r/σ_visit)² of the footprint beyond calibration and fill levels
+  double signal_noncentrality = 0;        // λ = Σ(r/σ_visit)² of the footprint beyond calibration and fill levels
+  double signal_noncentrality_delta = 0;  // the bed heights' share of λ
   double visit_noise_ratio = 0, visit_noise_delta_mm = 0;  // the design's visit noise σ_visit
   double signal_ratio_raw = 0;                             // the same before calibration
   double signal_delta_mm = 0;

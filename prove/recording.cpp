@@ -99,6 +99,9 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   // footprint is computed from (an outlier visit draws its size only when it happens), so on one
   // shared stream the case's logs would realise a different walk from the one its truth describes.
   Rng effect_rng(splitmix64(seed ^ 0xd71f7ULL));
+  // The fills' dilation from rest draws from a stream of its own, so that adding it (22 Dec 2026)
+  // left every other draw of the instrument where it was.
+  Rng dilation_rng(splitmix64(seed ^ 0xd11a7ULL));
 
   RecordedLog out;
   auto& log = out.log;
@@ -124,7 +127,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
   double t = 0, n_drive = 0, Ft = 0, Fn = design.added_load_N + seal_Fn_N, delta = design.bed_height_mm;
   double T = m.ambient_C, X = design.moisture_pct, drift_n = 0, drift_t = 0;
   double e_fn = 0, e_ft = 0, e_d = 0;
-  double fill_scale = 1, delta_rest = design.bed_height_mm, t_fill = 0;
+  double fill_scale = 1, delta_rest = design.bed_height_mm, t_fill = 0, fill_dilation = 1;
   const double drift_sign = h.drift_sign < 0 ? -1 : 1;
   rng.uniform();  // the draw the drift's sign once took here: every other case keeps its recordings
   constexpr double drift_walk_step_s = 60;
@@ -207,7 +210,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
             phi -= h.dphi_dI * physics::inertial_number(gd, d, m.density_kg_m3, sigma);
             delta_relax = 1 - std::exp(-gd * dt / h.transient_strain);
           }
-          delta_target = delta_rest * phi_ref / phi;
+          delta_target = delta_rest * fill_dilation * phi_ref / phi;
           if (h.effect == "rolling_resistance") delta_target *= 1 + 0.2 * h.mu_r;  // looser sheared packing [E]
           tau = bed_tau(n_true, delta);
           if (h.effect == "dilatancy") {
@@ -295,6 +298,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
     fill_scale = 1 + opt.fill_scatter * rng.normal();
     delta_rest = design.bed_height_mm + std::clamp(opt.height_scatter_mm * rng.normal(), -0.09, 0.09);
     delta = delta_rest;
+    fill_dilation = 1 + opt.dilation_shift + opt.dilation_scatter * dilation_rng.normal();
     X = design.moisture_pct;
     T = m.ambient_C;
     t_fill = t;

@@ -119,6 +119,11 @@ struct LogRecordingOptions {
   double noise_correlation = 0.5;   // AR(1) coefficient per sample (kept below what trips the steady detector)
   double fill_scatter = 0.004;      // relative SD of τ/σ between fills
   double height_scatter_mm = 0.03;  // SD of the bed height set at filling (held to ±0.09 mm)
+  // Relative SD of how far a fill's sheared bed stands from its poured height beyond φ(I): the
+  // pour leaves its own packing, and shearing takes the bed to a state that forgets it (critical
+  // state), so the dilation from rest differs from fill to fill [E: 1 % in φ between pours].
+  double dilation_scatter = 0.01;
+  double dilation_shift = 0;  // added to every fill's dilation draw (the footprint's response to it)
   double outlier_probability = 0.03;
   bool quantise = true;  // 16-bit steps over the transducers' ranges
 };

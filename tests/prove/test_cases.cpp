@@ -201,3 +201,48 @@ TEST_CASE("the bundled DEM curve reads and drives a case", "[prove]") {
   CHECK_THROWS(bed_curve_from_json(nlohmann::json::array(), "empty"));
   CHECK_THROWS(bed_curve_from_json(nlohmann::json::parse(R"([{"gamma_dot_per_s": 5, "ratio": 0.3}])"), "no sigma"));
 }
+
+TEST_CASE("a level the calibration and the fills absorb is below the limit on every design", "[prove]") {
+  // Rolling resistance raises τ/σ alike at every rate and loosens the sheared bed. The offset
+  // passes through the cell's settling lag as the effect does, and each fill's dilation from rest
+  // scatters, so the first speed of a fill, still settling, shows neither.
+  const auto curve = test::synthetic_test_curve();
+  const auto rig = test::test_rig();
+  for (const char* design : {"standard", "two_heights", "sigma_series"})
+    for (std::uint64_t seed : {9u, 10u, 11u}) {
+      const auto c = make_case({"rolling_resistance", 0.15, design, seed}, curve, rig);
+      INFO(design << " seed " << seed << ": λ " << c.truth.signal_noncentrality << " (heights "
+                  << c.truth.signal_noncentrality_delta << ")");
+      CHECK(c.truth.signal_noncentrality < 25);
+      CHECK_FALSE(c.truth.detectable);
+    }
+}
+
+TEST_CASE("a design separates an effect from its look-alikes only where their footprints differ at its size",
+          "[prove]") {
+  const auto curve = test::synthetic_test_curve();
+  const auto rig = test::test_rig();
+  // Seed 10 draws a rate-limited bridge formation: at 30 Pa cohesion fading with I mimics it
+  // within the noise (the truth's search leaves λ ≈ 4.5), at 900 Pa nothing does (≈ 1600).
+  std::vector<double> lambda;
+  for (double size : {30.0, 900.0}) {
+    const auto c = make_case({"capillary_cohesion", size, "sigma_series", 10}, curve, rig);
+    INFO(size << " Pa: λ " << c.truth.signal_noncentrality << ", against " << c.truth.closest_look_alike << " "
+              << c.truth.separation_noncentrality);
+    CHECK(c.truth.detectable);
+    CHECK(c.truth.design_separates);
+    lambda.push_back(c.truth.separation_noncentrality);
+    if (size == 900.0) {
+      CHECK(c.truth.separated);
+      CHECK(c.truth.identifiable);
+    } else {
+      CHECK_FALSE(c.truth.separated);
+      CHECK_FALSE(c.truth.identifiable);
+      CHECK(c.truth.closest_look_alike != "");
+      CHECK(std::any_of(c.truth.expected.begin(), c.truth.expected.end(), [](const auto& e) {
+        return e.verdict == "unidentifiable" && e.effect == "capillary_cohesion";
+      }));
+    }
+  }
+  CHECK(lambda[1] > 4 * lambda[0]);
+}

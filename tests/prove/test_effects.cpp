@@ -368,3 +368,42 @@ TEST_CASE("radial variation smears a sharp feature of the curve over the annulus
   h.taper_mm = 0.5;  // thinner at the outer radius: more of the torque beyond the step
   CHECK(ratio_at(h, 57) < smeared - 0.005);
 }
+
+TEST_CASE("a fill's dilation from rest moves the sheared bed and leaves the poured height", "[prove]") {
+  // The pour leaves its own packing and shearing forgets it: the dilation shift scales every
+  // sheared height of the fill by the same factor, and the plate-on rows before the first speed
+  // (the poured bed) not at all.
+  LogRecordingOptions clean = quiet();
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.dilation_scatter = 0;
+  clean.quantise = false;
+  LogRecordingOptions dilated = clean;
+  dilated.dilation_shift = 0.02;
+  const auto a = run(plain_design(), hidden("none"), 7, clean).recorded.log;
+  const auto b = run(plain_design(), hidden("none"), 7, dilated).recorded.log;
+  REQUIRE(a.rows() == b.rows());
+  CHECK(b.delta_mm[2] == Approx(a.delta_mm[2]).epsilon(1e-12));  // the first idle rows: poured
+  int checked = 0;
+  for (std::size_t i = 1; i < a.rows(); ++i) {
+    // The last sample of each work segment, settled: 1.02 times the undilated bed.
+    const bool last_of_work = a.phase[i - 1] == forcelog::Phase::work && a.phase[i] != forcelog::Phase::work;
+    if (!last_of_work) continue;
+    CHECK(b.delta_mm[i - 1] / a.delta_mm[i - 1] == Approx(1.02).epsilon(2e-4));
+    ++checked;
+  }
+  CHECK(checked == 16);  // 8 speeds × 2 fills
+  // With the scatter on, two fills of one log stand at different dilations.
+  LogRecordingOptions scattered = clean;
+  scattered.dilation_scatter = 0.01;
+  const auto c = run(plain_design(), hidden("none"), 7, scattered).recorded.log;
+  std::vector<double> at_300;
+  for (std::size_t i = 1; i < c.rows(); ++i)
+    if (c.phase[i - 1] == forcelog::Phase::work && c.phase[i] != forcelog::Phase::work && c.setpoint_rpm[i - 1] == 300)
+      at_300.push_back(c.delta_mm[i - 1] / a.delta_mm[i - 1]);
+  REQUIRE(at_300.size() == 2);
+  CHECK(std::abs(at_300[0] - at_300[1]) > 1e-4);
+  CHECK(std::abs(at_300[0] - 1) < 0.04);  // four SDs
+}
