@@ -346,6 +346,7 @@ std::vector<double> without_at_own_rate(const std::vector<VisitPair>& pairs, con
 LogRecordingOptions noise_free() {
   LogRecordingOptions clean;
   clean.dilation_scatter = 0;
+  clean.effect_noise = false;
   clean.force_noise_N = 0;
   clean.height_noise_mm = 0;
   clean.fill_scatter = 0;

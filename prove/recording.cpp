@@ -263,6 +263,7 @@ RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibrati
         }
         if (h.effect == "wall_slip") extra_ft_sd = 0.012;
       }
+      if (!opt.effect_noise) extra_ft_sd = 0;  // the draw below is kept, so the streams stay aligned
       double Fn_read = Fn + drift_n + e_fn, Ft_read = Ft + drift_t + e_ft + extra_ft_sd * rng.normal();
       double delta_read = delta + e_d;
       if (opt.quantise) {

@@ -124,6 +124,10 @@ struct LogRecordingOptions {
   // state), so the dilation from rest differs from fill to fill [E: 1 % in φ between pours].
   double dilation_scatter = 0.01;
   double dilation_shift = 0;  // added to every fill's dilation draw (the footprint's response to it)
+  // An effect's own noise (wall slip's slip events, stick-slip, vibration): off in the noise-free
+  // recordings a truth's footprint is taken from, where one realisation of it moved the steady
+  // windows the reduction chose and was counted as footprint (until 22 Dec 2026).
+  bool effect_noise = true;
   double outlier_probability = 0.03;
   bool quantise = true;  // 16-bit steps over the transducers' ranges
 };

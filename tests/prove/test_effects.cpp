@@ -407,3 +407,30 @@ TEST_CASE("a fill's dilation from rest moves the sheared bed and leaves the pour
   CHECK(std::abs(at_300[0] - at_300[1]) > 1e-4);
   CHECK(std::abs(at_300[0] - 1) < 0.04);  // four SDs
 }
+
+TEST_CASE("a noise-free recording does not depend on its seed, whatever the effect's own noise", "[prove]") {
+  // A truth's footprint comes from noise-free recordings; an effect's own noise (wall slip's slip
+  // events) left on there moved the reduction's steady windows and was counted as footprint.
+  LogRecordingOptions clean = quiet();
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.dilation_scatter = 0;
+  clean.quantise = false;
+  clean.effect_noise = false;
+  for (const char* id : {"wall_slip", "centrifugal_vibration", "rate_dependent_friction"}) {
+    Hidden h = hidden(id);
+    h.mu_w = 0.2;
+    h.weakening_at_300rpm = 0.05;
+    h.friction_drop = 0.2;
+    INFO(id);
+    const auto a = run(plain_design(), h, 7, clean).recorded.log;
+    const auto b = run(plain_design(), h, 8, clean).recorded.log;
+    CHECK(a.Ft_N == b.Ft_N);
+    LogRecordingOptions noisy_effect = clean;
+    noisy_effect.effect_noise = true;
+    CHECK(run(plain_design(), h, 7, noisy_effect).recorded.log.Ft_N !=
+          run(plain_design(), h, 8, noisy_effect).recorded.log.Ft_N);
+  }
+}
