@@ -104,7 +104,17 @@ CandidatePtr wall_slip() {
       .plan = "bed_heights",
       .variants =
           [](const VisitColumns&) {
-            return std::vector<Variant>{{"cap", {{"cap_fraction", "", 0.0, 1.0, false}}}};
+            // The cap may sit below the whole simulated range (a wall much smoother than the bulk:
+            // the recorded curve flat), down by that range again. Clogging by moist fines lowers
+            // μ_w with time (C13); here as μ_w (1 + r/(1 + t/t_c)), t from the fill's first visit
+            // (a fresh fill meets the paper anew) or from the log's, the form the catalogue leaves
+            // open [E].
+            const ParameterSpec cap{"cap_fraction", "", -1.0, 1.0, false};
+            const ParameterSpec rise{"clog_rise", "", 0.0, 0.5, false};
+            const ParameterSpec time{"clog_time_s", "s", 100, 1e4, true};
+            return std::vector<Variant>{{"cap", {cap}},
+                                        {"clogging each fill", {cap, rise, time}},
+                                        {"clogging over the log", {cap, rise, time}}};
           },
       .cannot_constrain = {},
       .look_alikes =
@@ -112,7 +122,7 @@ CandidatePtr wall_slip() {
             return one_bed_height(v) ? std::vector<std::string>{"rate_dependent_friction"} : std::vector<std::string>{};
           },
       .apply =
-          [](const VisitColumns& v, const Baseline& b, std::size_t, std::span<const double> th, Prediction& p) {
+          [](const VisitColumns& v, const Baseline& b, std::size_t variant, std::span<const double> th, Prediction& p) {
             // τ capped at μ_w σ (catalogue C13): here the cap sits a fraction of the way up the simulated
             // range of the visits, so that its scale follows the calibration.
             double lo = 1e300, hi = -1e300;
@@ -122,12 +132,31 @@ CandidatePtr wall_slip() {
               hi = std::max(hi, s);
             }
             const double cap = lo + th[0] * (hi - lo);
-            for (std::size_t i = 0; i < v.size(); ++i) p.cap[i] = std::min(p.cap[i], cap);
+            if (variant == 0) {
+              for (std::size_t i = 0; i < v.size(); ++i) p.cap[i] = std::min(p.cap[i], cap);
+              return;
+            }
+            // The clock starts at the first visit of each fill, or of each log.
+            std::map<int, double> start;
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const int key = variant == 1 ? v.fill[i] : v.log[i];
+              auto [it, fresh] = start.try_emplace(key, v.elapsed_s[i]);
+              if (!fresh) it->second = std::min(it->second, v.elapsed_s[i]);
+            }
+            for (std::size_t i = 0; i < v.size(); ++i) {
+              const double t = v.elapsed_s[i] - start[variant == 1 ? v.fill[i] : v.log[i]];
+              p.cap[i] = std::min(p.cap[i], cap * (1 + th[1] / (1 + t / th[2])));
+            }
           },
       .describe =
-          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
-            return "τ/σ capped at " + with_error(th[0] * 100, hw[0] * 100, "%") +
-                   " of the way up the simulated curve (slip at the wall)";
+          [](std::size_t variant, std::span<const double> th, std::span<const double> hw) {
+            std::string text = "τ/σ capped at " + with_error(th[0] * 100, hw[0] * 100, "%") +
+                               " of the way up the simulated curve (slip at the wall)";
+            if (variant > 0 && th.size() == 3)
+              text += ", the cap " + with_error(th[1] * 100, hw.size() > 1 ? hw[1] * 100 : 0.0, "%") +
+                      " higher at the start of each " + (variant == 1 ? "fill" : "log") + " and clogging down over " +
+                      with_error(th[2], hw.size() > 2 ? hw[2] : 0.0, "s");
+            return text;
           },
   });
 }

@@ -253,3 +253,40 @@ TEST_CASE(
   CHECK(named >= 2);
   CHECK(named_below_ratio_floor >= 1);  // the speed, not τ/σ, made it material
 }
+
+TEST_CASE(
+    "wall slip made by the proof's generator, clogging down each fill, is named with its clogging, and the same "
+    "logs without it give none",
+    "[diagnose][effects]") {
+  // The generator caps τ/σ with a soft minimum at μ_w, which starts higher in each fill and clogs
+  // down as e^{−t/t_cl} (catalogue C13); the diagnosis fits a hard cap falling as 1/(1 + t/t_c).
+  // On a rising μ(I)-like curve (made for these tests) the cap at 0.9 of the bulk's highest τ/σ
+  // flattens the fast half of the curve, and the start of each fill reads higher.
+  const prove::BedCurve curve = mu_of_I_curve(0);
+  const std::vector<prove::LogDesign> two_heights = {log_at(3, 0), log_at(5, 0)};
+  int named = 0, with_clogging = 0;
+  for (std::uint64_t seed : {4u, 5u, 6u}) {
+    prove::Hidden with;
+    with.effect = "wall_slip";
+    with.mu_w = 0.9 * (0.30 + 0.2 * 0.06 / 0.11);  // about 0.9 of the curve's τ/σ at I ≈ 0.06
+    with.mu_w_clog_rise = 0.08;
+    with.clog_time_s = 300;  // faster than the proof's 1500 s, so that it shows within a fill
+    const auto d = diagnose_generated(with, seed, curve, two_heights);
+    const auto slip = std::find_if(d.candidates.begin(), d.candidates.end(),
+                                   [](const diagnose::CandidateResult& c) { return c.id == "wall_slip"; });
+    REQUIRE(slip != d.candidates.end());
+    std::printf("wall slip with clogging seed %llu: %s [%s], ΔBIC %.1f, clog rise %.3f\n",
+                static_cast<unsigned long long>(seed), d.verdict.c_str(),
+                d.effects.empty() ? "" : d.effects.front().c_str(), slip->delta_bic,
+                slip->parameters.count("clog_rise") ? slip->parameters.at("clog_rise") : -1.0);
+    INFO("seed " << seed << ": " << d.text);
+    named += names_first(d, "wall_slip");
+    // The fitted form differs from the generator's, so its size does not match 0.08; that the cap
+    // falls within the fill is what must show.
+    with_clogging += names_first(d, "wall_slip") && slip->parameters.count("clog_rise") == 1 &&
+                     slip->parameters.at("clog_rise") > 0.02;
+    CHECK(diagnose_generated(prove::Hidden{}, seed, curve, two_heights).verdict == "none");
+  }
+  CHECK(named == 3);
+  CHECK(with_clogging >= 2);
+}
