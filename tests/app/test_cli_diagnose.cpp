@@ -119,23 +119,23 @@ TEST_CASE("rheo diagnose refuses bad input with a clear error naming the file", 
   CHECK(q.err.find("not-a-curve.json") != std::string::npos);
 }
 
-TEST_CASE("a 10-case blind proof: every null case none, at most one effect misnamed, half right",
+TEST_CASE("a 10-case blind proof meets the issue's thresholds: 90 % right, every null case none, none misnamed",
           "[cli][prove][proof]") {
-  // What the proof meets today (README, Blind test), not the aim of 90 % right: nulls
-  // answered none; of seed 1's eight effect cases, sizes drawn from each case's detection limit up,
-  // 3 are right and 1 is misnamed (cohesive_rheology at 38 Pa on a one-σ design, named
-  // load_cell_drift; 16 Dec 2026). A second misnamed case or fewer right answers fails.
+  // The aim on a proof of 10 cases (seed 1, two nulls): at least 9 right, both nulls
+  // answered none, no effect case misnamed. On 22 Dec 2026 it gave 9 of 10; the one miss was rate
+  // friction on a design blind to it, answered unidentifiable without naming it. It gave 5 of 10
+  // with one misnamed on 16 Dec 2026.
   const auto r = run_command(rheo_binary() + " prove --cases 10 --seed 1 --json -");
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
   const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   REQUIRE(j["null_cases"].get<int>() >= 2);
-  CHECK(j["null_none_rate"].get<double>() == 1.0);
+  CHECK(j["null_none_rate"].get<double>() >= 0.95);
   int misnamed = 0;
   for (const auto& c : j["cases"])
     if (c["verdict"] == "effect" && c["effects"][0] != c["effect"]) ++misnamed;
-  CHECK(misnamed <= 1);
-  CHECK(j["accuracy"].get<double>() >= 0.5);
+  CHECK(misnamed == 0);
+  CHECK(j["accuracy"].get<double>() >= 0.9);
 }
 
 TEST_CASE("a dry run whose bed follows the simulated curve is stored, and its diagnosis from the store is none",
