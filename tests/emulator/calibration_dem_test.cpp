@@ -18,7 +18,7 @@ TEST_CASE("DEM curves at known parameters are recovered through the bundled emul
   const auto e = Emulator::from_json(read(RHEO_SOURCE_DIR "/examples/emulator/opalinski-2016.json"), "bundled");
   const auto truths = read(RHEO_SOURCE_DIR "/tests/emulator/data/truth-curves.json");
   REQUIRE(truths.size() == 6);  // three parameter sets, two seeds
-  Coverage coverage, lab;
+  Coverage coverage, lab, series;
   int set = 0, truths_inside = 0, truths_total = 0;
   for (const auto& t : truths) {
     std::map<std::string, double> truth = t["parameters"].get<std::map<std::string, double>>();
@@ -42,7 +42,8 @@ TEST_CASE("DEM curves at known parameters are recovered through the bundled emul
     }
     // Repeated noisy trials at the truth over the rig's speeds inside the training range, with
     // noise of the DEM's own size (its mean SE and the nugget), and again with 0.01 in τ/σ, a
-    // measured curve four times steadier than one DEM seed of this strip.
+    // measured curve four times steadier than one DEM seed of this strip; then with the DEM's
+    // noise on a σ series at 4, 8 and 16 kPa, the design the truth curves themselves have.
     rates = {16, 33, 49, 82, 121, 161, 199, 237, 312, 385};
     double noise = 0;
     for (const auto& p : m) noise += p.ratio_se / static_cast<double>(m.size());
@@ -50,7 +51,8 @@ TEST_CASE("DEM curves at known parameters are recovered through the bundled emul
     o.starts = 3;
     o.mcmc_steps = 4000;
     noisy_trials(e, 8000, truth, rates, noise, 20, 100 + static_cast<std::uint64_t>(set), coverage, o);
-    noisy_trials(e, 8000, truth, rates, 0.01, 20, 200 + static_cast<std::uint64_t>(set++), lab, o);
+    noisy_trials(e, 8000, truth, rates, 0.01, 20, 200 + static_cast<std::uint64_t>(set), lab, o);
+    noisy_trials(e, {4000, 8000, 16000}, truth, rates, noise, 20, 300 + static_cast<std::uint64_t>(set++), series, o);
   }
   std::cout << "DEM truths inside their 95 % intervals: " << truths_inside << "/" << truths_total << "\n";
   // 18 true values against 95 % intervals: 17.1 expected inside, and 16 or more with probability
@@ -66,4 +68,10 @@ TEST_CASE("DEM curves at known parameters are recovered through the bundled emul
   CHECK(coverage.share() >= 0.90);
   std::cout << "noise 0.01: coverage " << lab.inside << "/" << lab.total << " = " << lab.share() << "\n";
   CHECK(lab.share() >= 0.90);  // measured 356/360 = 98.9 %
+  std::cout << "sigma series 4, 8, 16 kPa: coverage " << series.inside << "/" << series.total << " = " << series.share()
+            << "\n";
+  // Measured 355/360 = 98.6 % (22 Dec 2026): three curves constrain what one could not, and the
+  // intervals come off the prior's bounds. The aim is 90-99 %, and both ends are asserted here.
+  CHECK(series.share() >= 0.90);
+  CHECK(series.share() <= 0.99);
 }
