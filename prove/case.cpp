@@ -243,12 +243,24 @@ struct VisitPair {
   double t_a_s = 0, tare_t_a_s = 0;                           // recording a: the steady window's centre and its tare's
 };
 
-std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const Hidden& a, const Hidden& b,
-                                     const Calibration& cal_a, const Calibration& cal_b, const BedCurve& curve,
-                                     const profile::RigProfile& rig, std::uint64_t seed_a, std::uint64_t seed_b,
-                                     const LogRecordingOptions& recording_a, const LogRecordingOptions& recording_b) {
+// Each log of a design recorded and reduced as a diagnosis reduces it (a segment that never
+// settles is no footprint).
+std::vector<reduction::LogReduction> reduce_design(const std::vector<LogDesign>& logs, const Hidden& hidden,
+                                                   const Calibration& cal, const BedCurve& curve,
+                                                   const profile::RigProfile& rig, std::uint64_t seed,
+                                                   const LogRecordingOptions& recording) {
   reduction::ReduceOptions options;
-  options.skip_unsteady = true;  // as a diagnosis reduces them; a segment that never settles is no footprint
+  options.skip_unsteady = true;
+  std::vector<reduction::LogReduction> out;
+  for (std::size_t k = 0; k < logs.size(); ++k)
+    out.push_back(reduction::reduce_log(
+        record_log(logs[k], hidden, cal, curve, rig, splitmix64(seed + 1 + k), recording).log, rig, options));
+  return out;
+}
+
+// The visits of two reductions of one design, met by fill, setpoint and occurrence.
+std::vector<VisitPair> pair_visits(const std::vector<reduction::LogReduction>& a,
+                                   const std::vector<reduction::LogReduction>& b) {
   using Key = std::tuple<int, long, int>;
   auto keys = [](const reduction::LogReduction& r) {
     std::map<Key, std::size_t> at;
@@ -260,11 +272,9 @@ std::vector<VisitPair> paired_visits(const std::vector<LogDesign>& logs, const H
     return at;
   };
   std::vector<VisitPair> pairs;
-  for (std::size_t k = 0; k < logs.size(); ++k) {
-    const auto ra = reduction::reduce_log(
-        record_log(logs[k], a, cal_a, curve, rig, splitmix64(seed_a + 1 + k), recording_a).log, rig, options);
-    const auto rb = reduction::reduce_log(
-        record_log(logs[k], b, cal_b, curve, rig, splitmix64(seed_b + 1 + k), recording_b).log, rig, options);
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    const auto& ra = a[k];
+    const auto& rb = b[k];
     const auto kb = keys(rb);
     for (const auto& [key, i] : keys(ra)) {
       const auto it = kb.find(key);
@@ -310,8 +320,8 @@ struct VisitNoise {
 
 VisitNoise visit_noise(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
                        const profile::RigProfile& rig, std::uint64_t seed) {
-  const auto pairs = paired_visits(logs, Hidden{}, Hidden{}, cal, cal, curve, rig, splitmix64(seed ^ 0x5eed1),
-                                   splitmix64(seed ^ 0x5eed2), {}, {});
+  const auto pairs = pair_visits(reduce_design(logs, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed1), {}),
+                                 reduce_design(logs, Hidden{}, cal, curve, rig, splitmix64(seed ^ 0x5eed2), {}));
   std::vector<double> dr, dd;
   for (const auto& p : pairs) dr.push_back(p.ratio_a - p.ratio_b), dd.push_back(p.delta_a_mm - p.delta_b_mm);
   auto robust_sd = [&](const std::vector<double>& d) {
@@ -341,21 +351,6 @@ std::vector<double> without_at_own_rate(const std::vector<VisitPair>& pairs, con
   return out;
 }
 
-// The recording options of a footprint: the rig's dynamics (ramps, settling, seal) without its
-// noise, fill scatter, outliers or quantisation.
-LogRecordingOptions noise_free() {
-  LogRecordingOptions clean;
-  clean.dilation_scatter = 0;
-  clean.effect_noise = false;
-  clean.force_noise_N = 0;
-  clean.height_noise_mm = 0;
-  clean.fill_scatter = 0;
-  clean.height_scatter_mm = 0;
-  clean.outlier_probability = 0;
-  clean.quantise = false;
-  return clean;
-}
-
 // What the calibration and the fills take up, recorded visit by visit. The calibration's offset a
 // and gain b are of the bed's τ/σ (ratio = b · curve + a), so they pass through the cell's
 // settling lag as every level of the bed does: at the first speed of a fill the force is still
@@ -373,6 +368,9 @@ struct NuisanceResponse {
     double per_dilation = 1;              // ∂ln δ/∂(the fill's dilation)
   };
   std::map<std::tuple<int, long, int>, Visit> per_visit;
+  // The design recorded noise-free without any effect: what every footprint of the case, and
+  // every response above, is measured from (recorded once per case).
+  std::vector<reduction::LogReduction> plain;
 };
 
 NuisanceResponse nuisance_response(const std::vector<LogDesign>& logs, const Calibration& cal, const BedCurve& curve,
@@ -381,18 +379,18 @@ NuisanceResponse nuisance_response(const std::vector<LogDesign>& logs, const Cal
   Calibration level = cal, scale = cal;
   level.offset += d_offset;
   scale.gain += d_gain;
-  LogRecordingOptions dilated = noise_free();
+  LogRecordingOptions dilated = noise_free_recording();
   dilated.dilation_shift = d_dilation;
-  auto visits = [&](const Calibration& moved, const LogRecordingOptions& options) {
-    std::map<std::tuple<int, long, int>, VisitPair> out;
-    for (const auto& p :
-         paired_visits(logs, Hidden{}, Hidden{}, moved, cal, curve, rig, seed, seed, options, noise_free()))
-      out[{p.fill, p.setpoint_key, p.occurrence}] = p;
-    return out;
-  };
-  const auto by_level = visits(level, noise_free()), by_scale = visits(scale, noise_free());
-  const auto by_dilation = visits(cal, dilated);
   NuisanceResponse out;
+  out.plain = reduce_design(logs, Hidden{}, cal, curve, rig, seed, noise_free_recording());
+  auto visits = [&](const Calibration& moved, const LogRecordingOptions& options) {
+    std::map<std::tuple<int, long, int>, VisitPair> by_key;
+    for (const auto& p : pair_visits(reduce_design(logs, Hidden{}, moved, curve, rig, seed, options), out.plain))
+      by_key[{p.fill, p.setpoint_key, p.occurrence}] = p;
+    return by_key;
+  };
+  const auto by_level = visits(level, noise_free_recording()), by_scale = visits(scale, noise_free_recording());
+  const auto by_dilation = visits(cal, dilated);
   for (const auto& [key, p] : by_level) {
     const auto s = by_scale.find(key);
     const auto d = by_dilation.find(key);
@@ -441,12 +439,13 @@ struct Footprint {
 };
 
 Footprint footprint_of(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
-                       const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed) {
+                       const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed,
+                       const std::vector<reduction::LogReduction>& plain) {
   Hidden hidden = with_effect;
   hidden.drift_walk_N_per_sqrt_h = 0;
   Footprint f;
   f.walk_N2_per_s = with_effect.drift_walk_N_per_sqrt_h * with_effect.drift_walk_N_per_sqrt_h / 3600;
-  f.pairs = paired_visits(logs, hidden, Hidden{}, cal, cal, curve, rig, seed, seed, noise_free(), noise_free());
+  f.pairs = pair_visits(reduce_design(logs, hidden, cal, curve, rig, seed, noise_free_recording()), plain);
   f.without = without_at_own_rate(f.pairs, cal, curve);
   for (std::size_t i = 0; i < f.pairs.size(); ++i) {
     const auto& p = f.pairs[i];
@@ -546,7 +545,7 @@ Noncentrality noncentrality_of(const Footprint& f, const Calibration& cal, const
 Signal effect_signal(const std::vector<LogDesign>& logs, const Hidden& with_effect, const Calibration& cal,
                      const BedCurve& curve, const profile::RigProfile& rig, std::uint64_t seed, const VisitNoise& noise,
                      const NuisanceResponse& nuisance) {
-  const Footprint f = footprint_of(logs, with_effect, cal, curve, rig, seed);
+  const Footprint f = footprint_of(logs, with_effect, cal, curve, rig, seed, nuisance.plain);
   Signal s;
   if (f.pairs.empty()) return s;
   const auto& with = f.with;
@@ -615,8 +614,8 @@ std::pair<std::string, double> closest_look_alike(const std::vector<LogDesign>& 
     double best_log_size = lo, best_lambda = std::numeric_limits<double>::infinity();
     std::uint64_t best_stream = 0;
     auto lambda_at = [&](std::uint64_t stream, double log_size) {
-      const Footprint mimic =
-          footprint_of(logs, hidden_of(id, std::exp(log_size), Rng(stream), scratch), cal, curve, rig, seed);
+      const Footprint mimic = footprint_of(logs, hidden_of(id, std::exp(log_size), Rng(stream), scratch), cal, curve,
+                                           rig, seed, nuisance.plain);
       const double lambda = separation_noncentrality(own, mimic, cal, rig, noise, nuisance);
       if (lambda < best_lambda) best_lambda = lambda, best_log_size = log_size, best_stream = stream;
       return lambda;
@@ -871,7 +870,7 @@ Case make_case(const CaseSpec& spec, const BedCurve& curve, const profile::RigPr
       // size over its range, its secondary parameters drawn several times), and the difference
       // that is left is measured as a footprint is. Below 25 no diagnosis can tell them apart,
       // and `unidentifiable` is a right answer (since 22 Dec 2026; before, the design alone decided).
-      const Footprint own = footprint_of(design.logs, h, cal, curve, rig, spec.seed);
+      const Footprint own = footprint_of(design.logs, h, cal, curve, rig, spec.seed, nuisance.plain);
       const auto closest =
           closest_look_alike(design.logs, own, *info, hidden_of, cal, curve, rig, spec.seed, noise, nuisance);
       truth.closest_look_alike = closest.first;

@@ -78,6 +78,19 @@ double bed_ratio(const Hidden& h, const Calibration& cal, const BedCurve& curve,
   return r;
 }
 
+LogRecordingOptions noise_free_recording() {
+  LogRecordingOptions clean;
+  clean.force_noise_N = 0;
+  clean.height_noise_mm = 0;
+  clean.fill_scatter = 0;
+  clean.height_scatter_mm = 0;
+  clean.dilation_scatter = 0;
+  clean.outlier_probability = 0;
+  clean.quantise = false;
+  clean.effect_noise = false;
+  return clean;
+}
+
 RecordedLog record_log(const LogDesign& design, const Hidden& h, const Calibration& cal, const BedCurve& curve,
                        const profile::RigProfile& rig, std::uint64_t seed, const LogRecordingOptions& opt,
                        const MaterialConstants& m) {

@@ -132,6 +132,10 @@ struct LogRecordingOptions {
   bool quantise = true;  // 16-bit steps over the transducers' ranges
 };
 
+// The rig's dynamics (ramps, settling, seal, lags) without its noise, the effect's own noise,
+// the fills' scatter, outliers or quantisation: what a truth's footprint is recorded with.
+LogRecordingOptions noise_free_recording();
+
 struct RecordedLog {
   forcelog::ForceLog log;
   std::vector<std::string> outlier_visits;  // "rep R S rpm"

@@ -373,13 +373,7 @@ TEST_CASE("a fill's dilation from rest moves the sheared bed and leaves the pour
   // The pour leaves its own packing and shearing forgets it: the dilation shift scales every
   // sheared height of the fill by the same factor, and the plate-on rows before the first speed
   // (the poured bed) not at all.
-  LogRecordingOptions clean = quiet();
-  clean.force_noise_N = 0;
-  clean.height_noise_mm = 0;
-  clean.fill_scatter = 0;
-  clean.height_scatter_mm = 0;
-  clean.dilation_scatter = 0;
-  clean.quantise = false;
+  const LogRecordingOptions clean = noise_free_recording();
   LogRecordingOptions dilated = clean;
   dilated.dilation_shift = 0.02;
   const auto a = run(plain_design(), hidden("none"), 7, clean).recorded.log;
@@ -411,14 +405,7 @@ TEST_CASE("a fill's dilation from rest moves the sheared bed and leaves the pour
 TEST_CASE("a noise-free recording does not depend on its seed, whatever the effect's own noise", "[prove]") {
   // A truth's footprint comes from noise-free recordings; an effect's own noise (wall slip's slip
   // events) left on there moved the reduction's steady windows and was counted as footprint.
-  LogRecordingOptions clean = quiet();
-  clean.force_noise_N = 0;
-  clean.height_noise_mm = 0;
-  clean.fill_scatter = 0;
-  clean.height_scatter_mm = 0;
-  clean.dilation_scatter = 0;
-  clean.quantise = false;
-  clean.effect_noise = false;
+  const LogRecordingOptions clean = noise_free_recording();
   for (const char* id : {"wall_slip", "centrifugal_vibration", "rate_dependent_friction"}) {
     Hidden h = hidden(id);
     h.mu_w = 0.2;
