@@ -488,8 +488,25 @@ class Parser {
         field_end = line + std::countr_zero(commas);
         commas &= commas - 1;
       }
-      if (columns_[c].kind == Kind::text) {
+      const Column& column = columns_[c];
+      if (column.kind == Kind::number) {
+        if (!detail::scan_field_number(p, field_end, end, column.values[row])) {
+          return nullptr;
+        }
+      } else if (column.kind == Kind::text) {
         fields_[c] = without_blanks(std::string_view(p, static_cast<std::size_t>(field_end - p)));
+      } else if (column.kind == Kind::numeric_text) {
+        double unused = 0;
+        if (!detail::scan_field_number(p, field_end, end, unused)) {
+          return nullptr;
+        }
+        fields_[c] = std::string_view(p, static_cast<std::size_t>(field_end - p));
+      } else if (column.kind == Kind::rep && field_end - p <= 8 && end - p >= 8) {
+        std::uint64_t rep = 0;
+        if (!detail::scan_field_digits(p, field_end, rep) || rep < 1) {
+          return nullptr;
+        }
+        block_.rep[row] = static_cast<std::int32_t>(rep);
       } else if (typed_field(c, p, end, row) != field_end) {
         return nullptr;
       }

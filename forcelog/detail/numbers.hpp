@@ -199,6 +199,62 @@ inline const char* scan_any_number(const char* p, const char* const end, double&
   return p;
 }
 
+// The digits of a field of at most eight bytes, [p, field_end), with eight bytes readable at p:
+// true when the field is digits only and not empty (its value in `w`), as read_digits would
+// find, in one eight-byte check.
+[[gnu::always_inline]] inline bool scan_field_digits(const char* const p, const char* const field_end,
+                                                     std::uint64_t& w) {
+  const auto bytes = static_cast<unsigned>(field_end - p);
+  std::uint64_t t = 0;
+  if (bytes == 0 || leading_digits(load8(p), t) < bytes) {
+    return false;
+  }
+  w = digits_value(t, bytes);
+  return true;
+}
+
+// scan_number for a field whose bounds are already known (the separator masks gave them): true
+// when the number fills [p, field_end) exactly, as `scan_number(p, end, value) == field_end`
+// would say, with the same value bit for bit. The usual field, [+-]? with at most nine bytes of
+// digits and one '.', is checked and converted as one eight-byte word: the digits after the '.'
+// are moved down one byte onto it, so one digit check and one conversion serve the whole number
+// instead of one for each side. Anything else goes to scan_number.
+[[gnu::always_inline]] inline bool scan_field_number(const char* const p, const char* const field_end,
+                                                     const char* const end, double& value) {
+  static constexpr double powers[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
+  static constexpr std::uint64_t ascii_zeros = 0x3030303030303030;
+  const bool negative = *p == '-';
+  const char* const digits = p + (negative || *p == '+' ? 1 : 0);
+  const auto length = field_end - digits;  // the digits and the '.'
+  if (end - p < 18 || length <= 0 || length > 9) {
+    return scan_number(p, end, value) == field_end;
+  }
+  const auto bytes = static_cast<unsigned>(length);
+  std::uint64_t t = 0;
+  const unsigned before_dot = leading_digits(load8(digits), t);
+  if (before_dot >= bytes) {  // a whole number of at most eight digits
+    const auto d = static_cast<double>(digits_value(t, bytes));
+    value = negative ? -d : d;
+    return true;
+  }
+  if (before_dot == 0 || digits[before_dot] != '.' || before_dot + 1 == bytes) {
+    return scan_number(p, end, value) == field_end;
+  }
+  // Bytes [0, before_dot) from the first word, the rest from the word one byte on, past the '.'.
+  const std::uint64_t low = (std::uint64_t{1} << (8 * before_dot)) - 1;
+  const std::uint64_t merged = (t & low) | ((load8(digits + 1) ^ ascii_zeros) & ~low);
+  const unsigned count = bytes - 1;  // 2 to 8 digits
+  const std::uint64_t in_number = count == 8 ? ~std::uint64_t{0} : (std::uint64_t{1} << (8 * count)) - 1;
+  const std::uint64_t non_digits = (merged | (merged + 0x0606060606060606)) & 0xF0F0F0F0F0F0F0F0;
+  if ((non_digits & in_number) != 0) {
+    return scan_number(p, end, value) == field_end;
+  }
+  // Clinger's exact case, as in scan_number: at most eight digits, divided by 10^1 to 10^7.
+  const double d = static_cast<double>(digits_value(merged, count)) / powers[count - before_dot];
+  value = negative ? -d : d;
+  return true;
+}
+
 // Appends the shortest round-trip text of `value` to `out`.
 inline void append_shortest(std::string& out, double value) {
   char buffer[32];

@@ -207,6 +207,60 @@ TEST_CASE("every number the fast path takes is the double strtod and from_chars 
   }
 }
 
+TEST_CASE("a field read between known bounds is what scan_number reads there, bit for bit", "[forcelog]") {
+  // scan_field_number and scan_field_digits must take exactly the fields scan_number and
+  // read_digits take when they stop at the field's end, and give the same value; short decimals
+  // (their own path) are drawn most often, then random mutations of them.
+  std::mt19937_64 random(29);
+  const std::string alphabet = "0123456789.-+eE ,x\r";
+  std::uint64_t own_path = 0;
+  for (int i = 0; i < 200000; ++i) {
+    std::string text = random_number(random);
+    if (i % 2 == 0) {  // [+-]? d{1,4} ('.' d{1,4})?: the log's usual shape
+      text.clear();
+      if (random() % 5 == 0) text += random() % 2 != 0 ? "-" : "+";
+      for (int k = static_cast<int>(random() % 5); k >= 0; --k) text += static_cast<char>('0' + random() % 10);
+      if (random() % 4 != 0) {
+        text += '.';
+        for (int k = static_cast<int>(random() % 5); k >= 0; --k) text += static_cast<char>('0' + random() % 10);
+      }
+    }
+    if (i % 5 == 0 && !text.empty()) {  // a byte replaced, dropped or added
+      const auto at = random() % text.size();
+      switch (random() % 3) {
+        case 0:
+          text[at] = alphabet[random() % alphabet.size()];
+          break;
+        case 1:
+          text.erase(at, 1);
+          break;
+        default:
+          text.insert(at, 1, alphabet[random() % alphabet.size()]);
+          break;
+      }
+    }
+    INFO("field '" << text << "'");
+    const std::string row = text + ",12345678901234567890123";  // input after the field, as in a row
+    const char* const begin = row.data();
+    const char* const field_end = begin + text.size();
+    const char* const end = begin + row.size();
+    double by_scan = 0, by_field = 0;
+    const bool scan_takes = detail::scan_number(begin, end, by_scan) == field_end;
+    REQUIRE(detail::scan_field_number(begin, field_end, end, by_field) == scan_takes);
+    if (scan_takes) {
+      REQUIRE(std::bit_cast<std::uint64_t>(by_field) == std::bit_cast<std::uint64_t>(by_scan));
+      own_path += text.size() <= 10 ? 1 : 0;
+    }
+    if (text.size() <= 8) {
+      std::uint64_t digits_read = 0, digits_field = 0;
+      const bool read_takes = !text.empty() && detail::read_digits(begin, end, digits_read) == field_end;
+      REQUIRE(detail::scan_field_digits(begin, field_end, digits_field) == read_takes);
+      if (read_takes) REQUIRE(digits_field == digits_read);
+    }
+  }
+  CHECK(own_path > 80000);
+}
+
 TEST_CASE("a generated log reads exactly as the old reader read it, through a stream and a mapped file", "[forcelog]") {
   // Full-precision doubles (the writer's 17-digit shortest form, beyond the fast path) ...
   std::ostringstream out;
