@@ -101,7 +101,12 @@ double Model::height_loglik(const Prediction& p, double scatter_mm, const std::v
   std::vector<double> g(n), w(n);
   const double s2 = scatter_mm * scatter_mm;
   for (std::size_t i = 0; i < n; ++i) {
-    const double phi = std::max(phi_[i] - (p.phi_shift.empty() ? 0.0 : p.phi_shift[i]), 0.05);
+    // A drive that slips turns the whole bed slower than recorded, and the bed packs as it does at
+    // the speed it really has (B10; catalogue C11): its height follows the true rate. (A rate
+    // factor is a shear band's or a slipping wall's rate, not the bulk's, and leaves it.)
+    const bool slipped = !p.speed_factor.empty() && p.speed_factor[i] != 1.0;
+    const double phi_sim = slipped ? base_.solid_fraction_at(i, v_.gamma_dot_per_s[i] * p.speed_factor[i]) : phi_[i];
+    const double phi = std::max(phi_sim - (p.phi_shift.empty() ? 0.0 : p.phi_shift[i]), 0.05);
     g[i] = 1.0 / phi;
     w[i] = 1.0 / (v_.delta_se_mm[i] * v_.delta_se_mm[i] + s2);
     if (!use[i]) continue;

@@ -255,6 +255,60 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "a slipping drive made by the proof's generator shows in the bed height where the packing follows the rate, "
+    "and the same logs without it give none",
+    "[diagnose][effects]") {
+  // The rotor lags by slip_rpm_per_N · F_t (C11) and the bed packs as it does at the rate it really
+  // turns at (B10): on a curve whose φ falls 0.05 per decade of rate (made for this test) a slip
+  // too small to move τ/σ beyond its scatter lowers the bed at the fast speeds. The same slip on
+  // a curve of constant φ leaves the heights alone, and there must be less to see.
+  const auto curve_with_phi = [](double phi_per_decade) {
+    prove::BedCurve curve;
+    curve.source = "log-linear test curve";
+    curve.sigma_Pa = 8000;
+    for (double g = 1; g <= 1000 * 1.0001; g *= std::sqrt(10.0))
+      curve.points.push_back({g, 0.30 + 0.01 * std::log10(g), 0.80 - phi_per_decade * std::log10(g)});
+    return curve;
+  };
+  auto with_current = [](prove::LogDesign d) {
+    d.current_channel = true;
+    return d;
+  };
+  const std::vector<prove::LogDesign> series = {with_current(log_at(3, 0)), with_current(log_at(3, 30))};
+  int named = 0, named_on_flat_packing = 0;
+  double evidence_dilatant = 0, evidence_flat = 0;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    prove::Hidden with;
+    with.effect = "motor_slip";
+    with.slip_rpm_per_N = 0.2;
+    const auto slip_bic = [](const diagnose::Diagnosis& d) {
+      const auto slip = std::find_if(d.candidates.begin(), d.candidates.end(),
+                                     [](const diagnose::CandidateResult& c) { return c.id == "motor_slip"; });
+      REQUIRE(slip != d.candidates.end());
+      return slip->delta_bic;
+    };
+    const auto dilatant = diagnose_generated(with, seed, curve_with_phi(0.05), series);
+    const auto flat = diagnose_generated(with, seed, curve_with_phi(0), series);
+    std::printf("motor slip seed %llu: dilatant bed %s [%s] ΔBIC %.1f, constant packing %s ΔBIC %.1f\n",
+                static_cast<unsigned long long>(seed), dilatant.verdict.c_str(),
+                dilatant.effects.empty() ? "" : dilatant.effects.front().c_str(), slip_bic(dilatant),
+                flat.verdict.c_str(), slip_bic(flat));
+    INFO("seed " << seed << ": " << dilatant.text);
+    CHECK((dilatant.verdict == "none" || names_first(dilatant, "motor_slip")));
+    named += names_first(dilatant, "motor_slip");
+    named_on_flat_packing += names_first(flat, "motor_slip");
+    evidence_dilatant += slip_bic(dilatant);
+    evidence_flat += slip_bic(flat);
+    const auto null = diagnose_generated(prove::Hidden{}, seed, curve_with_phi(0.05), series);
+    INFO("without it: " << null.text);
+    CHECK(null.verdict == "none");
+  }
+  CHECK(named >= 2);
+  CHECK(named_on_flat_packing < named);
+  CHECK(evidence_dilatant < evidence_flat - 10);
+}
+
+TEST_CASE(
     "wall slip made by the proof's generator, clogging down each fill, is named with its clogging, and the same "
     "logs without it give none",
     "[diagnose][effects]") {

@@ -127,3 +127,35 @@ TEST_CASE("with the curve's SEs, each simulated point's error is shared by the v
   CHECK(fit.level[0] == Approx(dense.level).epsilon(1e-9));
   CHECK(fit.slope == Approx(dense.slope).epsilon(1e-9));
 }
+
+TEST_CASE("a slipping drive's bed is as high as the curve's packing at the rate it really turns", "[diagnose][model]") {
+  // δ_i = L_f / φ_sim(γ̇_i · speed_factor_i) (B10; C11): heights made exactly so at half the
+  // recorded speed are fitted exactly with speed_factor 0.5, and not at the recorded speed.
+  auto v = six_visits();
+  SimulatedCurve c = two_points(0, 0);
+  c.points[0].solid_fraction = 0.80;  // at 10 1/s
+  c.points[1].solid_fraction = 0.70;  // at 100 1/s, linear in log γ̇ between
+  const auto phi_at = [](double g) { return g <= 10 ? 0.80 : 0.80 - 0.10 * std::log10(g / 10); };
+  const double level[2] = {2.4, 2.5};
+  for (std::size_t i = 0; i < 6; ++i) {
+    v.delta_mm.push_back(level[v.fill[i]] / phi_at(0.5 * v.gamma_dot_per_s[i]));
+    v.delta_se_mm.push_back(0.001);
+  }
+  const Baseline b({c}, {0}, v);
+  const Model m(v, b);
+  REQUIRE(m.fits_heights());
+  Prediction slipped, recorded;
+  slipped.reset(6);
+  recorded.reset(6);
+  slipped.speed_factor.assign(6, 0.5);
+  const std::vector<char> all(6, 1);
+  const Noise noise{0.01, 0.005};
+  const auto at_true_speed = m.fit(slipped, noise, all);
+  const auto at_recorded_speed = m.fit(recorded, noise, all);
+  for (std::size_t i = 0; i < 6; ++i) CHECK(at_true_speed.height_fitted[i] == Approx(v.delta_mm[i]).epsilon(1e-12));
+  // At the recorded speed the packing at 100 1/s is 0.70, not 0.73: the fill's 100 1/s visit is
+  // off by ~4 % of its height.
+  CHECK(std::abs(at_recorded_speed.height_fitted[2] - v.delta_mm[2]) > 0.01 * v.delta_mm[2]);
+  // (σ_δ is fitted to the recorded-speed heights, so the misfit there is partly taken as scatter.)
+  CHECK(at_true_speed.loglik_height > at_recorded_speed.loglik_height);
+}
