@@ -184,25 +184,31 @@ const std::vector<EffectInfo>& effect_catalogue() {
        "uncompensated slip: the cell turns slower by k F_t while n_rpm keeps the setpoint; current ∝ torque"},
       {"seal_friction", "seal_load_N_per_kPa", "N/kPa", 0.002, 0.03, "two_heights_tare_first_last",
        "standard_tare_first_last",
-       Strings{"seal_friction", "rate_dependent_friction", "centrifugal_vibration", "motor_slip"},
+       Strings{"seal_friction", "rate_dependent_friction", "centrifugal_vibration", "motor_slip", "wall_slip"},
        "seal friction with a powder-pressure part (missed by the lifted tare) and a Stribeck speed part"},
+      // The catalogue's identifiability key puts C13 in two rows: "follows n, not δ" with B9, C11,
+      // C12 and C16 (two heights part that group from the bulk's rheology, not its members from
+      // each other), and, by its clogging, "time or strain" with C15, C17 and C18 (parted by
+      // up-down sweeps and repeated reference speeds, which two_heights lacks). Its look-alikes
+      // are both rows; the search decides at each case's size which of them can mimic it.
       {"wall_slip", "mu_w_deficit", "1", 0.01, 0.25, "two_heights", "standard",
-       Strings{"wall_slip", "shear_localisation", "rate_dependent_friction"},
+       Strings{"wall_slip", "shear_localisation", "rate_dependent_friction", "motor_slip", "seal_friction",
+               "centrifugal_vibration", "load_cell_drift", "moisture_loss", "frictional_heating"},
        "τ capped at μ_w σ at the sandpaper, μ_w clogging down with time; slip noise"},
       {"radial_rate_variation", "gap_taper_mm", "mm", 0.03, 0.8, "two_heights", "standard",
        Strings{"radial_rate_variation", "shear_localisation", "motor_slip"},
        "torque = 2π∫τ(ωr/δ(r)) r² dr over R_i..R_o with the gap tapering outward; never identifiable here"},
       {"load_cell_drift", "drift_N_per_h", "N/h", 0.01, 0.5, "drift_check", "single_rep_up",
-       Strings{"load_cell_drift", "moisture_loss", "frictional_heating", "seal_friction"},
+       Strings{"load_cell_drift", "moisture_loss", "frictional_heating", "seal_friction", "wall_slip"},
        "zero drift of both load cells: trend plus random walk"},
       {"centrifugal_vibration", "weakening_at_300rpm", "1", 0.003, 0.08, "two_heights", "standard",
-       Strings{"centrifugal_vibration", "rate_dependent_friction", "seal_friction"},
+       Strings{"centrifugal_vibration", "rate_dependent_friction", "seal_friction", "wall_slip"},
        "friction weakened ∝ n² (vibration intensity), extra F_t variance ∝ n²"},
       {"moisture_loss", "drying_rate_per_s", "1/s", 1e-5, 3e-4, "drift_check", "single_rep_up",
-       Strings{"moisture_loss", "load_cell_drift", "frictional_heating"},
+       Strings{"moisture_loss", "load_cell_drift", "frictional_heating", "wall_slip"},
        "Lewis drying dX/dt = −k(X − X_e) (Arrhenius in T), τ/σ through its moisture dependence; moisture_after_pct"},
       {"frictional_heating", "dratio_dT_per_K", "1/K", 5e-4, 1e-2, "heating_check", "single_rep_up",
-       Strings{"frictional_heating", "moisture_loss", "load_cell_drift", "grain_softening"},
+       Strings{"frictional_heating", "moisture_loss", "load_cell_drift", "grain_softening", "wall_slip"},
        "C dT/dt = τ A π d n − h(T − T_amb) (temp_c channel) and τ/σ falling with T"},
   };
   return catalogue;

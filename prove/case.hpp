@@ -86,10 +86,12 @@ struct EffectInfo {
   std::string id;
   std::string size_parameter;
   std::string unit;
-  double size_min = 0, size_max = 0;     // drawn log-uniformly between these
-  std::string identifying_design;        // the design that separates it from its look-alikes
-  std::string blind_design;              // a design that does not ("" when every design does)
-  std::vector<std::string> look_alikes;  // what it is confused with under the blind design
+  double size_min = 0, size_max = 0;  // drawn log-uniformly between these
+  std::string identifying_design;     // the design that separates it from its look-alikes
+  std::string blind_design;           // a design that does not ("" when every design does)
+  // What it is confused with under the blind design, and what may still mimic it under the
+  // identifying one at a small size (searched by closest_look_alike): the catalogue key's rows.
+  std::vector<std::string> look_alikes;
   std::string mechanism;
 };
 
