@@ -456,8 +456,21 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   }
   // The best explanation sets the size of the mismatch: when it moves the prediction by less than
   // the rig's repeatability, nothing is named (a worse-fitting candidate with a larger footprint
-  // would only be fitting the noise harder).
+  // would only be fitting the noise harder). Unless a rival explains the same residual within the
+  // tie threshold and is material: then the data cannot say whether the mismatch is a negligible
+  // drift of the zero or a drying that moves τ/σ by 0.003, and both are named as undecided. (On
+  // the proof's 400 null cases of seeds 7-10 no such pair occurs; on its drift checks, moisture
+  // loss behind a drift within 2-4 in BIC does.)
+  const Tried* material_rival = nullptr;
   if (!supported.empty() && !supported.front()->material()) {
+    for (const Tried* t : supported)
+      if (t != supported.front() && compete(*supported.front(), *t) && t->material() &&
+          t->fit.bic - supported.front()->fit.bic < tie_threshold_bic) {
+        material_rival = t;
+        break;
+      }
+  }
+  if (!supported.empty() && !supported.front()->material() && material_rival == nullptr) {
     notes.push_back(fmt::format(
         "the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
         "below the {:.3f} that a fill-to-fill repeatability allows (or {:.3f} with ΔBIC ≤ {:g}), and the "
@@ -480,8 +493,9 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       return std::find(best_alikes.begin(), best_alikes.end(), t->candidate->id()) != best_alikes.end() ||
              std::find(theirs.begin(), theirs.end(), best->candidate->id()) != theirs.end();
     };
+    if (material_rival != nullptr) ties.push_back(material_rival);  // what makes the mismatch material
     for (const Tried* t : supported) {
-      if (t == best) continue;
+      if (t == best || t == material_rival) continue;
       // A look-alike by the design ties however the two curve-level laws' shapes compare: the shapes
       // are ours, the design's blindness is the data's.
       if (alike(t)) {

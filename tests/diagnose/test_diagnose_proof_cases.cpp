@@ -72,3 +72,19 @@ TEST_CASE("a frictional heating of 3 K beside a lump is named", "[diagnose]") {
   REQUIRE(truth.outlier_visits.size() == 1);
   CHECK(std::count(d.visit_used.begin(), d.visit_used.end(), 0) == 1);  // the lump, left out
 }
+
+TEST_CASE("moisture loss within the tie threshold of an immaterial drift is named as undecided, not missed",
+          "[diagnose]") {
+  // rheo prove --cases 120 --seed 2026, case 50: a drying on the drift check. A zero drift fits
+  // best (ΔBIC −38.6) but moves τ/σ by 0.0008, below the repeatability; the drying fits within
+  // 4.2 of it and moves τ/σ by 0.003. The answer was none; the data cannot tell which of the two
+  // it is, and one of them matters.
+  prove::Truth truth;
+  const auto d = proof_case(120, 2026, {}, 50, &truth);
+  REQUIRE(truth.effect == "moisture_loss");
+  REQUIRE_FALSE(truth.identifiable);
+  INFO(d.text);
+  CHECK(d.verdict == "unidentifiable");
+  CHECK(std::find(d.effects.begin(), d.effects.end(), "moisture_loss") != d.effects.end());
+  CHECK(std::find(d.effects.begin(), d.effects.end(), "load_cell_drift") != d.effects.end());
+}
