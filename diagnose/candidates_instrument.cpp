@@ -323,11 +323,15 @@ CandidatePtr frictional_heating() {
           },
       .cannot_constrain = {},
       // Without a thermometer, heating that follows the power and drying that follows the clock part
-      // only where the speeds go down again (an up-down sweep).
+      // only where the speeds go down again (an up-down sweep); and a band warming past the grains'
+      // glass transition softens them (catalogue A5: "a threshold at T ≈ Tg(X) that moves with X and
+      // with heating", C18), which no record without the band's temperature tells from heating.
       .look_alikes =
           [](const VisitColumns& v) {
-            return has_temperature(v) || has_down_leg(v) ? std::vector<std::string>{}
-                                                         : std::vector<std::string>{"moisture_loss"};
+            std::vector<std::string> alike;
+            if (!has_temperature(v) && !has_down_leg(v)) alike.push_back("moisture_loss");
+            if (!has_temperature(v)) alike.push_back("grain_softening");
+            return alike;
           },
       .apply =
           [](const VisitColumns& v, const Baseline&, std::size_t, std::span<const double> th, Prediction& p) {

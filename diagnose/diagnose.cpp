@@ -528,6 +528,20 @@ Diagnosis diagnose(const DiagnosisInput& input) {
       };
       for (const Tried* t : ties) add(t->candidate);
       for (const auto& id : alike_ids) add(find_candidate(id));
+      // A look-alike of any of these that these data cannot even fit (softening at one moisture
+      // without a thermometer, beside heating) is not excluded by them either: it is named with the
+      // others, and why it could not be tested is said.
+      for (std::size_t k = 0, named = d.effects.size(); k < named; ++k) {
+        for (const auto& id : find_candidate(d.effects[k])->look_alikes(v)) {
+          const auto* c = find_candidate(id);
+          if (c == nullptr || std::find(d.effects.begin(), d.effects.end(), id) != d.effects.end()) continue;
+          if (const auto why = c->cannot_constrain(v)) {
+            add(c);
+            notes.push_back(
+                fmt::format("{} looks like {} here and cannot be tested on these data: {}", id, d.effects[k], *why));
+          }
+        }
+      }
       d.separating_measurement = join(measures, "; ");
     } else {
       d.verdict = "effect";

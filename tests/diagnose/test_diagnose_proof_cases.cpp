@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "diagnose/diagnosis.hpp"
 #include "profile/rig_profile.hpp"
@@ -45,6 +46,23 @@ diagnose::Diagnosis proof_case(int cases, std::uint64_t seed, const std::vector<
   return diagnose::diagnose(in);
 }
 
+// Case `number` of `rheo prove --cases 120 --seed S`, whose truth is `effect` where its design
+// cannot identify it: the answer must be `unidentifiable` and name each of `named`.
+void check_undecided(std::uint64_t seed, int number, const std::string& effect, const std::vector<std::string>& named,
+                     diagnose::Diagnosis* out = nullptr) {
+  prove::Truth truth;
+  auto d = proof_case(120, seed, {}, number, &truth);
+  REQUIRE(truth.effect == effect);
+  REQUIRE_FALSE(truth.identifiable);
+  INFO(d.text);
+  REQUIRE(d.verdict == "unidentifiable");
+  for (const auto& id : named) {
+    INFO(id);
+    CHECK(std::find(d.effects.begin(), d.effects.end(), id) != d.effects.end());
+  }
+  if (out) *out = std::move(d);
+}
+
 }  // namespace
 
 TEST_CASE("a null case with lumps at one speed in two of three fills names no motor slip", "[diagnose]") {
@@ -79,12 +97,17 @@ TEST_CASE("moisture loss within the tie threshold of an immaterial drift is name
   // best (ΔBIC −38.6) but moves τ/σ by 0.0008, below the repeatability; the drying fits within
   // 4.2 of it and moves τ/σ by 0.003. The answer was none; the data cannot tell which of the two
   // it is, and one of them matters.
-  prove::Truth truth;
-  const auto d = proof_case(120, 2026, {}, 50, &truth);
-  REQUIRE(truth.effect == "moisture_loss");
-  REQUIRE_FALSE(truth.identifiable);
-  INFO(d.text);
-  CHECK(d.verdict == "unidentifiable");
-  CHECK(std::find(d.effects.begin(), d.effects.end(), "moisture_loss") != d.effects.end());
-  CHECK(std::find(d.effects.begin(), d.effects.end(), "load_cell_drift") != d.effects.end());
+  check_undecided(2026, 50, "moisture_loss", {"moisture_loss", "load_cell_drift"});
+}
+
+TEST_CASE("grain softening at one moisture without a thermometer is named beside the heating it looks like",
+          "[diagnose]") {
+  // rheo prove --cases 120 --seed 2027, case 8: softening on the plain design (one moisture, no
+  // bed thermocouple). The band warming past Tg(X) looks like heating (catalogue A5, C18), and one
+  // moisture level cannot fit the softening law, so the data exclude it no more than heating. The
+  // answer named heating among its undecided laws but not softening.
+  diagnose::Diagnosis d;
+  check_undecided(2027, 8, "grain_softening", {"frictional_heating", "grain_softening"}, &d);
+  const auto notes = d.baseline.at("notes").dump();
+  CHECK(notes.find("grain_softening looks like frictional_heating here and cannot be tested") != std::string::npos);
 }
