@@ -87,7 +87,10 @@ CandidatePtr bridge_lubrication() {
             return std::vector<Variant>{
                 {"linear in J", {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}}},
                 {"saturating in J",
-                 {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}, {"friction_rise", "", 0.005, 0.6, true}}}};
+                 {{"viscous_coefficient_Pa_s", "Pa s", 1e-3, 50, true}, {"friction_rise", "", 0.005, 0.6, true}}},
+                // At small J Boyer's law is led by its 2.5 φ_m √J term, and by the linear one nearer
+                // J_0: a power of J between the two, its exponent free.
+                {"a power of J", {{"rise_at_fastest", "", 1e-4, 0.6, true}, {"J_exponent", "", 0.3, 1.2, false}}}};
           },
       .cannot_constrain = {},
       .look_alikes =
@@ -98,13 +101,24 @@ CandidatePtr bridge_lubrication() {
           [](const VisitColumns& v, const Baseline&, std::size_t variant, std::span<const double> th, Prediction& p) {
             // μ(J) ≈ μ_1 + k J at small J (Boyer, Guazzelli & Pouliquen 2011), J = ηγ̇/σ: Δ = β γ̇/σ, β = k η;
             // saturating: Δ = Δμ x/(1 + x), x = β γ̇/(σ Δμ) (Boyer's (μ_2 − μ_1)/(1 + J_0/J) term).
+            // A power: Δ = Δ_max (J/J_max)^p, J_max the fastest visit's (η unknown, so J is γ̇/σ up to it).
+            if (variant == 2) {
+              double j_max = 0;
+              for (std::size_t i = 0; i < v.size(); ++i) j_max = std::max(j_max, v.gamma_dot_per_s[i] / v.sigma_Pa[i]);
+              for (std::size_t i = 0; i < v.size(); ++i)
+                if (j_max > 0) p.delta[i] += th[0] * std::pow(v.gamma_dot_per_s[i] / v.sigma_Pa[i] / j_max, th[1]);
+              return;
+            }
             for (std::size_t i = 0; i < v.size(); ++i) {
               const double x = th[0] * v.gamma_dot_per_s[i] / v.sigma_Pa[i];
               p.delta[i] += variant == 0 ? x : th[1] * (x / th[1]) / (1 + x / th[1]);
             }
           },
       .describe =
-          [](std::size_t, std::span<const double> th, std::span<const double> hw) {
+          [](std::size_t variant, std::span<const double> th, std::span<const double> hw) {
+            if (variant == 2)
+              return "τ/σ rising as J^" + with_error(th[1], hw[1], "") + ", by " + with_error(th[0], hw[0], "") +
+                     " at the fastest visit";
             // Boyer's small-J slope (μ_2 − μ_1)/J_0 = 0.38/0.005 = 76 turns β into a viscosity.
             return "viscous stress " + with_error(th[0], hw[0], "Pa s") + " × γ̇ (an interstitial viscosity of about " +
                    with_error(th[0] / 76.0, hw[0] / 76.0, "Pa s") + " by Boyer's μ(J))";

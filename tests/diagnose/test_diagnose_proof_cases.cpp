@@ -2,6 +2,7 @@
 // make_case on the bundled DEM curve), diagnosed as it diagnoses them. Each once went wrong.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -23,13 +24,10 @@ nlohmann::json curve_json() {
   return nlohmann::json::parse(in);
 }
 
-// Case `number` (1-based, as in the proof's folders) of `rheo prove --cases N --seed S [--effects E]`.
-diagnose::Diagnosis proof_case(int cases, std::uint64_t seed, const std::vector<std::string>& effects, int number,
-                               prove::Truth* truth = nullptr) {
+// The case `spec` makes on the bundled DEM curve, diagnosed as `rheo prove` diagnoses it.
+diagnose::Diagnosis spec_case(const prove::CaseSpec& spec, prove::Truth* truth = nullptr) {
   const auto rig = profile::load_profile(std::string(RHEO_SOURCE_DIR) + "/hw-profiles/opalinski-2016.toml");
-  const auto specs = prove::draw_cases(cases, seed, effects);
-  const auto c = prove::make_case(specs.at(static_cast<std::size_t>(number - 1)),
-                                  prove::bed_curve_from_json(curve_json(), curve_file), rig);
+  const auto c = prove::make_case(spec, prove::bed_curve_from_json(curve_json(), curve_file), rig);
   if (truth) *truth = c.truth;
   std::vector<profile::RigProfile> rigs(c.logs.size(), rig);
   reduction::ReduceOptions options;
@@ -44,6 +42,12 @@ diagnose::Diagnosis proof_case(int cases, std::uint64_t seed, const std::vector<
       in.log_metadata_moisture_after[log.source] = *after;
   }
   return diagnose::diagnose(in);
+}
+
+// Case `number` (1-based, as in the proof's folders) of `rheo prove --cases N --seed S [--effects E]`.
+diagnose::Diagnosis proof_case(int cases, std::uint64_t seed, const std::vector<std::string>& effects, int number,
+                               prove::Truth* truth = nullptr) {
+  return spec_case(prove::draw_cases(cases, seed, effects).at(static_cast<std::size_t>(number - 1)), truth);
 }
 
 // Case `number` of `rheo prove --cases 120 --seed S`, whose truth is `effect` where its design
@@ -110,4 +114,31 @@ TEST_CASE("grain softening at one moisture without a thermometer is named beside
   check_undecided(2027, 8, "grain_softening", {"frictional_heating", "grain_softening"}, &d);
   const auto notes = d.baseline.at("notes").dump();
   CHECK(notes.find("grain_softening looks like frictional_heating here and cannot be tested") != std::string::npos);
+}
+
+TEST_CASE("viscous lubrication made by Boyer's law on a normal-stress series is named as lubrication, not as mu(I)",
+          "[diagnose]") {
+  // The generator's excess is Boyer's (μ2 − μ1)/(1 + J0/J) + J + 2.5 φ_m √J (catalogue A2), led by
+  // its √J term at these J (1e-6 to 1e-4). The candidate fits a power of J with its exponent free
+  // (and the linear and saturating forms); μ(I), in γ̇/√σ, must fit it worse on three loads.
+  int named = 0, as_inertial = 0;
+  for (std::uint64_t seed : {21u, 22u, 23u, 24u}) {
+    prove::CaseSpec spec;
+    spec.effect = "bridge_lubrication";
+    spec.design = "sigma_series";
+    spec.size = 3e-3;  // η, Pa s
+    spec.seed = seed;
+    prove::Truth truth;
+    const auto d = spec_case(spec, &truth);
+    const auto exponent = d.parameters.find("J_exponent");
+    std::printf("lubrication η 3e-3 Pa s seed %llu: %s [%s] (truth λ %.0f), J exponent %.2f\n",
+                static_cast<unsigned long long>(seed), d.verdict.c_str(),
+                d.effects.empty() ? "" : d.effects.front().c_str(), truth.signal_noncentrality,
+                exponent == d.parameters.end() ? 0.0 : exponent->second.value);
+    INFO(d.text);
+    named += !d.effects.empty() && d.effects.front() == "bridge_lubrication";
+    as_inertial += d.verdict == "effect" && d.effects.front() == "inertial_rheology";
+  }
+  CHECK(named >= 3);
+  CHECK(as_inertial == 0);
 }

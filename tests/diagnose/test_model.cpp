@@ -2,6 +2,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "diagnose/candidate.hpp"
 #include "diagnose/model.hpp"
 
 using namespace rheo::diagnose;
@@ -158,4 +159,26 @@ TEST_CASE("a slipping drive's bed is as high as the curve's packing at the rate 
   CHECK(std::abs(at_recorded_speed.height_fitted[2] - v.delta_mm[2]) > 0.01 * v.delta_mm[2]);
   // (σ_δ is fitted to the recorded-speed heights, so the misfit there is partly taken as scatter.)
   CHECK(at_true_speed.loglik_height > at_recorded_speed.loglik_height);
+}
+
+TEST_CASE("viscous lubrication's power of J is its rise at the fastest visit times (J/J_max)^p", "[diagnose][model]") {
+  // Δ_i = Δ_max ((γ̇_i/σ_i) / max_k(γ̇_k/σ_k))^p (Boyer's √J-led excess, catalogue A2), by hand.
+  auto v = six_visits();
+  v.sigma_Pa = {8000, 8000, 8000, 16000, 16000, 16000};
+  const Baseline b({two_points(0, 0)}, {0}, v);
+  const auto* lubrication = find_candidate("bridge_lubrication");
+  REQUIRE(lubrication != nullptr);
+  const auto variants = lubrication->variants(v);
+  REQUIRE(variants.size() == 3);
+  REQUIRE(variants[2].parameters.size() == 2);
+  CHECK(variants[2].parameters[1].name == "J_exponent");
+  Prediction p;
+  p.reset(6);
+  const double theta[2] = {0.02, 0.5};
+  lubrication->apply(v, b, 2, theta, p);
+  const double j_max = 100.0 / 8000;
+  for (std::size_t i = 0; i < 6; ++i)
+    CHECK(p.delta[i] == Approx(0.02 * std::sqrt(v.gamma_dot_per_s[i] / v.sigma_Pa[i] / j_max)).epsilon(1e-12));
+  CHECK(p.delta[2] == Approx(0.02).epsilon(1e-12));                   // the fastest visit
+  CHECK(p.delta[5] == Approx(0.02 * std::sqrt(0.5)).epsilon(1e-12));  // twice the load, half the J
 }
