@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "forcelog/pipelined_sink.hpp"
 #include "reduction/segments.hpp"
 
 namespace rheo::reduction {
@@ -96,9 +97,17 @@ class StreamReducer final : public forcelog::RowSink {
 
 StreamedReduction reduce_forcelog_file(const std::filesystem::path& file, const RigOfLog& rig_of,
                                        const ReduceOptions& options, const forcelog::ReadOptions& read_options) {
+  // The reduction takes each block on a thread of its own while the reader parses the next: on
+  // two cores the pass costs about the reading alone (bench/run_reduction_bench.sh, "stream").
   StreamReducer reducer(rig_of);
+  forcelog::PipelinedSink pipeline(reducer);
   StreamedReduction result;
-  result.header = forcelog::read_forcelog_rows(file, reducer, read_options);
+  try {
+    result.header = forcelog::read_forcelog_rows(file, pipeline, read_options);
+  } catch (...) {
+    pipeline.finish_after(std::current_exception());
+  }
+  pipeline.finish();
   result.reduction = reducer.finish(options);
   return result;
 }
