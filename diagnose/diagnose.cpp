@@ -461,8 +461,9 @@ Diagnosis diagnose(const DiagnosisInput& input) {
   // drift of the zero or a drying that moves τ/σ by 0.003, and both are named as undecided. (On
   // the proof's 400 null cases of seeds 7-10 no such pair occurs; on its drift checks, moisture
   // loss behind a drift within 2-4 in BIC does.)
+  const bool best_immaterial = !supported.empty() && !supported.front()->material();
   const Tried* material_rival = nullptr;
-  if (!supported.empty() && !supported.front()->material()) {
+  if (best_immaterial) {
     for (const Tried* t : supported)
       if (t != supported.front() && compete(*supported.front(), *t) && t->material() &&
           t->fit.bic - supported.front()->fit.bic < tie_threshold_bic) {
@@ -470,7 +471,7 @@ Diagnosis diagnose(const DiagnosisInput& input) {
         break;
       }
   }
-  if (!supported.empty() && !supported.front()->material() && material_rival == nullptr) {
+  if (best_immaterial && material_rival == nullptr) {
     notes.push_back(fmt::format(
         "the best candidate, {}, would change the prediction by only {:.4f} in τ/σ (RMS), "
         "below the {:.3f} that a fill-to-fill repeatability allows (or {:.3f} with ΔBIC ≤ {:g}), and the "

@@ -39,6 +39,22 @@ void PipelinedSink::rows(const RowBlock& block) {
   push(std::move(item));
 }
 
+RowBlock PipelinedSink::Owned::view() const {
+  RowBlock block;
+  block.first_row = first_row;
+  block.rows = rows;
+  block.t_s = t_s;
+  block.Fn_N = Fn_N;
+  block.Ft_N = Ft_N;
+  block.delta_mm = delta_mm;
+  block.n_rpm = n_rpm;
+  block.setpoint_rpm = setpoint_rpm;
+  block.phase = phase;
+  block.rep = rep;
+  block.extra = extra;
+  return block;
+}
+
 PipelinedSink::Owned PipelinedSink::spare() {
   std::lock_guard lock(mutex_);
   if (failure_) std::rethrow_exception(failure_);
@@ -70,19 +86,7 @@ void PipelinedSink::work() {
       if (item.expect) {
         inner_.expect_rows(item.rows, item.bytes);
       } else {
-        RowBlock block;
-        block.first_row = item.first_row;
-        block.rows = item.rows;
-        block.t_s = item.t_s;
-        block.Fn_N = item.Fn_N;
-        block.Ft_N = item.Ft_N;
-        block.delta_mm = item.delta_mm;
-        block.n_rpm = item.n_rpm;
-        block.setpoint_rpm = item.setpoint_rpm;
-        block.phase = item.phase;
-        block.rep = item.rep;
-        block.extra = item.extra;
-        inner_.rows(block);
+        inner_.rows(item.view());
       }
     } catch (...) {
       std::lock_guard lock(mutex_);

@@ -54,6 +54,8 @@ class PipelinedSink final : public RowSink {
     std::vector<Phase> phase;
     std::vector<std::int32_t> rep;
     std::vector<TextColumn> extra;
+    // The block as the other sink reads it: spans of these columns.
+    RowBlock view() const;
   };
 
   void push(Owned item);
